@@ -1,0 +1,136 @@
+cmake_minimum_required(VERSION 3.16)
+project(edgeloc CXX)
+
+# edgeloc is one catkin package at the repository root. The work is done by a ROS-free core
+# (edgeloc_core, edgeloc_sim); the ROS side (edgeloc_ros, edgeloc_nodelets, tools) are thin shells.
+#
+# Source files are picked up by directory convention so that each component lives in its own files:
+#   src/core/**.cpp        -> edgeloc_core       (OpenCV, Eigen, MRPT, ViSP, yaml-cpp; never ROS)
+#   src/sim/*.cpp          -> edgeloc_sim        (core + MRPT opengl; never ROS)
+#   src/ros/*.cpp          -> edgeloc_ros        (conversions, parameter loading, bag I/O)
+#   src/nodelets/*.cpp     -> edgeloc_nodelets   (thin nodelet shells)
+#   src/tools/<name>.cpp   -> executable <name>  (linked to all of the above)
+#   test/core/<x>_test.cpp -> gtest, linked to edgeloc_core and edgeloc_sim only (no ROS)
+#   test/ros/<x>_test.cpp  -> gtest, linked to the ROS side
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-Wall -Wextra)
+
+set(EDGELOC_ROS_DEPS
+  roscpp nodelet pluginlib std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
+  diagnostic_msgs tf2 tf2_ros tf2_eigen tf2_geometry_msgs cv_bridge image_transport message_filters
+  camera_calibration_parsers rosbag)
+
+find_package(catkin REQUIRED COMPONENTS ${EDGELOC_ROS_DEPS} message_generation)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d ximgproc highgui)
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(mrpt-maps REQUIRED)
+find_package(mrpt-opengl REQUIRED)
+find_package(mrpt-ros1bridge REQUIRED)
+find_package(VISP REQUIRED COMPONENTS visp_core visp_vision visp_blob visp_io)
+find_package(Threads REQUIRED)
+
+file(GLOB EDGELOC_MSGS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg CONFIGURE_DEPENDS msg/*.msg)
+file(GLOB EDGELOC_SRVS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv CONFIGURE_DEPENDS srv/*.srv)
+add_message_files(FILES ${EDGELOC_MSGS})
+if(EDGELOC_SRVS)
+  add_service_files(FILES ${EDGELOC_SRVS})
+endif()
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES edgeloc_core edgeloc_ros
+  CATKIN_DEPENDS ${EDGELOC_ROS_DEPS} message_runtime)
+
+# ---------------------------------------------------------------------------------------------
+# ROS-free core. No catkin include directory or library is given to these targets: a ROS header
+# in core code is caught by test/core/ros_free_test.cpp, and nothing ROS is ever linked.
+file(GLOB_RECURSE EDGELOC_CORE_SRCS CONFIGURE_DEPENDS src/core/*.cpp)
+add_library(edgeloc_core SHARED ${EDGELOC_CORE_SRCS})
+target_include_directories(edgeloc_core PUBLIC include ${OpenCV_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
+target_link_libraries(edgeloc_core PUBLIC ${OpenCV_LIBS} Eigen3::Eigen yaml-cpp mrpt::maps
+  ${VISP_LIBRARIES} Threads::Threads)
+
+file(GLOB EDGELOC_SIM_SRCS CONFIGURE_DEPENDS src/sim/*.cpp)
+if(EDGELOC_SIM_SRCS)
+  add_library(edgeloc_sim SHARED ${EDGELOC_SIM_SRCS})
+  target_link_libraries(edgeloc_sim PUBLIC edgeloc_core mrpt::opengl)
+  set(EDGELOC_SIM_LIB edgeloc_sim)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# ROS side.
+file(GLOB EDGELOC_ROS_SRCS CONFIGURE_DEPENDS src/ros/*.cpp)
+add_library(edgeloc_ros SHARED ${EDGELOC_ROS_SRCS})
+target_include_directories(edgeloc_ros PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
+target_link_libraries(edgeloc_ros PUBLIC edgeloc_core ${catkin_LIBRARIES} mrpt::ros1bridge)
+add_dependencies(edgeloc_ros ${PROJECT_NAME}_generate_messages_cpp)
+
+file(GLOB EDGELOC_NODELET_SRCS CONFIGURE_DEPENDS src/nodelets/*.cpp)
+if(EDGELOC_NODELET_SRCS)
+  add_library(edgeloc_nodelets SHARED ${EDGELOC_NODELET_SRCS})
+  target_link_libraries(edgeloc_nodelets PUBLIC edgeloc_ros)
+endif()
+
+file(GLOB EDGELOC_TOOL_SRCS CONFIGURE_DEPENDS src/tools/*.cpp)
+foreach(src ${EDGELOC_TOOL_SRCS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
+endforeach()
+
+# Python helpers (plots, headless screenshots) are installed next to the tools for rosrun.
+file(GLOB EDGELOC_SCRIPTS CONFIGURE_DEPENDS scripts/*.py)
+foreach(script ${EDGELOC_SCRIPTS})
+  get_filename_component(name ${script} NAME)
+  configure_file(${script} ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/${name} COPYONLY)
+endforeach()
+
+# ---------------------------------------------------------------------------------------------
+# Tests.
+if(CATKIN_ENABLE_TESTING)
+  # Real public data lives outside the repository (../shared/data); EDGELOC_DATA_DIR overrides it
+  # at run time, the CMake variable at configure time.
+  get_filename_component(EDGELOC_DEFAULT_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared/data ABSOLUTE)
+  set(EDGELOC_DATA_DIR ${EDGELOC_DEFAULT_DATA_DIR} CACHE PATH "Real public test data (see README)")
+  set(EDGELOC_TEST_DEFS EDGELOC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    EDGELOC_DATA_DIR_DEFAULT="${EDGELOC_DATA_DIR}")
+
+  file(GLOB EDGELOC_CORE_TESTS CONFIGURE_DEPENDS test/core/*_test.cpp)
+  foreach(src ${EDGELOC_CORE_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} edgeloc_core ${EDGELOC_SIM_LIB} gtest_main)
+    target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
+  endforeach()
+
+  file(GLOB EDGELOC_ROS_TESTS CONFIGURE_DEPENDS test/ros/*_test.cpp)
+  foreach(src ${EDGELOC_ROS_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB} gtest_main)
+    target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
+  endforeach()
+
+  # rostest gtest nodes (test/rostest/<x>_node.cpp) and the .test files that use them.
+  find_package(rostest REQUIRED)
+  file(GLOB EDGELOC_ROSTEST_NODES CONFIGURE_DEPENDS test/rostest/*_node.cpp)
+  foreach(src ${EDGELOC_ROSTEST_NODES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} EXCLUDE_FROM_ALL ${src})
+    target_include_directories(${name} PRIVATE ${GTEST_INCLUDE_DIRS})
+    target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB} ${GTEST_LIBRARIES})
+    target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
+    add_dependencies(tests ${name})
+  endforeach()
+  include(test/rostest/rostests.cmake OPTIONAL)
+endif()

@@ -1,0 +1,35 @@
+# edgeloc: the commands a user runs. `make test` and `make demo` install and build first.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+ARGS ?=
+CMAKE_FLAGS = -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release \
+  -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3
+
+.PHONY: deps build test demo bench format format-check clean
+
+deps:
+	scripts/install_deps.sh
+
+$(BUILD)/Makefile:
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+
+build: deps $(BUILD)/Makefile
+	$(MAKE) -C $(BUILD) -j$(JOBS)
+
+test: build format-check
+	BUILD=$(BUILD) JOBS=$(JOBS) scripts/run_tests.sh
+
+demo: build
+	BUILD=$(BUILD) scripts/demo.sh $(ARGS)
+
+bench: build
+	BUILD=$(BUILD) scripts/bench.sh $(ARGS)
+
+format:
+	scripts/format.sh --fix
+
+format-check:
+	scripts/format.sh --check
+
+clean:
+	rm -rf $(BUILD) demo_output

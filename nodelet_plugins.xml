@@ -1,0 +1,1 @@
+<library path="lib/libedgeloc_nodelets"></library>

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Builds and runs every gtest and rostest of edgeloc, then prints `N passed, N failed` from the
+# result files. Exits non-zero when a test fails or none ran. Called by `make test`.
+set -eo pipefail
+BUILD=${BUILD:-build}
+JOBS=${JOBS:-$(nproc)}
+export ROS_HOSTNAME=localhost
+# A free port for the masters that rostest starts, so tests never meet a running master.
+PORT=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("localhost",0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI=http://localhost:${PORT}
+export EDGELOC_DATA_DIR=${EDGELOC_DATA_DIR:-$(cd "$(dirname "$0")/.." && pwd)/../shared/data}
+rm -rf "${BUILD}/test_results"
+make -C "${BUILD}" -j"${JOBS}" tests
+# run_tests keeps going when a test fails; failures are counted from the XML below.
+make -C "${BUILD}" -j1 run_tests || true
+/usr/bin/python3 "$(dirname "$0")/test_summary.py" "${BUILD}/test_results"
