@@ -1,0 +1,47 @@
+// Local edge maps: the vertical edges of one stereo pair (LocalMap) and several of them fused
+// with odometry (MatureLocalMap), as floor points in base_link [m]. The core twins of
+// msg/EdgePoint.msg, msg/LocalEdgeMap.msg, msg/MatureLocalMap.msg and
+// msg/HeadingObservation.msg (converted in edgeloc_ros at one seam). ROS-free.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace edgeloc {
+
+struct EdgePoint {
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();               ///< floor position [m] in base_link
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-4;  ///< covariance of p [m^2]
+  float contrast = 0.0f;      ///< mean grey step across the edge [0..255]
+  int8_t contrast_sign = 0;   ///< +1 brighter to the right, -1 darker
+  float length_px = 0.0f;     ///< segment length in the left image [px]
+  float height_span = 0.0f;   ///< vertical extent of the edge [m]
+  float score = 10.0f;        ///< thesis eq. 2 score, 0..10
+  uint32_t observations = 1;  ///< local maps in which it was seen
+};
+
+struct LocalMap {
+  double stamp = 0.0;  ///< image time [s]
+  std::vector<EdgePoint> points;
+};
+
+struct HeadingObs {
+  double stamp = 0.0;         ///< image time [s]
+  double heading = 0.0;       ///< base_link heading relative to the nearest Manhattan axis [rad]
+  double variance = 0.0;      ///< [rad^2]
+  double camera_roll = 0.0;   ///< [rad]
+  double camera_pitch = 0.0;  ///< [rad]
+  uint32_t supporting_lines = 0;
+  bool valid = false;
+};
+
+struct MatureLocalMap {
+  double stamp = 0.0;             ///< stamp of the newest local map [s]
+  std::vector<EdgePoint> points;  ///< in base_link at `stamp`
+  uint32_t maps_merged = 0;
+  double distance_travelled = 0.0;  ///< [m]
+  HeadingObs heading;               ///< closest valid heading to `stamp` (valid = false if none)
+};
+
+}  // namespace edgeloc
