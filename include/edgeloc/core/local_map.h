@@ -1,7 +1,8 @@
 // Local edge maps: the vertical edges of one stereo pair (LocalMap) and several of them fused
-// with odometry (MatureLocalMap), as floor points in base_link [m]. The core twins of
+// with odometry (MatureMap), as floor points (FloorPoint) in base_link [m]. The core twins of
 // msg/EdgePoint.msg, msg/LocalEdgeMap.msg, msg/MatureLocalMap.msg and
-// msg/HeadingObservation.msg (converted in edgeloc_ros at one seam). ROS-free.
+// msg/HeadingObservation.msg (converted in edgeloc_ros at one seam). ROS-free. The names differ
+// from the messages on purpose: generated message types live in namespace edgeloc too.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,7 +11,7 @@
 
 namespace edgeloc {
 
-struct EdgePoint {
+struct FloorPoint {
   Eigen::Vector2d p = Eigen::Vector2d::Zero();               ///< floor position [m] in base_link
   Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-4;  ///< covariance of p [m^2]
   float contrast = 0.0f;      ///< mean grey step across the edge [0..255]
@@ -23,7 +24,7 @@ struct EdgePoint {
 
 struct LocalMap {
   double stamp = 0.0;  ///< image time [s]
-  std::vector<EdgePoint> points;
+  std::vector<FloorPoint> points;
 };
 
 struct HeadingObs {
@@ -36,9 +37,9 @@ struct HeadingObs {
   bool valid = false;
 };
 
-struct MatureLocalMap {
+struct MatureMap {
   double stamp = 0.0;             ///< stamp of the newest local map [s]
-  std::vector<EdgePoint> points;  ///< in base_link at `stamp`
+  std::vector<FloorPoint> points;  ///< in base_link at `stamp`
   uint32_t maps_merged = 0;
   double distance_travelled = 0.0;  ///< [m]
   HeadingObs heading;               ///< closest valid heading to `stamp` (valid = false if none)
