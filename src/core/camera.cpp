@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/LU>
+
 #include <cmath>
 #include <fstream>
 #include <iomanip>

@@ -1,0 +1,99 @@
+#include "edgeloc/ros/msg_conversions.h"
+
+namespace edgeloc {
+namespace ros_conv {
+
+edgeloc::EdgePoint toMsg(const FloorPoint& p) {
+  edgeloc::EdgePoint m;
+  m.x = p.p.x();
+  m.y = p.p.y();
+  m.covariance = {p.cov(0, 0), p.cov(0, 1), p.cov(1, 0), p.cov(1, 1)};
+  m.contrast = p.contrast;
+  m.contrast_sign = p.contrast_sign;
+  m.length_px = p.length_px;
+  m.height_span = p.height_span;
+  m.score = p.score;
+  m.observations = p.observations;
+  return m;
+}
+
+FloorPoint fromMsg(const edgeloc::EdgePoint& m) {
+  FloorPoint p;
+  p.p = Eigen::Vector2d(m.x, m.y);
+  p.cov << m.covariance[0], m.covariance[1], m.covariance[2], m.covariance[3];
+  p.contrast = m.contrast;
+  p.contrast_sign = m.contrast_sign;
+  p.length_px = m.length_px;
+  p.height_span = m.height_span;
+  p.score = m.score;
+  p.observations = m.observations;
+  return p;
+}
+
+edgeloc::LocalEdgeMap toMsg(const LocalMap& m, const std::string& frame_id) {
+  edgeloc::LocalEdgeMap out;
+  out.header.stamp = ros::Time(m.stamp);
+  out.header.frame_id = frame_id;
+  out.points.reserve(m.points.size());
+  for (const auto& p : m.points) out.points.push_back(toMsg(p));
+  return out;
+}
+
+LocalMap fromMsg(const edgeloc::LocalEdgeMap& m) {
+  LocalMap out;
+  out.stamp = m.header.stamp.toSec();
+  out.points.reserve(m.points.size());
+  for (const auto& p : m.points) out.points.push_back(fromMsg(p));
+  return out;
+}
+
+edgeloc::HeadingObservation toMsg(const HeadingObs& h, const std::string& frame_id) {
+  edgeloc::HeadingObservation m;
+  m.header.stamp = ros::Time(h.stamp);
+  m.header.frame_id = frame_id;
+  m.heading = h.heading;
+  m.variance = h.variance;
+  m.camera_roll = h.camera_roll;
+  m.camera_pitch = h.camera_pitch;
+  m.supporting_lines = h.supporting_lines;
+  m.valid = h.valid;
+  return m;
+}
+
+HeadingObs fromMsg(const edgeloc::HeadingObservation& m) {
+  HeadingObs h;
+  h.stamp = m.header.stamp.toSec();
+  h.heading = m.heading;
+  h.variance = m.variance;
+  h.camera_roll = m.camera_roll;
+  h.camera_pitch = m.camera_pitch;
+  h.supporting_lines = m.supporting_lines;
+  h.valid = m.valid;
+  return h;
+}
+
+edgeloc::MatureLocalMap toMsg(const MatureMap& m, const std::string& frame_id) {
+  edgeloc::MatureLocalMap out;
+  out.header.stamp = ros::Time(m.stamp);
+  out.header.frame_id = frame_id;
+  out.points.reserve(m.points.size());
+  for (const auto& p : m.points) out.points.push_back(toMsg(p));
+  out.maps_merged = m.maps_merged;
+  out.distance_travelled = m.distance_travelled;
+  out.heading = toMsg(m.heading, "");
+  return out;
+}
+
+MatureMap fromMsg(const edgeloc::MatureLocalMap& m) {
+  MatureMap out;
+  out.stamp = m.header.stamp.toSec();
+  out.points.reserve(m.points.size());
+  for (const auto& p : m.points) out.points.push_back(fromMsg(p));
+  out.maps_merged = m.maps_merged;
+  out.distance_travelled = m.distance_travelled;
+  out.heading = fromMsg(m.heading);
+  return out;
+}
+
+}  // namespace ros_conv
+}  // namespace edgeloc

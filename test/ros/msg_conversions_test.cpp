@@ -1,0 +1,78 @@
+// Round trips core <-> message for the local-map types.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "edgeloc/ros/msg_conversions.h"
+
+using namespace edgeloc;
+
+namespace {
+FloorPoint randomPoint(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-4, 4), c(1e-5, 1e-2);
+  FloorPoint p;
+  p.p = Eigen::Vector2d(u(rng), u(rng));
+  const double a = c(rng), b = c(rng), off = 0.3 * std::sqrt(a * b);
+  p.cov << a, off, off, b;
+  p.contrast = 37.5f;
+  p.contrast_sign = -1;
+  p.length_px = 120.0f;
+  p.height_span = 1.4f;
+  p.score = 7.25f;
+  p.observations = 3;
+  return p;
+}
+void expectSame(const FloorPoint& a, const FloorPoint& b) {
+  EXPECT_EQ(a.p, b.p);
+  EXPECT_EQ(a.cov, b.cov);
+  EXPECT_EQ(a.contrast, b.contrast);
+  EXPECT_EQ(a.contrast_sign, b.contrast_sign);
+  EXPECT_EQ(a.length_px, b.length_px);
+  EXPECT_EQ(a.height_span, b.height_span);
+  EXPECT_EQ(a.score, b.score);
+  EXPECT_EQ(a.observations, b.observations);
+}
+}  // namespace
+
+TEST(MsgConversions, LocalMapRoundTrip) {
+  std::mt19937 rng(11);
+  LocalMap m;
+  m.stamp = 1700000012.25;
+  for (int i = 0; i < 20; ++i) m.points.push_back(randomPoint(rng));
+  const auto msg = ros_conv::toMsg(m, "base_link");
+  EXPECT_EQ(msg.header.frame_id, "base_link");
+  EXPECT_EQ(msg.points.size(), 20u);
+  const LocalMap back = ros_conv::fromMsg(msg);
+  EXPECT_NEAR(back.stamp, m.stamp, 1e-6);
+  ASSERT_EQ(back.points.size(), m.points.size());
+  for (size_t i = 0; i < m.points.size(); ++i) expectSame(back.points[i], m.points[i]);
+}
+
+TEST(MsgConversions, MatureMapAndHeadingRoundTrip) {
+  std::mt19937 rng(12);
+  MatureMap m;
+  m.stamp = 1700000020.5;
+  for (int i = 0; i < 7; ++i) m.points.push_back(randomPoint(rng));
+  m.maps_merged = 3;
+  m.distance_travelled = 0.52;
+  m.heading.stamp = 1700000020.4;
+  m.heading.heading = -0.031;
+  m.heading.variance = 2e-5;
+  m.heading.camera_roll = 0.01;
+  m.heading.camera_pitch = -0.2;
+  m.heading.supporting_lines = 14;
+  m.heading.valid = true;
+  const MatureMap back = ros_conv::fromMsg(ros_conv::toMsg(m, "base_link"));
+  EXPECT_NEAR(back.stamp, m.stamp, 1e-6);
+  EXPECT_EQ(back.maps_merged, 3u);
+  EXPECT_DOUBLE_EQ(back.distance_travelled, 0.52);
+  ASSERT_EQ(back.points.size(), 7u);
+  for (size_t i = 0; i < m.points.size(); ++i) expectSame(back.points[i], m.points[i]);
+  EXPECT_NEAR(back.heading.stamp, m.heading.stamp, 1e-6);
+  EXPECT_EQ(back.heading.heading, m.heading.heading);
+  EXPECT_EQ(back.heading.variance, m.heading.variance);
+  EXPECT_EQ(back.heading.camera_roll, m.heading.camera_roll);
+  EXPECT_EQ(back.heading.camera_pitch, m.heading.camera_pitch);
+  EXPECT_EQ(back.heading.supporting_lines, 14u);
+  EXPECT_TRUE(back.heading.valid);
+}
