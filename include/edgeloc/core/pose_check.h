@@ -1,0 +1,63 @@
+// Checks every estimated pose of a run against ground truth and against its own covariance
+// (mcl_3dl's rostest pattern). One checker serves the rostests of the nodelet stack and the
+// tests of the offline runner. ROS-free.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "edgeloc/core/geometry.h"
+
+namespace edgeloc {
+
+struct PoseCheckOptions {
+  double max_position_error = 0.10;  ///< [m] every checked pose must be closer than this
+  double max_heading_error = 0.035;  ///< [rad] (2 deg)
+  double sigma_factor = 3.0;         ///< error must lie within this many sigma of the covariance
+  double covariance_floor = 0.01;    ///< [m] added (in quadrature) to the position sigma
+  double heading_floor = 0.005;      ///< [rad] added (in quadrature) to the heading sigma
+  double settle_time = 0.0;          ///< [s] after the first estimate, poses are not checked
+  unsigned min_poses = 3;            ///< fewer checked poses than this is a failure
+  void validate() const;
+};
+
+struct PoseCheckResult {
+  unsigned checked = 0;
+  unsigned position_failures = 0;
+  unsigned heading_failures = 0;
+  unsigned covariance_failures = 0;
+  double mean_position_error = 0.0;   ///< [m]
+  double max_position_error = 0.0;    ///< [m]
+  double max_heading_error = 0.0;     ///< [rad]
+  std::vector<std::string> messages;  ///< one line per failing pose (first 20)
+  bool ok(const PoseCheckOptions& o) const {
+    return checked >= o.min_poses && position_failures == 0 && heading_failures == 0 &&
+           covariance_failures == 0;
+  }
+};
+
+class PoseChecker {
+ public:
+  explicit PoseChecker(const PoseCheckOptions& options);
+  /// Ground truth map -> base_link at time t [s]; any order.
+  void addTruth(double t, const Pose2& pose);
+  /// An estimate with its 3x3 covariance (x, y, theta) [m^2, rad^2].
+  void addEstimate(double t, const Pose2& pose, const Eigen::Matrix3d& cov);
+  /// Truth interpolated at t; false when t is outside the truth's time span (or a gap > 0.5 s).
+  bool truthAt(double t, Pose2* out) const;
+  PoseCheckResult check() const;
+
+ private:
+  struct Est {
+    double t;
+    Pose2 p;
+    Eigen::Matrix3d cov;
+  };
+  PoseCheckOptions o_;
+  mutable std::vector<std::pair<double, Pose2>> truth_;
+  mutable bool sorted_ = true;
+  std::vector<Est> est_;
+};
+
+}  // namespace edgeloc

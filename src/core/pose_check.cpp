@@ -1,0 +1,107 @@
+#include "edgeloc/core/pose_check.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+namespace edgeloc {
+
+void PoseCheckOptions::validate() const {
+  if (!(max_position_error > 0)) throw std::invalid_argument("max_position_error must be > 0");
+  if (!(max_heading_error > 0)) throw std::invalid_argument("max_heading_error must be > 0");
+  if (!(sigma_factor > 0)) throw std::invalid_argument("sigma_factor must be > 0");
+  if (covariance_floor < 0 || heading_floor < 0)
+    throw std::invalid_argument("covariance_floor and heading_floor must be >= 0");
+  if (settle_time < 0) throw std::invalid_argument("settle_time must be >= 0");
+}
+
+PoseChecker::PoseChecker(const PoseCheckOptions& options) : o_(options) { o_.validate(); }
+
+void PoseChecker::addTruth(double t, const Pose2& pose) {
+  if (!truth_.empty() && t < truth_.back().first) sorted_ = false;
+  truth_.emplace_back(t, pose);
+}
+
+void PoseChecker::addEstimate(double t, const Pose2& pose, const Eigen::Matrix3d& cov) {
+  est_.push_back({t, pose, cov});
+}
+
+bool PoseChecker::truthAt(double t, Pose2* out) const {
+  if (!sorted_) {
+    std::stable_sort(truth_.begin(), truth_.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    sorted_ = true;
+  }
+  if (truth_.empty() || t < truth_.front().first || t > truth_.back().first) return false;
+  auto hi = std::lower_bound(truth_.begin(), truth_.end(), t,
+                             [](const auto& a, double v) { return a.first < v; });
+  if (hi->first == t) {
+    *out = hi->second;
+    return true;
+  }
+  const auto lo = hi - 1;
+  if (hi->first - lo->first > 0.5) return false;
+  const double s = (t - lo->first) / (hi->first - lo->first);
+  *out = Pose2::interpolate(lo->second, hi->second, s);
+  return true;
+}
+
+PoseCheckResult PoseChecker::check() const {
+  PoseCheckResult r;
+  if (est_.empty()) {
+    r.messages.push_back("no estimates");
+    return r;
+  }
+  const double t0 = std::min_element(est_.begin(), est_.end(), [](const Est& a, const Est& b) {
+                      return a.t < b.t;
+                    })->t;
+  double sum = 0;
+  auto note = [&](const std::string& s) {
+    if (r.messages.size() < 20) r.messages.push_back(s);
+  };
+  for (const Est& e : est_) {
+    if (e.t - t0 < o_.settle_time) continue;
+    Pose2 truth;
+    if (!truthAt(e.t, &truth)) continue;
+    ++r.checked;
+    const Eigen::Vector2d d = e.p.translation() - truth.translation();
+    const double dth = angleDiff(e.p.theta, truth.theta);
+    const double pe = d.norm();
+    sum += pe;
+    r.max_position_error = std::max(r.max_position_error, pe);
+    r.max_heading_error = std::max(r.max_heading_error, std::abs(dth));
+    char buf[256];
+    if (pe > o_.max_position_error) {
+      ++r.position_failures;
+      std::snprintf(buf, sizeof buf, "t=%.2f: position error %.3f m > %.3f m", e.t, pe,
+                    o_.max_position_error);
+      note(buf);
+    }
+    if (std::abs(dth) > o_.max_heading_error) {
+      ++r.heading_failures;
+      std::snprintf(buf, sizeof buf, "t=%.2f: heading error %.2f deg > %.2f deg", e.t,
+                    rad2deg(std::abs(dth)), rad2deg(o_.max_heading_error));
+      note(buf);
+    }
+    const Eigen::Matrix2d S = e.cov.topLeftCorner<2, 2>() + o_.covariance_floor *
+                                                                o_.covariance_floor *
+                                                                Eigen::Matrix2d::Identity();
+    const double m2 = d.dot(S.inverse() * d);
+    const double sth = std::sqrt(std::max(0.0, e.cov(2, 2)) + o_.heading_floor * o_.heading_floor);
+    if (!(m2 <= o_.sigma_factor * o_.sigma_factor) || std::abs(dth) > o_.sigma_factor * sth) {
+      ++r.covariance_failures;
+      std::snprintf(buf, sizeof buf,
+                    "t=%.2f: error (%.3f m, %.2f deg) outside %.0f sigma of its covariance "
+                    "(Mahalanobis %.2f, heading sigma %.2f deg)",
+                    e.t, pe, rad2deg(dth), o_.sigma_factor, std::sqrt(m2), rad2deg(sth));
+      note(buf);
+    }
+  }
+  if (r.checked) r.mean_position_error = sum / r.checked;
+  if (r.checked < o_.min_poses)
+    note("only " + std::to_string(r.checked) + " poses could be checked against ground truth");
+  return r;
+}
+
+}  // namespace edgeloc

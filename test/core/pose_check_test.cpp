@@ -1,0 +1,71 @@
+// The pose checker finds exactly the poses whose errors were put there by construction.
+#include <gtest/gtest.h>
+
+#include "edgeloc/core/pose_check.h"
+
+using namespace edgeloc;
+
+namespace {
+PoseChecker makeRun(const PoseCheckOptions& o, double offset_at_5s, double cov_sigma) {
+  PoseChecker c(o);
+  for (int i = 0; i <= 100; ++i) c.addTruth(i * 0.1, Pose2(0.15 * i * 0.1, 0.0, 0.0));
+  for (int i = 1; i < 10; ++i) {
+    const double t = i + 0.05;  // between truth stamps: interpolated
+    Pose2 p(0.15 * t, 0.0, 0.0);
+    if (i == 5) p.y += offset_at_5s;
+    c.addEstimate(t, p, Eigen::Matrix3d::Identity() * cov_sigma * cov_sigma);
+  }
+  return c;
+}
+}  // namespace
+
+TEST(PoseCheck, ExactEstimatesPass) {
+  PoseCheckOptions o;
+  const auto r = makeRun(o, 0.0, 0.02).check();
+  EXPECT_EQ(r.checked, 9u);
+  EXPECT_TRUE(r.ok(o));
+  EXPECT_NEAR(r.max_position_error, 0.0, 1e-12);
+}
+
+TEST(PoseCheck, OneBadPoseIsFoundAndNamed) {
+  PoseCheckOptions o;
+  const auto r = makeRun(o, 0.2, 0.02).check();
+  EXPECT_EQ(r.position_failures, 1u);
+  EXPECT_EQ(r.covariance_failures, 1u);
+  EXPECT_NEAR(r.max_position_error, 0.2, 1e-9);
+  EXPECT_FALSE(r.ok(o));
+  ASSERT_FALSE(r.messages.empty());
+  EXPECT_NE(r.messages[0].find("t=5.05"), std::string::npos);
+}
+
+TEST(PoseCheck, OverconfidentCovarianceFails) {
+  PoseCheckOptions o;
+  o.covariance_floor = 0.0;
+  // 5 cm error passes the 10 cm bound but lies 5 sigma outside a 1 cm covariance.
+  const auto r = makeRun(o, 0.05, 0.01).check();
+  EXPECT_EQ(r.position_failures, 0u);
+  EXPECT_EQ(r.covariance_failures, 1u);
+  // The same error with an honest 3 cm sigma passes.
+  EXPECT_TRUE(makeRun(o, 0.05, 0.03).check().ok(o));
+}
+
+TEST(PoseCheck, TooFewPosesAndSettleTime) {
+  PoseCheckOptions o;
+  o.min_poses = 20;
+  EXPECT_FALSE(makeRun(o, 0.0, 0.02).check().ok(o));
+  PoseCheckOptions s;
+  s.settle_time = 4.5;  // the bad pose at 5.05 s is 4 s after the first: skipped
+  const auto r = makeRun(s, 0.5, 0.02).check();
+  EXPECT_EQ(r.checked, 4u);
+  EXPECT_EQ(r.position_failures, 0u);
+  s.settle_time = 4.0;
+  EXPECT_EQ(makeRun(s, 0.5, 0.02).check().position_failures, 1u);
+  s.settle_time = 4.1;
+  EXPECT_EQ(makeRun(s, 0.5, 0.02).check().position_failures, 0u);
+}
+
+TEST(PoseCheck, RejectsBadOptions) {
+  PoseCheckOptions o;
+  o.sigma_factor = 0;
+  EXPECT_THROW(PoseChecker{o}, std::invalid_argument);
+}
