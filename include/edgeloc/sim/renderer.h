@@ -1,0 +1,83 @@
+// Offscreen stereo rendering of a Scene with MRPT's CFBORender (software EGL, no display) and a
+// sensor model (exposure, blur, noise, optional lens distortion from camera_info). ROS-free.
+// Camera poses are REP-103 optical frames in the map frame (x right, y down, z forward).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <random>
+#include <vector>
+
+#include "edgeloc/core/camera.h"
+#include "edgeloc/sim/scene.h"
+
+namespace edgeloc {
+namespace sim {
+
+struct RenderOptions {
+  int width = 640, height = 480;  ///< [px]; the calibration is scaled when it differs
+  double clip_near = 0.05;        ///< [m]
+  double clip_far = 60.0;         ///< [m]
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+struct SensorOptions {
+  double noise_sigma = 2.0;       ///< additive Gaussian noise [grey levels]
+  double blur_sigma = 0.6;        ///< Gaussian blur [px]; 0 disables
+  double exposure_jitter = 0.04;  ///< relative frame-to-frame gain change (random walk step)
+  double exposure_min = 0.75, exposure_max = 1.25;  ///< gain limits
+  double gain = 1.0;                                ///< nominal gain
+  bool apply_distortion = true;  ///< distort with camera_info D when it is non-zero
+  void validate() const;
+};
+
+/// Renders grey images of one scene from any camera pose.
+class Renderer {
+ public:
+  /// `camera` gives the pinhole of the rendered (rectified) image: P's fx, fy, cx, cy.
+  Renderer(const Scene& scene, const CameraInfo& camera,
+           const RenderOptions& opt = RenderOptions());
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Replaces the dynamic primitives (people). Parts are matched by index; the count may change.
+  void setDynamicParts(const std::vector<Part>& parts);
+  /// Renders the clean image (CV_8UC1) from map_T_optical; when depth is given it receives the
+  /// z-depth [m] per pixel (CV_32FC1, 0 where nothing was hit).
+  cv::Mat render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth = nullptr);
+  int width() const;
+  int height() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Scales a camera_info to another resolution (K, P rows 0 and 1; P(0,3) scales with fx).
+CameraInfo scaleCameraInfo(const CameraInfo& info, int width, int height);
+
+/// Exposure, blur, noise and lens distortion applied to clean renders of a stereo pair.
+class SensorModel {
+ public:
+  SensorModel(const SensorOptions& opt, uint64_t seed);
+  /// Advances the automatic exposure (both cameras share it, as synchronised cameras do).
+  void nextFrame();
+  double currentGain() const { return gain_; }
+  /// Applies the model to one clean image; `info` provides the distortion (when enabled).
+  cv::Mat apply(const cv::Mat& clean, const CameraInfo& info);
+
+ private:
+  SensorOptions opt_;
+  std::mt19937_64 rng_;
+  cv::RNG cvrng_;
+  double gain_ = 1.0;
+  cv::Mat noise_, map1_, map2_;
+  const CameraInfo* map_for_ = nullptr;
+};
+
+}  // namespace sim
+}  // namespace edgeloc

@@ -1,0 +1,69 @@
+// A renderer-neutral 3D scene for the simulator: textured rectangles (walls, floor, ceiling, door
+// leaves, lights), solid boxes (furniture, pillars, baseboards) and primitives (Part). Lighting is
+// baked into textures (shadeTexture) so the shading varies along the corridor at no render cost.
+// ROS-free; MRPT stays in src/sim.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "edgeloc/sim/people.h"
+
+namespace edgeloc {
+namespace sim {
+
+/// A rectangle origin + a*u + b*v, a in [0, width], b in [0, height] (u, v orthonormal).
+/// texture: CV_8UC1, row 0 at b = height (top), column 0 at a = 0.
+struct TexturedQuad {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  Eigen::Vector3d u = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d v = Eigen::Vector3d::UnitZ();
+  double width = 1.0, height = 1.0;  ///< [m]
+  cv::Mat texture;
+};
+
+/// An axis-aligned (in its own pose) solid box of the given size centred at pose, uniform albedo,
+/// lit by the renderer's directional lights.
+struct SolidBox {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();  ///< [m]
+  double gray = 0.5;                               ///< albedo 0..1
+};
+
+/// A point light of the ceiling, used to bake shading.
+struct SceneLight {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  ///< [m]
+  double intensity = 1.0;                       ///< relative
+};
+
+struct Scene {
+  std::vector<TexturedQuad> quads;
+  std::vector<SolidBox> boxes;
+  std::vector<Part> parts;  ///< static primitives (e.g. round pillars)
+  std::vector<SceneLight> lights;
+  double background = 0.0;  ///< grey of the void [0..1]
+};
+
+/// Procedural textures (deterministic for a seed), grey levels 0..255.
+enum class Pattern { Plaster, Concrete, Wood, Tiles, Carpet, Ceiling };
+/// A texture of `px_w` x `px_h` texels showing the pattern around mean albedo `albedo` (0..1) with
+/// feature scale given in texels per metre `ppm`.
+cv::Mat makeTexture(Pattern pattern, int px_w, int px_h, double ppm, double albedo, uint64_t seed);
+
+/// Multiplies each texel of quad.texture by the irradiance from `lights` (point lights with
+/// inverse-square falloff and Lambert's cosine on the quad's normal u x v) plus `ambient`, scaled
+/// so that a texel 1 m under a light of intensity 1 gets about `exposure`.
+void shadeTexture(TexturedQuad& quad, const std::vector<SceneLight>& lights, double ambient,
+                  double exposure = 1.0);
+
+/// Convenience builders.
+/// A vertical rectangle from floor point a to b, between heights z0 and z1, facing the left of
+/// a->b.
+TexturedQuad wallQuad(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double z0, double z1);
+/// A horizontal rectangle [x0, x1] x [y0, y1] at height z, facing up (floor) or down (ceiling).
+TexturedQuad horizontalQuad(double x0, double y0, double x1, double y1, double z, bool facing_up);
+
+}  // namespace sim
+}  // namespace edgeloc

@@ -1,0 +1,289 @@
+#include "edgeloc/sim/renderer.h"
+
+#include <mrpt/img/CImage.h>
+#include <mrpt/img/TCamera.h>
+#include <mrpt/math/CMatrixDynamic.h>
+#include <mrpt/opengl/CBox.h>
+#include <mrpt/opengl/CCylinder.h>
+#include <mrpt/opengl/CFBORender.h>
+#include <mrpt/opengl/COpenGLScene.h>
+#include <mrpt/opengl/CSphere.h>
+#include <mrpt/opengl/CTexturedPlane.h>
+#include <mrpt/poses/CPose3D.h>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace edgeloc {
+namespace sim {
+
+namespace {
+
+mrpt::poses::CPose3D toMrpt(const Eigen::Isometry3d& T) {
+  mrpt::math::CMatrixDouble44 M;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) M(r, c) = T.matrix()(r, c);
+  return mrpt::poses::CPose3D(M);
+}
+
+mrpt::opengl::CRenderizable::Ptr makePart(const Part& p) {
+  mrpt::opengl::CRenderizable::Ptr obj;
+  if (p.kind == Part::Kind::Sphere) {
+    obj = mrpt::opengl::CSphere::Create(static_cast<float>(p.r0), 16, 12);
+  } else {
+    auto c = mrpt::opengl::CCylinder::Create(static_cast<float>(p.r0), static_cast<float>(p.r1),
+                                             static_cast<float>(p.length), 16);
+    c->setHasBases(true, true);
+    obj = c;
+  }
+  const float g = static_cast<float>(p.gray);
+  obj->setColor(g, g, g, 1.0f);
+  obj->setPose(toMrpt(p.pose));
+  return obj;
+}
+
+}  // namespace
+
+void RenderOptions::validate() const {
+  if (width < 16 || width > 8192)
+    throw std::invalid_argument("render: width must be in [16, 8192]");
+  if (height < 16 || height > 8192)
+    throw std::invalid_argument("render: height must be in [16, 8192]");
+  if (!(clip_near > 0.0) || !(clip_far > clip_near))
+    throw std::invalid_argument("render: need 0 < clip_near < clip_far");
+}
+
+void SensorOptions::validate() const {
+  if (noise_sigma < 0.0 || noise_sigma > 50.0)
+    throw std::invalid_argument("sensor: noise_sigma must be in [0, 50] grey levels");
+  if (blur_sigma < 0.0 || blur_sigma > 5.0)
+    throw std::invalid_argument("sensor: blur_sigma must be in [0, 5] px");
+  if (exposure_jitter < 0.0 || exposure_jitter > 0.5)
+    throw std::invalid_argument("sensor: exposure_jitter must be in [0, 0.5]");
+  if (!(exposure_min > 0.0) || !(exposure_min <= gain) || !(gain <= exposure_max))
+    throw std::invalid_argument("sensor: need 0 < exposure_min <= gain <= exposure_max");
+}
+
+CameraInfo scaleCameraInfo(const CameraInfo& in, int width, int height) {
+  CameraInfo out = in;
+  if (width == in.width && height == in.height) return out;
+  const double sx = static_cast<double>(width) / in.width,
+               sy = static_cast<double>(height) / in.height;
+  out.width = width;
+  out.height = height;
+  // Pixel centres: u' + 0.5 = sx (u + 0.5).
+  for (auto* M : {&out.K}) {
+    (*M)(0, 0) *= sx;
+    (*M)(0, 2) = sx * ((*M)(0, 2) + 0.5) - 0.5;
+    (*M)(1, 1) *= sy;
+    (*M)(1, 2) = sy * ((*M)(1, 2) + 0.5) - 0.5;
+  }
+  out.P(0, 0) *= sx;
+  out.P(0, 2) = sx * (out.P(0, 2) + 0.5) - 0.5;
+  out.P(0, 3) *= sx;
+  out.P(1, 1) *= sy;
+  out.P(1, 2) = sy * (out.P(1, 2) + 0.5) - 0.5;
+  out.P(1, 3) *= sy;
+  return out;
+}
+
+struct Renderer::Impl {
+  RenderOptions opt;
+  mrpt::opengl::COpenGLScene scene;
+  std::unique_ptr<mrpt::opengl::CFBORender> fbo;
+  mrpt::opengl::CCamera camera;
+  std::vector<mrpt::opengl::CRenderizable::Ptr> dynamic;
+  std::vector<Part> dynamic_spec;
+  mrpt::img::CImage rgb;
+  mrpt::math::CMatrixFloat depth;
+};
+
+Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOptions& opt)
+    : impl_(std::make_unique<Impl>()) {
+  opt.validate();
+  camera.validate();
+  impl_->opt = opt;
+  const CameraInfo cam = scaleCameraInfo(camera, opt.width, opt.height);
+  auto vp = impl_->scene.getViewport();
+  vp->setViewportClipDistances(static_cast<float>(opt.clip_near), static_cast<float>(opt.clip_far));
+  const float bg = static_cast<float>(scene.background);
+  vp->setCustomBackgroundColor(mrpt::img::TColorf(bg, bg, bg, 1.0f));
+  auto& lp = vp->lightParameters();
+  lp.direction = mrpt::math::TVector3Df(0.25f, 0.35f, -0.90f);
+  lp.direction *= 1.0f / lp.direction.norm();
+  lp.ambient = mrpt::img::TColorf(0.45f, 0.45f, 0.45f, 1.0f);
+  lp.diffuse = mrpt::img::TColorf(0.6f, 0.6f, 0.6f, 1.0f);
+  lp.specular = mrpt::img::TColorf(0.0f, 0.0f, 0.0f, 1.0f);
+
+  for (const TexturedQuad& q : scene.quads) {
+    if (q.texture.empty() || q.width <= 0 || q.height <= 0) continue;
+    auto plane = mrpt::opengl::CTexturedPlane::Create();
+    plane->setPlaneCorners(0.0f, static_cast<float>(q.width), 0.0f, static_cast<float>(q.height));
+    cv::Mat bgr;
+    cv::Mat tex = q.texture;
+    if (tex.type() == CV_8UC1)
+      cv::cvtColor(tex, bgr, cv::COLOR_GRAY2BGR);
+    else
+      bgr = tex;
+    // CTexturedPlane puts image row 0 at local y = 0; our contract is row 0 at the top.
+    cv::flip(bgr, bgr, 0);
+    plane->assignImage(mrpt::img::CImage(bgr, mrpt::img::DEEP_COPY));
+    plane->enableTextureLinearInterpolation(true);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear().col(0) = q.u.normalized();
+    T.linear().col(1) = q.v.normalized();
+    T.linear().col(2) = q.u.cross(q.v).normalized();
+    T.translation() = q.origin;
+    plane->setPose(toMrpt(T));
+    impl_->scene.insert(plane);
+  }
+  for (const SolidBox& b : scene.boxes) {
+    const Eigen::Vector3d h = 0.5 * b.size;
+    auto box = mrpt::opengl::CBox::Create(mrpt::math::TPoint3D(-h.x(), -h.y(), -h.z()),
+                                          mrpt::math::TPoint3D(h.x(), h.y(), h.z()));
+    const float g = static_cast<float>(b.gray);
+    box->setColor(g, g, g, 1.0f);
+    box->setPose(toMrpt(b.pose));
+    impl_->scene.insert(box);
+  }
+  for (const Part& p : scene.parts) impl_->scene.insert(makePart(p));
+
+  mrpt::img::TCamera tc;
+  tc.ncols = static_cast<uint32_t>(opt.width);
+  tc.nrows = static_cast<uint32_t>(opt.height);
+  tc.setIntrinsicParamsFromValues(cam.P(0, 0), cam.P(1, 1), cam.P(0, 2), cam.P(1, 2));
+  impl_->camera.setProjectiveFromPinhole(tc);
+  impl_->camera.set6DOFMode(true);
+  mrpt::opengl::CFBORender::Parameters fp(static_cast<unsigned>(opt.width),
+                                          static_cast<unsigned>(opt.height));
+  impl_->fbo = std::make_unique<mrpt::opengl::CFBORender>(fp);
+}
+
+Renderer::~Renderer() = default;
+
+int Renderer::width() const { return impl_->opt.width; }
+int Renderer::height() const { return impl_->opt.height; }
+
+void Renderer::setDynamicParts(const std::vector<Part>& parts) {
+  Impl& I = *impl_;
+  while (I.dynamic.size() > parts.size()) {
+    I.scene.removeObject(I.dynamic.back());
+    I.dynamic.pop_back();
+    I.dynamic_spec.pop_back();
+  }
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const Part& p = parts[i];
+    const bool same_shape = i < I.dynamic.size() && I.dynamic_spec[i].kind == p.kind &&
+                            I.dynamic_spec[i].r0 == p.r0 && I.dynamic_spec[i].r1 == p.r1 &&
+                            I.dynamic_spec[i].length == p.length &&
+                            I.dynamic_spec[i].gray == p.gray;
+    if (same_shape) {
+      I.dynamic[i]->setPose(toMrpt(p.pose));
+      I.dynamic_spec[i] = p;
+      continue;
+    }
+    auto obj = makePart(p);
+    if (i < I.dynamic.size()) {
+      I.scene.removeObject(I.dynamic[i]);
+      I.dynamic[i] = obj;
+      I.dynamic_spec[i] = p;
+    } else {
+      I.dynamic.push_back(obj);
+      I.dynamic_spec.push_back(p);
+    }
+    I.scene.insert(obj);
+  }
+}
+
+cv::Mat Renderer::render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth) {
+  Impl& I = *impl_;
+  I.camera.setPose(toMrpt(map_T_optical));
+  I.fbo->setCamera(I.scene, I.camera);
+  if (depth)
+    I.fbo->render_RGBD(I.scene, I.rgb, I.depth);
+  else
+    I.fbo->render_RGB(I.scene, I.rgb);
+  cv::Mat gray;
+  const cv::Mat& m = I.rgb.asCvMatRef();
+  if (m.channels() == 3)
+    cv::cvtColor(m, gray, cv::COLOR_BGR2GRAY);
+  else
+    gray = m.clone();
+  if (depth) {
+    depth->create(static_cast<int>(I.depth.rows()), static_cast<int>(I.depth.cols()), CV_32F);
+    for (int r = 0; r < depth->rows; ++r)
+      for (int c = 0; c < depth->cols; ++c) depth->at<float>(r, c) = I.depth(r, c);
+  }
+  return gray;
+}
+
+SensorModel::SensorModel(const SensorOptions& opt, uint64_t seed)
+    : opt_(opt), rng_(seed), cvrng_(seed ? seed : 1), gain_(opt.gain) {
+  opt_.validate();
+}
+
+void SensorModel::nextFrame() {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  // Mean-reverting random walk of the auto-exposure gain.
+  gain_ += opt_.exposure_jitter * n01(rng_) - 0.1 * (gain_ - opt_.gain);
+  gain_ = std::max(opt_.exposure_min, std::min(opt_.exposure_max, gain_));
+}
+
+cv::Mat SensorModel::apply(const cv::Mat& clean, const CameraInfo& info) {
+  cv::Mat img = clean;
+  if (opt_.apply_distortion && info.hasDistortion()) {
+    if (map_for_ != &info || map1_.size() != clean.size()) {
+      // For each raw pixel, where it lies in the rectified (rendered) image.
+      std::vector<cv::Point2f> raw;
+      raw.reserve(static_cast<size_t>(clean.total()));
+      for (int r = 0; r < clean.rows; ++r)
+        for (int c = 0; c < clean.cols; ++c)
+          raw.emplace_back(static_cast<float>(c), static_cast<float>(r));
+      cv::Mat K(3, 3, CV_64F), R(3, 3, CV_64F), P(3, 4, CV_64F),
+          D(1, static_cast<int>(info.D.size()), CV_64F);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+          K.at<double>(r, c) = info.K(r, c);
+          R.at<double>(r, c) = info.R(r, c);
+        }
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) P.at<double>(r, c) = info.P(r, c);
+      for (size_t i = 0; i < info.D.size(); ++i) D.at<double>(0, static_cast<int>(i)) = info.D[i];
+      std::vector<cv::Point2f> rect;
+      cv::undistortPoints(raw, rect, K, D, R, P.colRange(0, 3));
+      map1_.create(clean.size(), CV_32F);
+      map2_.create(clean.size(), CV_32F);
+      for (int r = 0, i = 0; r < clean.rows; ++r)
+        for (int c = 0; c < clean.cols; ++c, ++i) {
+          map1_.at<float>(r, c) = rect[static_cast<size_t>(i)].x;
+          map2_.at<float>(r, c) = rect[static_cast<size_t>(i)].y;
+        }
+      map_for_ = &info;
+    }
+    cv::Mat d;
+    cv::remap(clean, d, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+    img = d;
+  }
+  cv::Mat f;
+  img.convertTo(f, CV_16S, gain_);
+  if (opt_.blur_sigma > 0.0) cv::GaussianBlur(f, f, cv::Size(0, 0), opt_.blur_sigma);
+  if (opt_.noise_sigma > 0.0) {
+    // A noise field twice the image size, regenerated rarely; each frame uses a random window of
+    // it (per-pixel noise at a fraction of the cost of drawing it anew).
+    const int W = 2 * f.cols, H = 2 * f.rows;
+    if (noise_.cols != W || noise_.rows != H || cvrng_.uniform(0, 50) == 0) {
+      noise_.create(H, W, CV_16S);
+      cvrng_.fill(noise_, cv::RNG::NORMAL, 0.0, opt_.noise_sigma);
+    }
+    const int x = cvrng_.uniform(0, W - f.cols), y = cvrng_.uniform(0, H - f.rows);
+    f += noise_(cv::Rect(x, y, f.cols, f.rows));
+  }
+  cv::Mat out;
+  f.convertTo(out, CV_8U);
+  return out;
+}
+
+}  // namespace sim
+}  // namespace edgeloc
