@@ -7,6 +7,7 @@
 #include <mrpt/opengl/CCylinder.h>
 #include <mrpt/opengl/CFBORender.h>
 #include <mrpt/opengl/COpenGLScene.h>
+#include <mrpt/opengl/CSetOfTriangles.h>
 #include <mrpt/opengl/CSphere.h>
 #include <mrpt/opengl/CTexturedPlane.h>
 #include <mrpt/poses/CPose3D.h>
@@ -139,14 +140,35 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
     plane->setPose(toMrpt(T));
     impl_->scene.insert(plane);
   }
-  for (const SolidBox& b : scene.boxes) {
-    const Eigen::Vector3d h = 0.5 * b.size;
-    auto box = mrpt::opengl::CBox::Create(mrpt::math::TPoint3D(-h.x(), -h.y(), -h.z()),
-                                          mrpt::math::TPoint3D(h.x(), h.y(), h.z()));
-    const float g = static_cast<float>(b.gray);
-    box->setColor(g, g, g, 1.0f);
-    box->setPose(toMrpt(b.pose));
-    impl_->scene.insert(box);
+  // All boxes in one triangle set: one draw call instead of one per box.
+  if (!scene.boxes.empty()) {
+    auto tris = mrpt::opengl::CSetOfTriangles::Create();
+    tris->reserve(scene.boxes.size() * 12);
+    static const int kFaces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+    for (const SolidBox& b : scene.boxes) {
+      const Eigen::Vector3d h = 0.5 * b.size;
+      Eigen::Vector3d c[8];
+      for (int i = 0; i < 8; ++i)
+        c[i] = b.pose * Eigen::Vector3d((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
+                                        (i & 4) ? h.z() : -h.z());
+      const Eigen::Vector3d centre = b.pose.translation();
+      const uint8_t g =
+          static_cast<uint8_t>(std::round(255.0 * std::max(0.0, std::min(1.0, b.gray))));
+      for (const auto& f : kFaces) {
+        for (int k = 0; k < 2; ++k) {
+          Eigen::Vector3d p0 = c[f[0]], p1 = c[f[k + 1]], p2 = c[f[k + 2]];
+          const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
+          if (n.dot((p0 + p1 + p2) / 3.0 - centre) < 0) std::swap(p1, p2);  // outward winding
+          mrpt::opengl::TTriangle t(mrpt::math::TPoint3Df(p0.x(), p0.y(), p0.z()),
+                                    mrpt::math::TPoint3Df(p1.x(), p1.y(), p1.z()),
+                                    mrpt::math::TPoint3Df(p2.x(), p2.y(), p2.z()));
+          for (auto& v : t.vertices) v.setColor(mrpt::img::TColor(g, g, g, 255));
+          tris->insertTriangle(t);
+        }
+      }
+    }
+    impl_->scene.insert(tris);
   }
   for (const Part& p : scene.parts) impl_->scene.insert(makePart(p));
 
@@ -234,7 +256,12 @@ void SensorModel::nextFrame() {
 cv::Mat SensorModel::apply(const cv::Mat& clean, const CameraInfo& info) {
   cv::Mat img = clean;
   if (opt_.apply_distortion && info.hasDistortion()) {
-    if (map_for_ != &info || map1_.size() != clean.size()) {
+    DistortionMap* dm = nullptr;
+    for (DistortionMap& m : maps_)
+      if (m.info == &info && m.map1.size() == clean.size()) dm = &m;
+    if (!dm) {
+      maps_.push_back(DistortionMap{&info, cv::Mat(), cv::Mat()});
+      dm = &maps_.back();
       // For each raw pixel, where it lies in the rectified (rendered) image.
       std::vector<cv::Point2f> raw;
       raw.reserve(static_cast<size_t>(clean.total()));
@@ -253,17 +280,16 @@ cv::Mat SensorModel::apply(const cv::Mat& clean, const CameraInfo& info) {
       for (size_t i = 0; i < info.D.size(); ++i) D.at<double>(0, static_cast<int>(i)) = info.D[i];
       std::vector<cv::Point2f> rect;
       cv::undistortPoints(raw, rect, K, D, R, P.colRange(0, 3));
-      map1_.create(clean.size(), CV_32F);
-      map2_.create(clean.size(), CV_32F);
+      dm->map1.create(clean.size(), CV_32F);
+      dm->map2.create(clean.size(), CV_32F);
       for (int r = 0, i = 0; r < clean.rows; ++r)
         for (int c = 0; c < clean.cols; ++c, ++i) {
-          map1_.at<float>(r, c) = rect[static_cast<size_t>(i)].x;
-          map2_.at<float>(r, c) = rect[static_cast<size_t>(i)].y;
+          dm->map1.at<float>(r, c) = rect[static_cast<size_t>(i)].x;
+          dm->map2.at<float>(r, c) = rect[static_cast<size_t>(i)].y;
         }
-      map_for_ = &info;
     }
     cv::Mat d;
-    cv::remap(clean, d, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::remap(clean, d, dm->map1, dm->map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
     img = d;
   }
   cv::Mat f;

@@ -75,8 +75,12 @@ class SensorModel {
   std::mt19937_64 rng_;
   cv::RNG cvrng_;
   double gain_ = 1.0;
-  cv::Mat noise_, map1_, map2_;
-  const CameraInfo* map_for_ = nullptr;
+  cv::Mat noise_;
+  struct DistortionMap {
+    const CameraInfo* info;
+    cv::Mat map1, map2;
+  };
+  std::vector<DistortionMap> maps_;  ///< one per camera (left, right)
 };
 
 }  // namespace sim

@@ -1,0 +1,364 @@
+// simulate: renders a scenario in a site's world and records a B21-like rosbag with ground truth.
+// Needs no ROS master: the bag is written with the rosbag C++ API and simulated stamps.
+// Topics (the bag contract, docs/simulator.md):
+//   /stereo/{left,right}/image_raw (mono8), /stereo/{left,right}/camera_info, /b21/odom, /tf
+//   (odom -> base_link), /tf_static (latched, once), /ptu/state, /ground_truth/pose,
+//   /ground_truth/world (latched, once).
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/String.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "edgeloc/core/camera.h"
+#include "edgeloc/core/head.h"
+#include "edgeloc/core/world.h"
+#include "edgeloc/ros/conversions.h"
+#include "edgeloc/sim/scenario.h"
+#include "edgeloc/sim/simulator.h"
+
+namespace fs = std::filesystem;
+using namespace edgeloc;
+using edgeloc::ros_conv::toPose;
+using edgeloc::ros_conv::toTransform;
+
+namespace {
+
+constexpr double kEpoch = 1700000000.0;   // bag time of t = 0 [s]
+constexpr double kImageLatency = 0.045;   // exposure -> message written [s]
+constexpr double kOdomLatency = 0.004;    // [s]
+constexpr double kExposurePhase = 0.033;  // first exposure after the first odometry sample [s]
+
+void usage(std::ostream& o) {
+  o << "Usage: simulate --world maps/<site>/world.yaml --scenario maps/<site>/scenarios/X.yaml\n"
+       "                --out run.bag [--calib DIR] [--width W --height H] [--max-frames N]\n"
+       "                [--seed S] [--quiet]\n"
+       "Renders the scenario's stereo pairs in the world and writes a rosbag with images,\n"
+       "camera_info, odometry, tf, pan-tilt joint states and ground truth (no ROS master).\n"
+       "  --calib DIR     left.yaml, right.yaml, head.yaml (default: <repo>/calib/b21, found\n"
+       "                  from the world path maps/<site>/world.yaml)\n"
+       "  --width/--height image size [px] (default: the calibration's, 640x480); the\n"
+       "                  calibration is scaled and the scaled camera_info is recorded\n"
+       "  --max-frames N  stop after N stereo frames (default: the whole scenario)\n"
+       "  --seed S        override the scenario's seed\n";
+}
+
+ros::Time stampOf(double t) { return ros::Time(kEpoch + t); }
+
+sensor_msgs::CameraInfo toMsg(const CameraInfo& c, const std::string& frame, const ros::Time& t) {
+  sensor_msgs::CameraInfo m;
+  m.header.stamp = t;
+  m.header.frame_id = frame;
+  m.width = static_cast<uint32_t>(c.width);
+  m.height = static_cast<uint32_t>(c.height);
+  m.distortion_model = c.distortion_model;
+  m.D = c.D;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) {
+      m.K[r * 3 + k] = c.K(r, k);
+      m.R[r * 3 + k] = c.R(r, k);
+    }
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 4; ++k) m.P[r * 4 + k] = c.P(r, k);
+  return m;
+}
+
+sensor_msgs::ImagePtr toImage(const cv::Mat& img, const std::string& frame, const ros::Time& t) {
+  auto m = boost::make_shared<sensor_msgs::Image>();
+  m->header.stamp = t;
+  m->header.frame_id = frame;
+  m->height = static_cast<uint32_t>(img.rows);
+  m->width = static_cast<uint32_t>(img.cols);
+  m->encoding = "mono8";
+  m->is_bigendian = 0;
+  m->step = static_cast<uint32_t>(img.cols);
+  m->data.resize(static_cast<size_t>(img.rows) * img.cols);
+  for (int r = 0; r < img.rows; ++r)
+    std::memcpy(&m->data[static_cast<size_t>(r) * img.cols], img.ptr(r),
+                static_cast<size_t>(img.cols));
+  return m;
+}
+
+geometry_msgs::TransformStamped tfOf(const Eigen::Isometry3d& T, const std::string& parent,
+                                     const std::string& child, const ros::Time& t) {
+  geometry_msgs::TransformStamped m;
+  m.header.stamp = t;
+  m.header.frame_id = parent;
+  m.child_frame_id = child;
+  m.transform = toTransform(T);
+  return m;
+}
+
+/// Bag writes on a second thread (serialisation and LZ4 compression overlap rendering).
+class BagWriter {
+ public:
+  explicit BagWriter(const std::string& path) {
+    bag_.open(path, rosbag::bagmode::Write);
+    bag_.setCompression(rosbag::compression::LZ4);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~BagWriter() { close(); }
+  template <class M>
+  void write(const std::string& topic, const ros::Time& t, const M& msg, bool latched = false) {
+    auto m = boost::make_shared<M>(msg);
+    push([this, topic, t, m, latched] {
+      if (latched) {
+        auto hdr = boost::make_shared<ros::M_string>();
+        (*hdr)["latching"] = "1";
+        (*hdr)["callerid"] = "/simulate";
+        bag_.write(topic, t, *m, hdr);
+      } else {
+        bag_.write(topic, t, *m);
+      }
+    });
+  }
+  void writeImage(const std::string& topic, const ros::Time& t, sensor_msgs::ImagePtr m) {
+    push([this, topic, t, m] { bag_.write(topic, t, *m); });
+  }
+  void close() {
+    if (!thread_.joinable()) return;
+    {
+      std::lock_guard<std::mutex> l(mu_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+    bag_.close();
+    if (!error_.empty()) throw std::runtime_error(error_);
+  }
+
+ private:
+  void push(std::function<void()> f) {
+    std::unique_lock<std::mutex> l(mu_);
+    full_.wait(l, [this] { return q_.size() < 400; });
+    q_.push_back(std::move(f));
+    cv_.notify_one();
+  }
+  void run() {
+    for (;;) {
+      std::function<void()> f;
+      {
+        std::unique_lock<std::mutex> l(mu_);
+        cv_.wait(l, [this] { return done_ || !q_.empty(); });
+        if (q_.empty()) return;
+        f = std::move(q_.front());
+        q_.pop_front();
+      }
+      full_.notify_one();
+      try {
+        f();
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> l(mu_);
+        if (error_.empty()) error_ = std::string("bag write failed: ") + e.what();
+      }
+    }
+  }
+  rosbag::Bag bag_;
+  std::thread thread_;
+  std::mutex mu_;
+  std::condition_variable cv_, full_;
+  std::deque<std::function<void()>> q_;
+  bool done_ = false;
+  std::string error_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string world_path, scenario_path, out_path, calib_dir;
+  int width = 0, height = 0;
+  long max_frames = -1;
+  long seed = -1;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto val = [&](const char* name) -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "simulate: " << name << " needs a value\n";
+        usage(std::cerr);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    try {
+      if (a == "--help" || a == "-h") {
+        usage(std::cout);
+        return 0;
+      } else if (a == "--world")
+        world_path = val("--world");
+      else if (a == "--scenario")
+        scenario_path = val("--scenario");
+      else if (a == "--out")
+        out_path = val("--out");
+      else if (a == "--calib")
+        calib_dir = val("--calib");
+      else if (a == "--width")
+        width = std::stoi(val("--width"));
+      else if (a == "--height")
+        height = std::stoi(val("--height"));
+      else if (a == "--max-frames")
+        max_frames = std::stol(val("--max-frames"));
+      else if (a == "--seed")
+        seed = std::stol(val("--seed"));
+      else if (a == "--quiet")
+        quiet = true;
+      else {
+        std::cerr << "simulate: unknown argument '" << a << "'\n";
+        usage(std::cerr);
+        return 2;
+      }
+    } catch (const std::logic_error&) {
+      std::cerr << "simulate: " << a << " needs an integer\n";
+      usage(std::cerr);
+      return 2;
+    }
+  }
+  if (world_path.empty() || scenario_path.empty() || out_path.empty()) {
+    std::cerr << "simulate: --world, --scenario and --out are required\n";
+    usage(std::cerr);
+    return 2;
+  }
+  try {
+    if (calib_dir.empty())
+      calib_dir =
+          (fs::absolute(world_path).parent_path().parent_path().parent_path() / "calib" / "b21")
+              .string();
+    const World world = loadWorldYaml(world_path);
+    sim::Scenario sc = sim::loadScenarioYaml(scenario_path);
+    if (seed >= 0) sc.seed = static_cast<uint64_t>(seed);
+    const CameraInfo left = loadCameraInfoYaml(calib_dir + "/left.yaml");
+    const CameraInfo right = loadCameraInfoYaml(calib_dir + "/right.yaml");
+    const HeadGeometry head = loadHeadYaml(calib_dir + "/head.yaml");
+    sim::SimulatorOptions so;
+    so.render.width = width > 0 ? width : left.width;
+    so.render.height = height > 0 ? height : left.height;
+    so.scene.seed = sc.seed;
+    const auto t_build = std::chrono::steady_clock::now();
+    sim::Simulator simr(world, sc, left, right, head, so);
+    const std::string wall_msg = sim::checkPathAgainstWalls(world, simr.path());
+    if (!wall_msg.empty())
+      std::cerr << "simulate: warning: scenario " << scenario_path << ": " << wall_msg << "\n";
+    const double build_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
+
+    BagWriter bag(out_path);
+    const ros::Time t0 = stampOf(0.0);
+    // Latched, once: the static part of the head, and which world this is.
+    tf2_msgs::TFMessage st;
+    st.transforms.push_back(tfOf(head.base_to_ptu, "base_link", "ptu_base_link", t0));
+    st.transforms.push_back(
+        tfOf(head.tilt_to_left_optical, "ptu_tilt_link", "left_camera_optical_frame", t0));
+    Eigen::Isometry3d lr = Eigen::Isometry3d::Identity();
+    lr.translation().x() = head.baseline;
+    st.transforms.push_back(
+        tfOf(lr, "left_camera_optical_frame", "right_camera_optical_frame", t0));
+    bag.write("/tf_static", t0, st, true);
+    std_msgs::String wm;
+    wm.data = (world.name.empty() ? std::string("unknown") : world.name) + " " +
+              fs::absolute(world_path).lexically_normal().string();
+    bag.write("/ground_truth/world", t0, wm, true);
+
+    const double T = simr.duration();
+    const double dt_odom = 1.0 / sc.odom_rate, dt_cam = 1.0 / sc.camera_rate;
+    const long n_frames_total = static_cast<long>(std::floor((T - kExposurePhase) / dt_cam)) + 1;
+    const long n_frames = max_frames >= 0 ? std::min(max_frames, n_frames_total) : n_frames_total;
+    const double t_end = n_frames > 0 ? kExposurePhase + (n_frames - 1) * dt_cam : 0.0;
+    long k_odom = 0, k_cam = 0;
+    const auto t_start = std::chrono::steady_clock::now();
+    auto writeTruth = [&](const sim::SimState& s, const ros::Time& stamp) {
+      geometry_msgs::PoseStamped gt;
+      gt.header.stamp = stamp;
+      gt.header.frame_id = "map";
+      gt.pose = toPose(s.truth.pose);
+      bag.write("/ground_truth/pose", stamp, gt);
+    };
+    while (true) {
+      const double to = k_odom * dt_odom, tc = kExposurePhase + k_cam * dt_cam;
+      const bool odom_next = to <= tc || k_cam >= n_frames;
+      const double t = odom_next ? to : tc;
+      if (t > t_end + 1e-9 && k_cam >= n_frames) break;
+      const ros::Time stamp = stampOf(t);
+      if (odom_next) {
+        const sim::SimState s = simr.advance(t);
+        const ros::Time wt = stampOf(t + kOdomLatency);
+        nav_msgs::Odometry od;
+        od.header.stamp = stamp;
+        od.header.frame_id = "odom";
+        od.child_frame_id = "base_link";
+        od.pose.pose = toPose(s.odom);
+        od.pose.covariance[0] = s.odom_cov_diag.x();
+        od.pose.covariance[7] = s.odom_cov_diag.y();
+        od.pose.covariance[14] = 1e6;  // z, roll, pitch: not measured by a planar base
+        od.pose.covariance[21] = 1e6;
+        od.pose.covariance[28] = 1e6;
+        od.pose.covariance[35] = s.odom_cov_diag.z();
+        od.twist.twist.linear.x = s.odom_v;
+        od.twist.twist.angular.z = s.odom_w;
+        od.twist.covariance[0] = 1e-4 + 0.01 * s.odom_v * s.odom_v;
+        od.twist.covariance[7] = 1e-6;
+        od.twist.covariance[14] = od.twist.covariance[21] = od.twist.covariance[28] = 1e6;
+        od.twist.covariance[35] = 1e-4 + 0.01 * s.odom_w * s.odom_w;
+        bag.write("/b21/odom", wt, od);
+        tf2_msgs::TFMessage tf;
+        tf.transforms.push_back(tfOf(s.odom.toIsometry(), "odom", "base_link", stamp));
+        bag.write("/tf", wt, tf);
+        sensor_msgs::JointState js;
+        js.header.stamp = stamp;
+        js.name = {"ptu_pan", "ptu_tilt"};
+        js.position = {s.truth.pan, s.truth.tilt};
+        js.velocity = {s.truth.pan_rate, s.truth.tilt_rate};
+        bag.write("/ptu/state", wt, js);
+        writeTruth(s, stamp);
+        ++k_odom;
+      } else {
+        const sim::SimFrame f = simr.frame(t);
+        const ros::Time wt = stampOf(t + kImageLatency);
+        bag.writeImage("/stereo/left/image_raw", wt,
+                       toImage(f.left, "left_camera_optical_frame", stamp));
+        bag.writeImage("/stereo/right/image_raw", wt,
+                       toImage(f.right, "right_camera_optical_frame", stamp));
+        bag.write("/stereo/left/camera_info", wt,
+                  toMsg(simr.leftInfo(), "left_camera_optical_frame", stamp));
+        bag.write("/stereo/right/camera_info", wt,
+                  toMsg(simr.rightInfo(), "right_camera_optical_frame", stamp));
+        writeTruth(f.state, stamp);
+        ++k_cam;
+        if (!quiet && (k_cam % 10 == 0 || k_cam == n_frames)) {
+          const double el =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+          std::fprintf(stderr,
+                       "\r[simulate] frame %ld/%ld  t = %.1f/%.1f s  %.1f stereo frames/s   ",
+                       k_cam, n_frames, t, t_end, k_cam / std::max(1e-9, el));
+        }
+      }
+    }
+    bag.close();
+    const double el =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    if (!quiet) std::fprintf(stderr, "\n");
+    std::printf(
+        "simulate: wrote %s: %ld stereo frames, %ld odometry samples, %.1f s of %s (%s); "
+        "scene %.2f s, frames %.2f s = %.1f stereo frames/s\n",
+        out_path.c_str(), k_cam, k_odom, t_end, sc.name.c_str(), world.name.c_str(), build_s, el,
+        k_cam / std::max(1e-9, el));
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "simulate: " << e.what() << "\n";
+    return 1;
+  }
+}
