@@ -1,0 +1,20 @@
+# Thesis Tables 1-3: the robot stands at known headings -10, -5, 0, 5, 10 deg in the main
+# corridor, a few frames at each (clear corridor).
+name: heading_sweep_clear
+description: heading sweep -10..10 deg in 5 deg steps, clear corridor
+site: mmw4f
+seed: 101
+start: {x: 2.5, y: 1.0, theta_deg: -10}
+include_unmapped: false
+angular_speed_deg: 10
+segments:
+  - {wait: 0.6}
+  - {turn_deg: 5}
+  - {wait: 0.6}
+  - {turn_deg: 5}
+  - {wait: 0.6}
+  - {turn_deg: 5}
+  - {wait: 0.6}
+  - {turn_deg: 5}
+  - {wait: 0.6}
+
