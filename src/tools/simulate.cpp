@@ -119,6 +119,11 @@ class BagWriter {
     push([this, topic, t, m, latched] {
       if (latched) {
         auto hdr = boost::make_shared<ros::M_string>();
+        // rosbag stores a given connection header verbatim: it needs the type fields too.
+        (*hdr)["type"] = ros::message_traits::datatype<M>();
+        (*hdr)["md5sum"] = ros::message_traits::md5sum<M>();
+        (*hdr)["message_definition"] = ros::message_traits::definition<M>();
+        (*hdr)["topic"] = topic;
         (*hdr)["latching"] = "1";
         (*hdr)["callerid"] = "/simulate";
         bag_.write(topic, t, *m, hdr);
