@@ -146,7 +146,20 @@ void splitChain(const std::vector<cv::Point>& c, int a, int b, double tol, doubl
                 std::vector<cv::Vec4f>& out) {
   if (b - a + 1 < 2) return;
   const double chord = std::hypot(c[b].x - c[a].x, c[b].y - c[a].y);
-  if (chord < min_len) return;
+  if (chord < min_len) {
+    // A closed or folded chain: split at the point farthest from its start.
+    double far = 0;
+    int ifar = -1;
+    for (int i = a + 1; i < b; ++i) {
+      const double d = std::hypot(c[i].x - c[a].x, c[i].y - c[a].y);
+      if (d > far) far = d, ifar = i;
+    }
+    if (far >= min_len) {
+      splitChain(c, a, ifar, tol, min_len, out);
+      splitChain(c, ifar, b, tol, min_len, out);
+    }
+    return;
+  }
   // Farthest point from the chord.
   const double nx = -(c[b].y - c[a].y) / chord, ny = (c[b].x - c[a].x) / chord;
   double worst = 0;

@@ -56,7 +56,8 @@ struct Segment {
 };
 
 struct EdgeOptions {
-  LineDetector detector = LineDetector::kFld;
+  /// Default: the thesis' detector, the fastest here at equal accuracy (docs/perception.md).
+  LineDetector detector = LineDetector::kCanny;
   double min_length_px = 20.0;      ///< shorter segments are dropped [px], > 0
   double min_contrast = 6.0;        ///< weaker edges are dropped [grey levels], >= 0
   double canny_low = 50.0;          ///< Canny hysteresis thresholds (fld, canny) [grey levels]

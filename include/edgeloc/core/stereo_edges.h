@@ -1,0 +1,86 @@
+// Stereo on vertical edges only (thesis ch. 4) and their floor points (the local edge map's
+// input, eq. 2). ROS-free.
+//
+// Matching, on a rectified pair: a left vertical segment's end points bound the rows of its match
+// (row overlap, and one end on the same row), and the nearest depth (min_depth) bounds its
+// disparity (the search also covers depths beyond max_depth, so that a far edge is not matched to a
+// wrong neighbour inside the range; matches outside [min_depth, max_depth] are dropped after the
+// uniqueness tests); candidates must have a similar image orientation, a similar contrast and the
+// same contrast sign. Each candidate gets a cost
+//   angle_diff / max_angle_diff + contrast_diff / max_contrast_diff + (1 - overlap_fraction);
+// the best candidate is accepted only when the second best costs at least ambiguity_margin more,
+// and only when no other left segment chose the same right segment (both are dropped otherwise).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "edgeloc/core/camera.h"
+#include "edgeloc/core/edges.h"
+
+namespace edgeloc {
+
+struct StereoMatchOptions {
+  double min_depth = 1.0;         ///< [m], > 0
+  double max_depth = 4.0;         ///< [m], > min_depth
+  double max_angle_diff = 0.035;  ///< image orientation difference [rad] (2 deg), > 0
+  /// |c_left - c_right| / max(c_left, c_right) must not exceed this, in (0, 1].
+  double max_contrast_diff = 0.4;
+  double min_overlap_fraction = 0.5;  ///< row overlap / shorter segment, (0, 1]
+  double min_overlap_px = 15.0;       ///< row overlap [px], > 0
+  /// Shorter left or right segments are not matched [px], > 0. A 1 m tall edge at 4 m is
+  /// f / 4 px long (125 px at f = 500 px); short vertical segments are mostly far, repetitive
+  /// edges near the vanishing point, which give wrong matches.
+  double min_segment_px = 40.0;
+  /// At least one end of the two segments must lie on the same row within this [px], >= 0: an
+  /// edge ends where the object (floor, door top, image border) ends, which is the same row in a
+  /// rectified pair; an occluder may move one end, rarely both.
+  double max_end_row_diff_px = 6.0;
+  double ambiguity_margin = 0.3;  ///< cost gap to the second candidate, >= 0
+  double pixel_noise_px = 0.3;    ///< std of a fitted edge's column [px], > 0
+  /// Floor-point score, a Gaussian in the missing height support:
+  /// score = 10 exp(-0.5 (max(0, score_full_height - height_span) / score_height_sigma)^2).
+  double score_full_height = 1.0;   ///< height span that scores 10 [m], > 0
+  double score_height_sigma = 0.4;  ///< [m], > 0
+  /// Throws std::invalid_argument naming the field.
+  void validate() const;
+};
+
+/// One matched vertical edge.
+struct StereoMatch {
+  int left = -1, right = -1;                      ///< indices into the left / right segment vectors
+  double disparity = 0;                           ///< at the middle of the row overlap [px]
+  double v_top = 0, v_bottom = 0;                 ///< row overlap [px]
+  Eigen::Vector3d top = Eigen::Vector3d::Zero();  ///< left optical frame [m]
+  Eigen::Vector3d bottom = Eigen::Vector3d::Zero();          ///< left optical frame [m]
+  Eigen::Vector3d mid = Eigen::Vector3d::Zero();             ///< left optical frame [m]
+  Eigen::Matrix3d mid_covariance = Eigen::Matrix3d::Zero();  ///< of mid [m^2]
+  double cost = 0;
+};
+
+/// A vertical edge on the floor plane of base_link.
+struct FloorPoint {
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();          ///< base_link x, y [m]
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  ///< of xy [m^2]
+  double contrast = 0;                                   ///< left segment's contrast [grey levels]
+  int contrast_sign = 0;                                 ///< see Segment::contrast_sign
+  double length_px = 0;                                  ///< left segment length [px]
+  double height_span = 0;          ///< z extent of the matched part in base_link [m]
+  double z_bottom = 0, z_top = 0;  ///< base_link z of the ends [m]
+  double depth = 0;                ///< optical z of the mid point [m]
+  double score = 0;                ///< 0..10, see StereoMatchOptions
+};
+
+/// Matches left to right vertical segments (rectified pair of `model`).
+std::vector<StereoMatch> matchVerticalSegments(const std::vector<Segment>& left,
+                                               const std::vector<Segment>& right,
+                                               const StereoModel& model,
+                                               const StereoMatchOptions& options);
+
+/// Floor points of the matches; base_to_left_optical maps left optical coordinates into base_link.
+std::vector<FloorPoint> floorPoints(const std::vector<StereoMatch>& matches,
+                                    const std::vector<Segment>& left,
+                                    const Eigen::Isometry3d& base_to_left_optical,
+                                    const StereoMatchOptions& options);
+
+}  // namespace edgeloc

@@ -1,0 +1,149 @@
+#include "edgeloc/core/edge_stereo.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace edgeloc {
+
+void EdgeStereoOptions::validate() const {
+  edges.validate();
+  heading.validate();
+  stereo.validate();
+  if (!(min_image_stddev >= 0))
+    throw std::invalid_argument("EdgeStereoOptions.min_image_stddev: must be >= 0 [grey levels]");
+}
+
+const char* toString(EdgeStereoStatus s) {
+  switch (s) {
+    case EdgeStereoStatus::kOk:
+      return "ok";
+    case EdgeStereoStatus::kEmptyImage:
+      return "empty image";
+    case EdgeStereoStatus::kWrongType:
+      return "wrong image type";
+    case EdgeStereoStatus::kSizeMismatch:
+      return "size mismatch";
+    case EdgeStereoStatus::kBadModel:
+      return "bad stereo model";
+    case EdgeStereoStatus::kBadTransform:
+      return "bad camera transform";
+    case EdgeStereoStatus::kBlankImage:
+      return "blank image";
+  }
+  return "?";
+}
+
+EdgeStereoProcessor::EdgeStereoProcessor(const EdgeStereoOptions& options) : options_(options) {
+  options_.validate();
+}
+
+EdgeStereoStatus EdgeStereoProcessor::checkInput(const cv::Mat& left, const cv::Mat& right,
+                                                 const StereoModel& m, const Eigen::Isometry3d& T,
+                                                 std::string* message) const {
+  std::ostringstream os;
+  auto fail = [&](EdgeStereoStatus s) {
+    if (message) *message = os.str();
+    return s;
+  };
+  const cv::Mat* imgs[2] = {&left, &right};
+  const char* names[2] = {"left", "right"};
+  for (int k = 0; k < 2; ++k) {
+    if (imgs[k]->empty()) {
+      os << names[k] << " image is empty (check the camera driver / image_proc output)";
+      return fail(EdgeStereoStatus::kEmptyImage);
+    }
+    if (imgs[k]->type() != CV_8UC1) {
+      os << names[k] << " image has OpenCV type " << imgs[k]->type() << " with "
+         << imgs[k]->channels() << " channel(s); need mono8 (CV_8UC1): subscribe to image_rect "
+         << "(mono), not image_rect_color";
+      return fail(EdgeStereoStatus::kWrongType);
+    }
+  }
+  if (left.size() != right.size()) {
+    os << "left image is " << left.cols << "x" << left.rows << " but right is " << right.cols << "x"
+       << right.rows << " (check that both cameras use the same binning / ROI)";
+    return fail(EdgeStereoStatus::kSizeMismatch);
+  }
+  if (!(m.fx > 0 && m.fy > 0 && m.baseline > 0) || !std::isfinite(m.cx) || !std::isfinite(m.cy)) {
+    os << "stereo model unusable (fx " << m.fx << ", fy " << m.fy << ", baseline " << m.baseline
+       << " m): check the camera_info P matrices (right P[3] = -fx * baseline)";
+    return fail(EdgeStereoStatus::kBadModel);
+  }
+  if ((m.width > 0 && m.width != left.cols) || (m.height > 0 && m.height != left.rows)) {
+    os << "images are " << left.cols << "x" << left.rows << " but camera_info says " << m.width
+       << "x" << m.height << " (check the calibration file)";
+    return fail(EdgeStereoStatus::kSizeMismatch);
+  }
+  const Eigen::Matrix3d R = T.linear();
+  if (!T.matrix().allFinite() || (R * R.transpose() - Eigen::Matrix3d::Identity()).norm() > 1e-6 ||
+      R.determinant() < 0) {
+    os << "base_link -> left optical transform is not a finite rigid transform (check tf)";
+    return fail(EdgeStereoStatus::kBadTransform);
+  }
+  for (int k = 0; k < 2; ++k) {
+    cv::Scalar mean, sd;
+    cv::meanStdDev(*imgs[k], mean, sd);
+    if (sd[0] < options_.min_image_stddev) {
+      os << names[k] << " image is blank (mean grey " << mean[0] << ", std " << sd[0]
+         << "): lens cap, exposure or a dead camera?";
+      return fail(EdgeStereoStatus::kBlankImage);
+    }
+  }
+  if (message) message->clear();
+  return EdgeStereoStatus::kOk;
+}
+
+EdgeStereoResult EdgeStereoProcessor::process(const cv::Mat& left, const cv::Mat& right,
+                                              const StereoModel& m,
+                                              const Eigen::Isometry3d& T) const {
+  using clock = std::chrono::steady_clock;
+  auto ms = [](clock::time_point a, clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  };
+  EdgeStereoResult r;
+  const auto t0 = clock::now();
+  r.status = checkInput(left, right, m, T, &r.message);
+  if (!r.ok()) return r;
+  const Intrinsics K{m.fx, m.fy, m.cx, m.cy};
+  const Eigen::Matrix3d R_base_cam = T.linear();
+  const Eigen::Vector3d up = R_base_cam.transpose() * Eigen::Vector3d::UnitZ();
+
+  const std::vector<Segment> ls = detectSegments(left, options_.edges);
+  const auto t1 = clock::now();
+  const std::vector<Segment> rs = detectSegments(right, options_.edges);
+  const auto t2 = clock::now();
+  r.left_segments = int(ls.size());
+  r.right_segments = int(rs.size());
+
+  r.heading = estimateHeading(ls, K, R_base_cam, options_.heading);
+  const auto t3 = clock::now();
+
+  // Vertical groups for matching: with a valid heading, the refined vertical direction (it
+  // corrects a slightly wrong tf tilt); otherwise the tf prior with its looser tolerance.
+  const bool refined = r.heading.valid;
+  const Eigen::Vector3d up_used = refined ? Eigen::Vector3d(r.heading.R_cam_manhattan.col(0)) : up;
+  const double vtol =
+      refined ? options_.heading.group_tolerance : options_.heading.vertical_tolerance;
+  r.left_vertical = selectVertical(ls, K, up_used, vtol);
+  r.right_vertical = selectVertical(rs, K, up_used, vtol);
+  if (r.heading.supporting_lines > 0)
+    r.left_groups =
+        groupSegments(ls, K, r.heading.R_cam_manhattan, options_.heading.group_tolerance);
+  else {
+    r.left_groups.vertical = r.left_vertical;
+    r.left_groups.dropped = int(ls.size() - r.left_vertical.size());
+  }
+  r.matches = matchVerticalSegments(r.left_vertical, r.right_vertical, m, options_.stereo);
+  r.floor_points = floorPoints(r.matches, r.left_vertical, T, options_.stereo);
+  const auto t4 = clock::now();
+  r.times.edges_left = ms(t0, t1);
+  r.times.edges_right = ms(t1, t2);
+  r.times.vanishing = ms(t2, t3);
+  r.times.matching = ms(t3, t4);
+  r.times.total = ms(t0, t4);
+  return r;
+}
+
+}  // namespace edgeloc

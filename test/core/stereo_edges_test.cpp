@@ -1,0 +1,147 @@
+// Vertical-edge stereo matching, triangulation and floor points with known truth.
+#include "edgeloc/core/stereo_edges.h"
+
+#include <gtest/gtest.h>
+
+#include "edgeloc/core/geometry.h"
+
+using namespace edgeloc;
+
+namespace {
+
+StereoModel model() {
+  StereoModel m;
+  m.fx = m.fy = 500;
+  m.cx = 319.5;
+  m.cy = 239.5;
+  m.width = 640;
+  m.height = 480;
+  m.baseline = 0.2;
+  return m;
+}
+
+Segment vseg(double u, double v1, double v2, double contrast, int sign) {
+  Segment s;
+  s.p1 = Eigen::Vector2d(u, v1);
+  s.p2 = Eigen::Vector2d(u, v2);
+  s.length = v2 - v1;
+  s.contrast = contrast;
+  s.contrast_sign = sign;
+  return s;
+}
+
+// Left and right segments of a vertical edge at optical (x, z) spanning optical y in [y1, y2].
+std::pair<Segment, Segment> edgePair(const StereoModel& m, double x, double z, double y1, double y2,
+                                     double contrast, int sign) {
+  const double uL = m.fx * x / z + m.cx, uR = m.fx * (x - m.baseline) / z + m.cx;
+  const double v1 = m.fy * y1 / z + m.cy, v2 = m.fy * y2 / z + m.cy;
+  return {vseg(uL, v1, v2, contrast, sign), vseg(uR, v1, v2, contrast * 1.05, sign)};
+}
+
+}  // namespace
+
+TEST(StereoEdges, OptionsValidateNamesField) {
+  StereoMatchOptions o;
+  EXPECT_NO_THROW(o.validate());
+  o.max_depth = 0.5;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_depth"), std::string::npos);
+  }
+}
+
+TEST(StereoEdges, MatchesAndTriangulatesKnownEdges) {
+  const StereoModel m = model();
+  // Three edges at 1.5, 2.5 and 3.5 m with different contrasts and signs.
+  std::vector<Segment> L, R;
+  const double xs[3] = {-0.6, 0.1, 0.7}, zs[3] = {1.5, 2.5, 3.5};
+  const double cs[3] = {40, 90, 60};
+  const int sg[3] = {1, -1, 1};
+  for (int i = 0; i < 3; ++i) {
+    auto p = edgePair(m, xs[i], zs[i], -0.4, 0.5, cs[i], sg[i]);
+    L.push_back(p.first);
+    R.insert(R.begin(), p.second);  // a different order on the right
+  }
+  const auto matches = matchVerticalSegments(L, R, m, StereoMatchOptions());
+  ASSERT_EQ(matches.size(), 3u);
+  for (const auto& mt : matches) {
+    const int i = mt.left;
+    EXPECT_EQ(mt.right, 2 - i);
+    EXPECT_NEAR(mt.mid.z(), zs[i], 1e-6);
+    EXPECT_NEAR(mt.mid.x(), xs[i], 1e-6);
+    EXPECT_NEAR(mt.top.y(), -0.4, 1e-6);
+    EXPECT_NEAR(mt.bottom.y(), 0.5, 1e-6);
+    // Depth variance grows with depth: sigma_z = z^2 / (f b) * sqrt(2) * sigma_px.
+    const double sz = zs[i] * zs[i] / (m.fx * m.baseline) * std::sqrt(2.0) * 0.3;
+    EXPECT_NEAR(std::sqrt(mt.mid_covariance(2, 2)), sz, 1e-9);
+  }
+}
+
+TEST(StereoEdges, DropsWrongSignAmbiguousAndOutOfRange) {
+  const StereoModel m = model();
+  StereoMatchOptions o;
+  // Wrong contrast sign: no match.
+  auto p = edgePair(m, 0.0, 2.0, -0.3, 0.4, 50, 1);
+  p.second.contrast_sign = -1;
+  EXPECT_TRUE(matchVerticalSegments({p.first}, {p.second}, m, o).empty());
+  // Two identical candidates in range: ambiguous, dropped.
+  auto q = edgePair(m, 0.0, 2.0, -0.3, 0.4, 50, 1);
+  Segment twin = q.second;
+  twin.p1.x() -= 20, twin.p2.x() -= 20;
+  EXPECT_TRUE(matchVerticalSegments({q.first}, {q.second, twin}, m, o).empty());
+  // Beyond 4 m: its true partner is found and the point dropped (not a wrong partner in range).
+  auto far = edgePair(m, 0.0, 6.0, -0.3, 0.4, 50, 1);
+  Segment decoy = far.second;
+  decoy.p1.x() -= 30, decoy.p2.x() -= 30;  // would be at ~2.6 m
+  decoy.contrast = 50 * 1.3;
+  EXPECT_TRUE(matchVerticalSegments({far.first}, {far.second, decoy}, m, o).empty());
+  // Closer than 1 m: outside the search window.
+  auto near = edgePair(m, 0.0, 0.7, -0.1, 0.1, 50, 1);
+  EXPECT_TRUE(matchVerticalSegments({near.first}, {near.second}, m, o).empty());
+  // Two left segments wanting the same right one: both dropped.
+  auto a = edgePair(m, 0.0, 2.0, -0.3, 0.4, 50, 1);
+  Segment l2 = a.first;
+  l2.p1.x() += 3, l2.p2.x() += 3;
+  EXPECT_TRUE(matchVerticalSegments({a.first, l2}, {a.second}, m, o).empty());
+  // No row overlap: no match.
+  auto b = edgePair(m, 0.0, 2.0, -0.3, 0.4, 50, 1);
+  b.second.p1.y() += 300, b.second.p2.y() += 300;
+  EXPECT_TRUE(matchVerticalSegments({b.first}, {b.second}, m, o).empty());
+}
+
+TEST(StereoEdges, FloorPointsInBaseLinkWithScore) {
+  const StereoModel m = model();
+  // Level camera 1.2 m above the floor, looking along base x, 0.1 m left of the centre.
+  Eigen::Matrix3d R_base_opt;
+  R_base_opt << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R_base_opt;
+  T.translation() = Eigen::Vector3d(0.05, 0.1, 1.2);
+  // Edge at base (2.55, -0.4) from z 0.2 to 2.0 m: optical x = 0.5, z = 2.5, y from -0.8 to 1.0.
+  auto tall = edgePair(m, 0.5, 2.5, -0.8, 1.0, 60, -1);
+  auto shrt = edgePair(m, -0.5, 2.0, -0.1, 0.1, 60, 1);
+  const std::vector<Segment> L = {tall.first, shrt.first}, R = {tall.second, shrt.second};
+  StereoMatchOptions o;
+  const auto matches = matchVerticalSegments(L, R, m, o);
+  ASSERT_EQ(matches.size(), 2u);
+  const auto fp = floorPoints(matches, L, T, o);
+  ASSERT_EQ(fp.size(), 2u);
+  const FloorPoint& f = matches[0].left == 0 ? fp[0] : fp[1];
+  const FloorPoint& g = matches[0].left == 0 ? fp[1] : fp[0];
+  EXPECT_NEAR(f.xy.x(), 2.55, 1e-6);
+  EXPECT_NEAR(f.xy.y(), -0.4, 1e-6);
+  EXPECT_NEAR(f.z_bottom, 0.2, 1e-6);
+  EXPECT_NEAR(f.z_top, 2.0, 1e-6);
+  EXPECT_NEAR(f.height_span, 1.8, 1e-6);
+  EXPECT_NEAR(f.score, 10.0, 1e-9);
+  EXPECT_EQ(f.contrast_sign, -1);
+  EXPECT_DOUBLE_EQ(f.length_px, tall.first.length);
+  // Range uncertainty along base x (the viewing direction) dominates.
+  EXPECT_GT(f.covariance(0, 0), f.covariance(1, 1));
+  EXPECT_GT(f.covariance.determinant(), 0.0);
+  // A 0.2 m tall edge scores 10 exp(-0.5 (0.8 / 0.4)^2) = 1.35.
+  EXPECT_NEAR(g.score, 10.0 * std::exp(-2.0), 1e-6);
+  EXPECT_GT(g.score, 0.0);
+}

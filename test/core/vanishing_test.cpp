@@ -1,0 +1,182 @@
+// Vanishing points, Manhattan frames and the heading, on synthetic lines and real York images.
+#include "edgeloc/core/vanishing.h"
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+
+#include "edgeloc/core/geometry.h"
+
+using namespace edgeloc;
+
+namespace {
+
+const Intrinsics kK{500, 500, 319.5, 239.5};
+
+// Segments towards the vanishing points of the columns of R (camera frame), with end-point noise,
+// plus `outliers` random segments.
+std::vector<Segment> syntheticLines(const Eigen::Matrix3d& R, int per_axis, int outliers,
+                                    double noise_px, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1);
+  std::normal_distribution<double> N(0, noise_px);
+  std::vector<Segment> out;
+  auto push = [&](Eigen::Vector2d a, Eigen::Vector2d b) {
+    a += Eigen::Vector2d(N(rng), N(rng));
+    b += Eigen::Vector2d(N(rng), N(rng));
+    Segment s;
+    s.p1 = a, s.p2 = b;
+    if (s.p2.y() < s.p1.y()) std::swap(s.p1, s.p2);
+    s.length = (s.p2 - s.p1).norm();
+    s.contrast = 50;
+    s.contrast_sign = 1;
+    out.push_back(s);
+  };
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d vp = kK.project(R.col(k));
+    for (int i = 0; i < per_axis; ++i) {
+      const Eigen::Vector2d m(40 + 560 * U(rng), 40 + 400 * U(rng));
+      Eigen::Vector2d d = std::abs(vp.z()) > 1e-9
+                              ? Eigen::Vector2d(vp.x() / vp.z() - m.x(), vp.y() / vp.z() - m.y())
+                              : Eigen::Vector2d(vp.x(), vp.y());
+      d.normalize();
+      const double L = 30 + 120 * U(rng);
+      push(m - 0.5 * L * d, m + 0.5 * L * d);
+    }
+  }
+  for (int i = 0; i < outliers; ++i) {
+    const Eigen::Vector2d m(40 + 560 * U(rng), 40 + 400 * U(rng));
+    const double a = kPi * U(rng), L = 30 + 80 * U(rng);
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    push(m - 0.5 * L * d, m + 0.5 * L * d);
+  }
+  return out;
+}
+
+// Camera looking along a corridor: world x along, y left, z up; robot yaw, camera pan/tilt/roll.
+Eigen::Matrix3d baseToCamera(double pan, double tilt, double roll) {
+  // Optical axes from a body frame (x forward, y left, z up).
+  Eigen::Matrix3d body_to_opt;
+  body_to_opt << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+  const Eigen::Matrix3d R_base_body = rotationRPY(roll, tilt, pan);
+  return R_base_body * body_to_opt.transpose();  // optical -> base
+}
+
+std::string dataDir() {
+  const char* env = std::getenv("EDGELOC_DATA_DIR");
+  return env ? env : EDGELOC_DATA_DIR_DEFAULT;
+}
+
+}  // namespace
+
+TEST(Vanishing, OptionsValidateNamesField) {
+  HeadingOptions h;
+  EXPECT_NO_THROW(h.validate());
+  h.min_inlier_fraction = 1.5;
+  try {
+    h.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("min_inlier_fraction"), std::string::npos);
+  }
+  ManhattanFrameOptions m;
+  m.ransac_iterations = 0;
+  EXPECT_THROW(m.validate(), std::invalid_argument);
+}
+
+TEST(Vanishing, FrameErrorsUsePermutationAndAreSignFree) {
+  const Eigen::Matrix3d T = rotationRPY(0.1, -0.2, 0.3);
+  Eigen::Matrix3d E;
+  E.col(0) = -T.col(2), E.col(1) = T.col(0), E.col(2) = T.col(1);
+  for (double e : manhattanFrameErrors(E, T)) EXPECT_NEAR(e, 0.0, 1e-7);
+  const Eigen::Matrix3d T2 = Eigen::AngleAxisd(deg2rad(2.0), T.col(0)).toRotationMatrix() * T;
+  const auto e2 = manhattanFrameErrors(T2, T);
+  EXPECT_NEAR(rad2deg(e2[0]), 0.0, 1e-6);
+  EXPECT_NEAR(rad2deg(e2[1]), 2.0, 1e-6);
+  EXPECT_NEAR(rad2deg(e2[2]), 2.0, 1e-6);
+}
+
+TEST(Vanishing, ManhattanFrameWithoutPriorOnNoisyLinesAndOutliers) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::Matrix3d R = baseToCamera(0.6 * U(rng), 0.3 * U(rng), 0.1 * U(rng)).transpose();
+    const auto segs = syntheticLines(R, 25, 40, 0.5, 100 + trial);
+    const ManhattanFrame f = estimateManhattanFrame(segs, kK, ManhattanFrameOptions());
+    ASSERT_TRUE(f.valid);
+    for (double e : manhattanFrameErrors(f.R, R)) EXPECT_LT(rad2deg(e), 0.5) << "trial " << trial;
+    EXPECT_NEAR(f.R.determinant(), 1.0, 1e-9);
+  }
+}
+
+TEST(Vanishing, HeadingOfTiltedPannedCamera) {
+  // Robot yaw 7 deg in a corridor along world x; camera panned 0.3 rad, tilted 0.1 rad down.
+  const double yaw = deg2rad(7.0), pan = 0.3, tilt = 0.1;
+  const Eigen::Matrix3d R_base_cam = baseToCamera(pan, tilt, 0.0);
+  const Eigen::Matrix3d R_world_cam = rotationRPY(0, 0, yaw) * R_base_cam;
+  const Eigen::Matrix3d R_cam_manh = R_world_cam.transpose();  // columns x, y, z of the world
+  Eigen::Matrix3d R;
+  R.col(0) = R_cam_manh.col(2), R.col(1) = R_cam_manh.col(0), R.col(2) = R_cam_manh.col(1);
+  const auto segs = syntheticLines(R, 20, 15, 0.4, 9);
+  const HeadingObservation h = estimateHeading(segs, kK, R_base_cam, HeadingOptions());
+  ASSERT_TRUE(h.valid) << h.reason;
+  EXPECT_NEAR(rad2deg(h.heading), 7.0, 0.15);
+  EXPECT_GT(h.variance, 0.0);
+  EXPECT_LT(std::sqrt(h.variance), deg2rad(0.5));
+  EXPECT_NEAR(h.camera_pitch, tilt, deg2rad(0.2));
+  EXPECT_NEAR(h.camera_roll, 0.0, deg2rad(0.2));
+  EXPECT_GE(h.supporting_lines, 50);
+  // A tf prior that is off by 1 deg in tilt is corrected by the image.
+  const HeadingObservation h2 =
+      estimateHeading(segs, kK, baseToCamera(pan, tilt + deg2rad(1.0), 0.0), HeadingOptions());
+  ASSERT_TRUE(h2.valid) << h2.reason;
+  EXPECT_NEAR(rad2deg(h2.heading), 7.0, 0.3);
+  EXPECT_NEAR(h2.camera_pitch, tilt, deg2rad(0.3));
+}
+
+TEST(Vanishing, NoHeadingFromClutterOrTooFewEdges) {
+  const Eigen::Matrix3d R_base_cam = baseToCamera(0, 0, 0);
+  // People and clutter: random segments only.
+  const auto clutter = syntheticLines(Eigen::Matrix3d::Identity(), 0, 150, 0.3, 4);
+  const HeadingObservation h = estimateHeading(clutter, kK, R_base_cam, HeadingOptions());
+  EXPECT_FALSE(h.valid);
+  EXPECT_FALSE(h.reason.empty());
+  // Two segments are not evidence.
+  const HeadingObservation h2 = estimateHeading(
+      std::vector<Segment>(clutter.begin(), clutter.begin() + 2), kK, R_base_cam, HeadingOptions());
+  EXPECT_FALSE(h2.valid);
+  EXPECT_FALSE(estimateHeading({}, kK, R_base_cam, HeadingOptions()).valid);
+}
+
+TEST(Vanishing, YorkUrbanImagesLooseBound) {
+  const std::filesystem::path dir = std::filesystem::path(dataDir()) / "yud_train";
+  ASSERT_TRUE(std::filesystem::exists(dir / "ground_truth.yaml"))
+      << "York Urban data missing: " << dir
+      << " (set EDGELOC_DATA_DIR to the shared data directory, see ../shared/data/README.md)";
+  const YAML::Node gt = YAML::LoadFile((dir / "ground_truth.yaml").string());
+  const Intrinsics K{gt["camera"]["fx"].as<double>(), gt["camera"]["fy"].as<double>(),
+                     gt["camera"]["cx"].as<double>(), gt["camera"]["cy"].as<double>()};
+  std::vector<double> errs;
+  int n = 0;
+  for (const auto& im : gt["images"]) {
+    if (n++ >= 6) break;
+    const cv::Mat img =
+        cv::imread((dir / (im["name"].as<std::string>() + ".jpg")).string(), cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(img.empty()) << im["name"].as<std::string>();
+    Eigen::Matrix3d T;
+    for (int k = 0; k < 3; ++k)
+      for (int r = 0; r < 3; ++r) T(r, k) = im["vp_dirs"][k][r].as<double>();
+    const ManhattanFrame f =
+        estimateManhattanFrame(detectSegments(img, EdgeOptions()), K, ManhattanFrameOptions());
+    ASSERT_TRUE(f.valid);
+    for (double e : manhattanFrameErrors(f.R, T)) errs.push_back(rad2deg(e));
+  }
+  std::sort(errs.begin(), errs.end());
+  EXPECT_LT(errs[errs.size() / 2], 2.0);  // the benchmark's median on all 51 is far lower
+  EXPECT_LT(errs[errs.size() * 8 / 10], 5.0);
+}
