@@ -1,0 +1,168 @@
+// The Localizer: the state machine of continuous localization (waiting for an initial pose /
+// global search / tracking / lost) around registration, global search, the retroactive
+// correction and map-change detection. One update per mature local map; everything is plain
+// data, times in seconds, poses map -> base_link. ROS-free: the Localization nodelet owns one
+// Localizer, feeds it mature maps and odometry, and publishes what update() returns.
+//
+// Also here: synthetic scenes (Manhattan and corridor maps, views of them with noise, drop-outs
+// and clutter) shared by the tests and bench_localization.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "edgeloc/core/geometry.h"
+#include "edgeloc/core/global_map.h"
+#include "edgeloc/core/global_search.h"
+#include "edgeloc/core/local_map.h"
+#include "edgeloc/core/map_changes.h"
+#include "edgeloc/core/registration.h"
+#include "edgeloc/core/retroactive.h"
+#include "edgeloc/core/score_grid.h"
+
+namespace edgeloc {
+
+struct LocalizerOptions {
+  ScoreGridOptions score;
+  RegistrationOptions registration;
+  GlobalSearchOptions global;
+  MapChangeOptions changes;
+  double map_axis_offset = 0.0;            ///< map Manhattan axes = map x/y axes + this [rad]
+  bool global_on_start = true;             ///< no initial pose: search globally on first update
+  unsigned min_points = 3;                 ///< fewer points: heading-only correction or odometry
+  double max_heading_jump = deg2rad(20);   ///< resolved heading vs prediction, at most [rad]
+  double min_heading_std = deg2rad(0.5);   ///< floor of the heading observation's std [rad]
+  double lost_score = 0.3;                 ///< a cycle scoring below is bad [0..1]
+  double lost_sharpness = 0.15;            ///< a cycle whose peak is flatter is bad [0..1]
+  unsigned lost_after = 1;                 ///< bad cycles in a row before the robot is lost
+  double lost_search_radius = 1.0;         ///< widened search half-width when lost [m]
+  double lost_search_angle = deg2rad(15);  ///< widened search half-width in theta [rad]
+  double recover_score = 0.5;              ///< a widened-search pose needs at least this
+  bool global_when_lost = true;            ///< a failed widened search goes global
+  double initial_pose_search_std = 0.3;    ///< an initial pose vaguer than this is searched [m]
+  double odom_noise_xy = 0.05;             ///< std added per metre when dead reckoning [m/m]
+  double odom_noise_theta = 0.05;          ///< std added per radian turned [rad/rad]
+  bool detect_changes = true;              ///< run map-change detection after good cycles
+  double change_min_score = 0.5;           ///< only registrations this good feed map changes
+  /// Throws std::invalid_argument naming the offending field (also of the nested options).
+  void validate() const;
+};
+
+enum class LocalizerState { WaitingForInitialPose, GlobalSearch, Tracking, Lost };
+const char* toString(LocalizerState s);
+
+struct LocalizationResult {
+  double stamp = 0.0;  ///< stamp of the mature local map [s]
+  LocalizerState state = LocalizerState::WaitingForInitialPose;
+  bool pose_valid = false;  ///< false: do not publish pose or map -> odom
+  Pose2 pose;               ///< map -> base_link at `stamp`
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  ///< x, y, theta
+  double score = 0.0;                                        ///< normalised fast score 0..1
+  double peak_sharpness = 0.0;                               ///< 0 flat .. 1 sharp
+  Pose2 map_to_odom;          ///< the retroactive correction (valid with pose_valid)
+  bool ambiguous = false;     ///< symmetric hypotheses: evidence is being gathered
+  int hypotheses = 0;         ///< hypotheses held during a global search
+  int iterations = 0;         ///< hill-climbing moves
+  bool heading_used = false;  ///< the vanishing-point heading fixed theta (2D search)
+  bool heading_only = false;  ///< no usable edges: heading alone corrected (thesis Fig. 17)
+  bool global_search_run = false;
+  bool recovered = false;  ///< this cycle ended a lost / global-search episode
+  std::string message;     ///< what happened, for logs and diagnostics
+};
+
+struct LocalizerDiagnostics {
+  std::uint64_t cycles = 0, tracked = 0, bad_cycles = 0, heading_only = 0, dead_reckoning = 0,
+                global_searches = 0, widened_searches = 0, lost_events = 0, recoveries = 0,
+                ambiguous_cycles = 0, wall_rejections = 0;
+};
+
+class Localizer {
+ public:
+  explicit Localizer(const GlobalMap& map, const LocalizerOptions& opt = LocalizerOptions());
+
+  /// An initial pose (rviz "2D Pose Estimate"), valid at the next update's stamp.
+  void setInitialPose(const Pose2& map_T_base, const Eigen::Matrix3d& cov);
+  /// The same, with the odometry at the time the pose holds (moved to the next stamp).
+  void setInitialPose(const Pose2& map_T_base, const Eigen::Matrix3d& cov,
+                      const Pose2& odom_T_base);
+  /// Forget the pose and search the whole map on the next update.
+  void requestGlobalLocalization();
+  /// One localization cycle.
+  LocalizationResult update(const MatureMap& map, const Pose2& odom_T_base_at_stamp);
+
+  LocalizerState state() const { return state_; }
+  const LocalizerDiagnostics& diagnostics() const { return diag_; }
+  const MapChangeDetector& mapChanges() const { return changes_; }
+  GlobalMap withChanges() const { return changes_.withChanges(); }
+  const RetroactiveCorrection& correction() const { return correction_; }
+  const GlobalMap& map() const { return *map_; }
+  const FastScorer& scorer() const { return *scorer_; }
+  const Registrar& registrar() const { return *registrar_; }
+  const GlobalSearcher& globalSearcher() const { return *global_; }
+  const LocalizerOptions& options() const { return opt_; }
+  /// Global search of the whole map (with the Manhattan headings when `heading` is valid).
+  GlobalSearchResult globalLocalize(const std::vector<FloorPoint>& points,
+                                    const HeadingObs& heading) const;
+
+ private:
+  struct Track {
+    Pose2 pose, odom;
+    double evidence = 0.0;
+  };
+  bool headingUsable(const HeadingObs& h, double predicted, double* resolved) const;
+  void accept(LocalizationResult& r, const Pose2& odom);
+  bool runGlobal(const MatureMap& m, const Pose2& odom, LocalizationResult& r);
+  void deadReckon(const Pose2& predicted, const Pose2& odom, LocalizationResult& r);
+
+  LocalizerOptions opt_;
+  std::shared_ptr<const GlobalMap> map_;
+  std::shared_ptr<const FastScorer> scorer_;
+  std::shared_ptr<const Registrar> registrar_;
+  std::shared_ptr<const GlobalSearcher> global_;
+  MapChangeDetector changes_;
+  RetroactiveCorrection correction_;
+  LocalizerState state_ = LocalizerState::WaitingForInitialPose;
+  LocalizerDiagnostics diag_;
+  bool have_pose_ = false, initial_pending_ = false, initial_has_odom_ = false;
+  Pose2 pose_, odom_, initial_odom_;
+  Eigen::Matrix3d cov_ = Eigen::Matrix3d::Identity();
+  unsigned bad_in_row_ = 0;
+  std::vector<Track> tracks_;  ///< hypotheses of an ambiguous global search
+};
+
+// ----------------------------------------------------------------------------------------------
+// Synthetic scenes for tests and benchmarks.
+namespace synthetic {
+
+/// A straight corridor along x from 0 to `length`, walls at y = 0 and y = width, with end walls;
+/// door frames (pairs of edges 0.9 m apart) at random places on both walls and a few pillars.
+/// `point_symmetric`: the edges are mirrored through the centre (a 180 deg turn maps the map
+/// onto itself), the symmetric case global localization must flag.
+GlobalMap corridor(double length, double width, unsigned seed, bool point_symmetric = false);
+/// A Manhattan floor of width x height [m]: 8 m blocks of rooms between 2 m corridors, walls with
+/// door gaps (edges at every wall end), random pillars.
+GlobalMap manhattan(double width, double height, unsigned seed);
+
+struct ViewOptions {
+  double min_range = 1.0, max_range = 4.0;  ///< [m]
+  double fov = deg2rad(60.0);               ///< full field of view [rad]
+  double noise = 0.015;                     ///< std of the point position [m]
+  double dropout = 0.1;                     ///< probability a visible edge is missed
+  int clutter = 2;                          ///< points that are not on the map, in view
+  double score_min = 6.0, score_max = 10.0;
+};
+/// The map's edges visible from `map_T_base` (range, field of view, no wall in between), in
+/// base_link, with noise, drop-outs and clutter.
+std::vector<FloorPoint> view(const GlobalMap& map, const Pose2& map_T_base, const ViewOptions& opt,
+                             std::mt19937& rng);
+/// A random pose inside the corridors of `map` from which at least `min_points` edges are
+/// visible; false when none was found in `tries`.
+bool randomPose(const GlobalMap& map, const ViewOptions& opt, std::mt19937& rng, int min_points,
+                Pose2* pose, int tries = 2000);
+
+}  // namespace synthetic
+}  // namespace edgeloc

@@ -1,0 +1,519 @@
+#include "edgeloc/core/localizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace edgeloc {
+
+void LocalizerOptions::validate() const {
+  score.validate();
+  registration.validate();
+  global.validate();
+  changes.validate();
+  auto fin = [](double v, const char* f, bool positive) {
+    if (!std::isfinite(v) || (positive ? !(v > 0.0) : !(v >= 0.0)))
+      throw std::invalid_argument(std::string("LocalizerOptions.") + f + " must be " +
+                                  (positive ? "positive" : ">= 0") + ", got " + std::to_string(v));
+  };
+  if (!std::isfinite(map_axis_offset))
+    throw std::invalid_argument("LocalizerOptions.map_axis_offset must be finite [rad]");
+  fin(max_heading_jump, "max_heading_jump", true);
+  fin(min_heading_std, "min_heading_std", false);
+  fin(lost_score, "lost_score", false);
+  fin(lost_sharpness, "lost_sharpness", false);
+  fin(lost_search_radius, "lost_search_radius", true);
+  fin(lost_search_angle, "lost_search_angle", true);
+  fin(recover_score, "recover_score", false);
+  fin(initial_pose_search_std, "initial_pose_search_std", true);
+  fin(odom_noise_xy, "odom_noise_xy", false);
+  fin(odom_noise_theta, "odom_noise_theta", false);
+  fin(change_min_score, "change_min_score", false);
+  if (lost_score > 1.0) throw std::invalid_argument("LocalizerOptions.lost_score must be <= 1");
+  if (recover_score > 1.0)
+    throw std::invalid_argument("LocalizerOptions.recover_score must be <= 1");
+  if (lost_after < 1) throw std::invalid_argument("LocalizerOptions.lost_after must be >= 1");
+  if (min_points < 1) throw std::invalid_argument("LocalizerOptions.min_points must be >= 1");
+}
+
+const char* toString(LocalizerState s) {
+  switch (s) {
+    case LocalizerState::WaitingForInitialPose:
+      return "waiting_for_initial_pose";
+    case LocalizerState::GlobalSearch:
+      return "global_search";
+    case LocalizerState::Tracking:
+      return "tracking";
+    case LocalizerState::Lost:
+      return "lost";
+  }
+  return "unknown";
+}
+
+Localizer::Localizer(const GlobalMap& map, const LocalizerOptions& opt)
+    : opt_(opt), changes_(map, opt.changes) {
+  opt_.validate();
+  map_ = std::make_shared<const GlobalMap>(map);
+  scorer_ = std::make_shared<const FastScorer>(*map_, opt_.score);
+  registrar_ = std::make_shared<const Registrar>(map_, scorer_, opt_.registration);
+  global_ = std::make_shared<const GlobalSearcher>(map_, registrar_, opt_.global);
+}
+
+void Localizer::setInitialPose(const Pose2& p, const Eigen::Matrix3d& cov) {
+  pose_ = p;
+  cov_ = cov;
+  have_pose_ = true;
+  initial_pending_ = true;
+  initial_has_odom_ = false;
+  tracks_.clear();
+  bad_in_row_ = 0;
+  state_ = LocalizerState::Tracking;
+}
+
+void Localizer::setInitialPose(const Pose2& p, const Eigen::Matrix3d& cov, const Pose2& odom) {
+  setInitialPose(p, cov);
+  initial_has_odom_ = true;
+  initial_odom_ = odom;
+}
+
+void Localizer::requestGlobalLocalization() {
+  have_pose_ = false;
+  initial_pending_ = false;
+  tracks_.clear();
+  bad_in_row_ = 0;
+  state_ = LocalizerState::GlobalSearch;
+}
+
+bool Localizer::headingUsable(const HeadingObs& h, double predicted, double* resolved) const {
+  if (!h.valid || !std::isfinite(h.heading)) return false;
+  const double r = resolveManhattanAmbiguity(h.heading + opt_.map_axis_offset, predicted);
+  if (std::abs(angleDiff(r, predicted)) > opt_.max_heading_jump) return false;
+  *resolved = r;
+  return true;
+}
+
+GlobalSearchResult Localizer::globalLocalize(const std::vector<FloorPoint>& points,
+                                             const HeadingObs& heading) const {
+  const SearchRegion region =
+      heading.valid ? SearchRegion::wholeMapWithHeading(*map_, opt_.global.margin,
+                                                        heading.heading + opt_.map_axis_offset,
+                                                        opt_.global.heading_window)
+                    : SearchRegion::wholeMap(*map_, opt_.global.margin);
+  return global_->search(points, region);
+}
+
+void Localizer::accept(LocalizationResult& r, const Pose2& odom) {
+  pose_ = r.pose;
+  odom_ = odom;
+  cov_ = r.covariance;
+  have_pose_ = true;
+  r.pose_valid = true;
+  correction_.update(r.stamp, r.pose, odom);
+  r.map_to_odom = correction_.mapToOdom();
+}
+
+void Localizer::deadReckon(const Pose2& predicted, const Pose2& odom, LocalizationResult& r) {
+  const Pose2 delta = odom_.inverse() * odom;
+  const double dist = std::hypot(delta.x, delta.y);
+  Eigen::Matrix3d c = cov_;
+  c(0, 0) += std::pow(opt_.odom_noise_xy * dist, 2);
+  c(1, 1) += std::pow(opt_.odom_noise_xy * dist, 2);
+  c(2, 2) += std::pow(opt_.odom_noise_theta * std::abs(delta.theta), 2);
+  r.pose = predicted;
+  r.covariance = c;
+  ++diag_.dead_reckoning;
+  accept(r, odom);
+}
+
+// Searches the whole map (or continues gathering evidence on held hypotheses). True when a
+// unique pose was committed to.
+bool Localizer::runGlobal(const MatureMap& m, const Pose2& odom, LocalizationResult& r) {
+  const GlobalSearchOptions& g = opt_.global;
+  r.global_search_run = true;
+  if (!tracks_.empty()) {
+    // Evidence: every hypothesis moves with odometry and is registered locally.
+    double best_score = 0.0;
+    for (auto& t : tracks_) {
+      const Pose2 pred = t.pose * (t.odom.inverse() * odom);
+      double h = 0.0;
+      RegistrationResult rr = headingUsable(m.heading, pred.theta, &h)
+                                  ? registrar_->register2D(m.points, pred, h, 0.0)
+                                  : registrar_->register3D(m.points, pred);
+      t.pose = rr.pose;
+      t.odom = odom;
+      t.evidence += rr.score;
+      best_score = std::max(best_score, rr.score);
+    }
+    std::sort(tracks_.begin(), tracks_.end(),
+              [](const Track& a, const Track& b) { return a.evidence > b.evidence; });
+    if (best_score < g.min_score) tracks_.clear();  // all hypotheses died: search afresh
+  }
+  if (tracks_.empty()) {
+    ++diag_.global_searches;
+    const GlobalSearchResult gr = globalLocalize(m.points, m.heading);
+    if (!gr.found) {
+      r.message = "global search found no pose scoring above global.min_score";
+      return false;
+    }
+    for (const auto& h : gr.hypotheses)
+      if (h.score >= g.ambiguity_ratio * gr.score) tracks_.push_back({h.pose, odom, h.score});
+  }
+  r.hypotheses = static_cast<int>(tracks_.size());
+  const bool unique =
+      tracks_.size() == 1 || tracks_[1].evidence < g.ambiguity_ratio * tracks_[0].evidence;
+  if (!unique) {
+    r.ambiguous = true;
+    r.pose = tracks_[0].pose;
+    ++diag_.ambiguous_cycles;
+    std::ostringstream os;
+    os << tracks_.size() << " hypotheses score alike (best " << tracks_[0].evidence << ", second "
+       << tracks_[1].evidence << "): gathering evidence";
+    r.message = os.str();
+    return false;
+  }
+  // Commit: a final registration of the winner gives score and covariance.
+  const Pose2 winner = tracks_[0].pose;
+  tracks_.clear();
+  double h = 0.0;
+  const RegistrationResult rr =
+      headingUsable(m.heading, winner.theta, &h)
+          ? registrar_->register2D(m.points, winner, h, m.heading.variance)
+          : registrar_->register3D(m.points, winner);
+  r.pose = rr.pose;
+  r.score = rr.score;
+  r.covariance = rr.covariance;
+  r.peak_sharpness = rr.peak_sharpness;
+  r.iterations += rr.iterations;
+  r.heading_used = rr.heading_fixed;
+  return true;
+}
+
+LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
+  LocalizationResult r;
+  r.stamp = m.stamp;
+  ++diag_.cycles;
+  const bool enough = m.points.size() >= opt_.min_points;
+
+  if (state_ == LocalizerState::WaitingForInitialPose && !initial_pending_) {
+    if (!opt_.global_on_start) {
+      r.state = state_;
+      r.message = "waiting for an initial pose";
+      return r;
+    }
+    state_ = LocalizerState::GlobalSearch;
+  }
+
+  if (state_ == LocalizerState::GlobalSearch) {
+    if (!enough) {
+      r.state = state_;
+      r.message = "global search needs at least min_points edges";
+      return r;
+    }
+    if (runGlobal(m, odom, r)) {
+      state_ = LocalizerState::Tracking;
+      bad_in_row_ = 0;
+      r.recovered = true;
+      ++diag_.recoveries;
+      accept(r, odom);
+      r.message = "global search committed to a unique pose";
+    }
+    r.state = state_;
+    return r;
+  }
+
+  // Tracking (or lost, which searches more widely): predict with odometry.
+  Pose2 predicted = pose_ * (odom_.inverse() * odom);
+  bool wide_initial = false;
+  if (initial_pending_) {
+    predicted = initial_has_odom_ ? pose_ * (initial_odom_.inverse() * odom) : pose_;
+    odom_ = odom;
+    pose_ = predicted;
+    wide_initial = std::sqrt(std::max(cov_(0, 0), cov_(1, 1))) > opt_.initial_pose_search_std;
+    initial_pending_ = false;
+  }
+  double heading = 0.0;
+  const bool heading_ok = headingUsable(m.heading, predicted.theta, &heading);
+
+  if (!enough) {
+    if (heading_ok) {  // thesis Fig. 17: correct the heading alone
+      Pose2 p = predicted;
+      p.theta = heading;
+      deadReckon(p, odom, r);
+      r.covariance(2, 2) =
+          std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
+      cov_ = r.covariance;
+      r.heading_used = r.heading_only = true;
+      ++diag_.heading_only;
+      --diag_.dead_reckoning;
+      r.message = "no usable vertical edges: heading-only correction";
+    } else {
+      deadReckon(predicted, odom, r);
+      r.message = "no usable vertical edges and no heading: odometry only";
+    }
+    r.state = state_;
+    return r;
+  }
+
+  if (state_ == LocalizerState::Tracking && !wide_initial) {
+    const double hvar = std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
+    const RegistrationResult rr = heading_ok
+                                      ? registrar_->register2D(m.points, predicted, heading, hvar)
+                                      : registrar_->register3D(m.points, predicted);
+    diag_.wall_rejections += rr.rejected_wall;
+    r.iterations = rr.iterations;
+    const bool good = rr.score >= opt_.lost_score && rr.peak_sharpness >= opt_.lost_sharpness &&
+                      !rr.at_window_edge;
+    if (good) {
+      bad_in_row_ = 0;
+      r.pose = rr.pose;
+      r.covariance = rr.covariance;
+      r.score = rr.score;
+      r.peak_sharpness = rr.peak_sharpness;
+      r.heading_used = rr.heading_fixed;
+      ++diag_.tracked;
+      accept(r, odom);
+      if (opt_.detect_changes && rr.score >= opt_.change_min_score)
+        changes_.update(m.points, rr.pose);
+      r.state = state_;
+      r.message = "tracking";
+      return r;
+    }
+    ++diag_.bad_cycles;
+    if (++bad_in_row_ < opt_.lost_after) {
+      deadReckon(predicted, odom, r);
+      r.score = rr.score;
+      r.state = state_;
+      r.message = "registration rejected (score or peak shape): odometry only this cycle";
+      return r;
+    }
+    state_ = LocalizerState::Lost;
+    ++diag_.lost_events;
+  }
+
+  // Lost (or a vague initial pose): widened search around the prediction, then global.
+  ++diag_.widened_searches;
+  const double radius = wide_initial ? std::max(opt_.lost_search_radius,
+                                                3.0 * std::sqrt(std::max(cov_(0, 0), cov_(1, 1))))
+                                     : opt_.lost_search_radius;
+  const SearchRegion region = heading_ok
+                                  ? SearchRegion::around(Pose2(predicted.x, predicted.y, heading),
+                                                         radius, opt_.global.heading_window)
+                                  : SearchRegion::around(predicted, radius, opt_.lost_search_angle);
+  const GlobalSearchResult wr = global_->search(m.points, region);
+  if (wr.found && !wr.ambiguous && wr.score >= opt_.recover_score) {
+    const RegistrationResult rr =
+        heading_ok ? registrar_->register2D(
+                         m.points, wr.pose, heading,
+                         std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std))
+                   : registrar_->register3D(m.points, wr.pose);
+    r.pose = rr.pose;
+    r.covariance = rr.covariance;
+    r.score = rr.score;
+    r.peak_sharpness = rr.peak_sharpness;
+    r.heading_used = rr.heading_fixed;
+    r.iterations = rr.iterations;
+    r.recovered = state_ == LocalizerState::Lost;
+    if (r.recovered) ++diag_.recoveries;
+    state_ = LocalizerState::Tracking;
+    bad_in_row_ = 0;
+    accept(r, odom);
+    r.state = state_;
+    r.message = "widened search found the pose";
+    return r;
+  }
+  if (opt_.global_when_lost) {
+    state_ = LocalizerState::GlobalSearch;
+    tracks_.clear();
+    if (runGlobal(m, odom, r)) {
+      state_ = LocalizerState::Tracking;
+      bad_in_row_ = 0;
+      r.recovered = true;
+      ++diag_.recoveries;
+      accept(r, odom);
+      r.message = "lost: global search recovered the pose";
+    }
+    r.state = state_;
+    return r;
+  }
+  deadReckon(predicted, odom, r);
+  r.state = state_;
+  r.message = "lost: widened search failed, odometry only";
+  return r;
+}
+
+// ----------------------------------------------------------------------------------------------
+namespace synthetic {
+
+namespace {
+void addWall(GlobalMap& g, Eigen::Vector2d a, Eigen::Vector2d b) {
+  MapWall w;
+  w.a = a;
+  w.b = b;
+  g.walls.push_back(w);
+}
+void addEdge(GlobalMap& g, Eigen::Vector2d p, const char* src) {
+  MapEdge e;
+  e.p = p;
+  e.source = src;
+  g.edges.push_back(e);
+}
+// A wall from a to b (axis-aligned) with door gaps; edges at each wall piece end.
+void wallWithDoors(GlobalMap& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                   std::mt19937& rng, double door_prob_per_m) {
+  const double len = (b - a).norm();
+  const Eigen::Vector2d u = (b - a) / len;
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  double s = 0.0, piece_start = 0.0;
+  while (s + 1.5 < len) {
+    s += 0.5 + 2.0 * U(rng);
+    if (s + 1.4 > len) break;
+    if (U(rng) < door_prob_per_m * 2.5) {
+      addWall(g, a + u * piece_start, a + u * s);
+      addEdge(g, a + u * s, "door_frame");
+      addEdge(g, a + u * (s + 0.9), "door_frame");
+      piece_start = s + 0.9;
+      s += 0.9;
+    }
+  }
+  addWall(g, a + u * piece_start, b);
+}
+}  // namespace
+
+GlobalMap corridor(double length, double width, unsigned seed, bool point_symmetric) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  GlobalMap g;
+  g.name = point_symmetric ? "synthetic_symmetric_corridor" : "synthetic_corridor";
+  addWall(g, {0, 0}, {length, 0});
+  addWall(g, {0, width}, {length, width});
+  addWall(g, {0, 0}, {0, width});
+  addWall(g, {length, 0}, {length, width});
+  addEdge(g, {0, 0}, "corner");
+  addEdge(g, {0, width}, "corner");
+  addEdge(g, {length, 0}, "corner");
+  addEdge(g, {length, width}, "corner");
+  std::vector<Eigen::Vector2d> pts;
+  for (int side = 0; side < 2; ++side) {
+    double x = 0.3 + 1.5 * U(rng);
+    const double lim = point_symmetric ? length / 2.0 : length - 1.2;
+    while (x + 0.9 < lim) {
+      const double y = side == 0 ? 0.0 : width;
+      pts.push_back({x, y});
+      pts.push_back({x + 0.9, y});
+      x += 0.9 + 0.5 + 2.0 * U(rng);
+    }
+  }
+  // Pillars and cabinets standing proud of the walls (two visible corners each).
+  const int extras = static_cast<int>(length / 3.0);
+  for (int i = 0; i < extras; ++i) {
+    const double x = 0.3 + ((point_symmetric ? length / 2.0 : length) - 0.9) * U(rng);
+    const bool south = U(rng) < 0.5;
+    const double y = south ? 0.2 : width - 0.2;
+    pts.push_back({x, y});
+    pts.push_back({x + 0.3 + 0.5 * U(rng), y});
+  }
+  for (const auto& p : pts) {
+    addEdge(g, p, "door_frame");
+    if (point_symmetric) addEdge(g, Eigen::Vector2d(length, width) - p, "door_frame");
+  }
+  return g;
+}
+
+GlobalMap manhattan(double width, double height, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  GlobalMap g;
+  g.name = "synthetic_manhattan";
+  const double block = 8.0, corr = 2.0, pitch = block + corr;
+  addWall(g, {0, 0}, {width, 0});
+  addWall(g, {0, height}, {width, height});
+  addWall(g, {0, 0}, {0, height});
+  addWall(g, {width, 0}, {width, height});
+  for (double bx = corr; bx + block <= width - corr + 1e-9; bx += pitch)
+    for (double by = corr; by + block <= height - corr + 1e-9; by += pitch) {
+      const Eigen::Vector2d c00(bx, by), c10(bx + block, by), c11(bx + block, by + block),
+          c01(bx, by + block);
+      for (const auto& c : {c00, c10, c11, c01}) addEdge(g, c, "corner");
+      wallWithDoors(g, c00, c10, rng, 0.3);
+      wallWithDoors(g, c10, c11, rng, 0.3);
+      wallWithDoors(g, c11, c01, rng, 0.3);
+      wallWithDoors(g, c01, c00, rng, 0.3);
+    }
+  // Pillars in the corridors.
+  const int pillars = static_cast<int>(width * height / 40.0);
+  for (int i = 0; i < pillars; ++i) {
+    const double x = width * U(rng), y = height * U(rng);
+    const double fx = std::fmod(x, pitch), fy = std::fmod(y, pitch);
+    if (fx < corr || fy < corr) addEdge(g, {x, y}, "pillar");
+  }
+  return g;
+}
+
+std::vector<FloorPoint> view(const GlobalMap& map, const Pose2& T, const ViewOptions& opt,
+                             std::mt19937& rng) {
+  std::normal_distribution<double> N(0.0, opt.noise);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::vector<FloorPoint> out;
+  const Pose2 inv = T.inverse();
+  auto make = [&](const Eigen::Vector2d& pb, double s) {
+    FloorPoint fp;
+    fp.p = pb + Eigen::Vector2d(N(rng), N(rng));
+    fp.cov = Eigen::Matrix2d::Identity() * std::max(opt.noise * opt.noise, 1e-6);
+    fp.score = static_cast<float>(s);
+    fp.observations = 3;
+    return fp;
+  };
+  for (const auto& e : map.edges) {
+    const Eigen::Vector2d pb = inv * e.p;
+    const double r = pb.norm();
+    if (r < opt.min_range || r > opt.max_range) continue;
+    if (std::abs(std::atan2(pb.y(), pb.x())) > opt.fov / 2) continue;
+    const Eigen::Vector2d a = T.translation();
+    const Eigen::Vector2d d = e.p - a;
+    if (segmentCrossesWalls(map.walls, a, a + d * ((d.norm() - 0.05) / d.norm()))) continue;
+    if (U(rng) < opt.dropout) continue;
+    out.push_back(make(pb, opt.score_min + (opt.score_max - opt.score_min) * U(rng)));
+  }
+  for (int i = 0; i < opt.clutter; ++i) {
+    const double r = opt.min_range + (opt.max_range - opt.min_range) * U(rng);
+    const double b = (U(rng) - 0.5) * opt.fov;
+    out.push_back(make(Eigen::Vector2d(r * std::cos(b), r * std::sin(b)),
+                       opt.score_min + (opt.score_max - opt.score_min) * U(rng) * 0.5));
+  }
+  std::shuffle(out.begin(), out.end(), rng);
+  return out;
+}
+
+bool randomPose(const GlobalMap& map, const ViewOptions& opt, std::mt19937& rng, int min_points,
+                Pose2* pose, int tries) {
+  const Eigen::Vector4d b = mapExtent(map);
+  std::uniform_real_distribution<double> X(b[0] + 0.3, b[2] - 0.3), Y(b[1] + 0.3, b[3] - 0.3),
+      A(-kPi, kPi);
+  ViewOptions clean = opt;
+  clean.dropout = 0.0;
+  clean.clutter = 0;
+  clean.noise = 0.0;
+  for (int t = 0; t < tries; ++t) {
+    const Pose2 p(X(rng), Y(rng), A(rng));
+    bool near_wall = false;
+    for (const auto& w : map.walls) {
+      const Eigen::Vector2d ab = w.b - w.a;
+      const double s = std::clamp((p.translation() - w.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      if ((w.a + s * ab - p.translation()).norm() < 0.3) {
+        near_wall = true;
+        break;
+      }
+    }
+    if (near_wall) continue;
+    if (static_cast<int>(view(map, p, clean, rng).size()) >= min_points) {
+      *pose = p;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace synthetic
+}  // namespace edgeloc
