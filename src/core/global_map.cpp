@@ -242,6 +242,11 @@ using BMulti = bg::model::multi_polygon<BPolygon>;
 
 constexpr double kTol = 1e-6;  // [m] geometric coincidence
 
+// Rounds to 1e-5 m: hides the union's round-off (about 1e-6 m) in the saved map.
+Eigen::Vector2d snap(const Eigen::Vector2d& p) {
+  return Eigen::Vector2d(std::round(p.x() * 1e5) / 1e5 + 0.0, std::round(p.y() * 1e5) / 1e5 + 0.0);
+}
+
 struct Solid {
   BPolygon poly;
   std::vector<Eigen::Vector2d> corners;
@@ -309,7 +314,8 @@ bool pointVisible(const World& world, const std::vector<std::pair<double, double
       for (const WallOpening& x : w.openings)
         if (s >= x.at - kTol && s <= x.at + x.width + kTol) op = &x;
       if (op && op->door) {
-        left = o > h - op->door_recess - op->door_thickness / 2.0;
+        const Eigen::Vector2d po = w.doorPanelOffsets(*op);
+        left = o > 0.5 * (po[0] + po[1]);
       } else {
         if (w.visible == WallSide::kNone) return false;
         continue;
@@ -340,10 +346,10 @@ std::vector<Solid> worldSolids(const World& world,
     for (const WallOpening& o : w.openings) {
       if (o.at > s0 + kTol) add(wallRect(w, s0, o.at, -h, h), "wall_corner", 1);
       s0 = o.at + o.width;
-      if (o.door)
-        add(wallRect(w, o.at - overlap, o.at + o.width + overlap,
-                     h - o.door_recess - o.door_thickness, h - o.door_recess),
-            "door", 2);
+      if (o.door) {
+        const Eigen::Vector2d po = w.doorPanelOffsets(o);
+        add(wallRect(w, o.at - overlap, o.at + o.width + overlap, po[0], po[1]), "door", 2);
+      }
       if (o.frame_width > 0.0 && o.frame_depth > 0.0)
         for (int side : {1, -1}) {
           if (side > 0 && !w.leftVisible()) continue;
@@ -399,8 +405,10 @@ GlobalMap deriveGlobalMap(const World& world, const GlobalMapOptions& options) {
         const Eigen::Vector2d& a = v[(i + v.size() - 1) % v.size()];
         const Eigen::Vector2d& b = v[i];
         const Eigen::Vector2d& c = v[(i + 1) % v.size()];
-        if (std::abs(cross2((b - a).normalized(), (c - b).normalized())) < 1e-9 &&
-            (b - a).dot(c - b) > 0) {
+        // b within 1e-5 m of the line a-c and between them: collinear (Boost leaves some, with
+        // round-off of about 1e-6 m).
+        const double lac = (c - a).norm();
+        if (lac > kTol && std::abs(cross2(c - a, b - a)) / lac < 1e-5 && (b - a).dot(c - b) > 0) {
           v.erase(v.begin() + static_cast<long>(i));
           changed = true;
         }
@@ -435,8 +443,8 @@ GlobalMap deriveGlobalMap(const World& world, const GlobalMapOptions& options) {
       }
       for (const auto& [t0, t1] : vis) {
         MapWall w;
-        w.a = a + t0 * (b - a);
-        w.b = a + t1 * (b - a);
+        w.a = snap(a + t0 * (b - a));
+        w.b = snap(b - (1.0 - t1) * (b - a));
         map.walls.push_back(w);
       }
     }
@@ -479,7 +487,7 @@ GlobalMap deriveGlobalMap(const World& world, const GlobalMapOptions& options) {
         ++count;
       }
     MapEdge e;
-    e.p = sum / count;
+    e.p = snap(sum / count);
     // Label: the highest-priority solid with a corner at (or an outline through) the members.
     int best = -1;
     for (const Solid& s : solids)

@@ -75,6 +75,15 @@ struct Wall {
   }
   bool leftVisible() const { return visible == WallSide::kBoth || visible == WallSide::kLeft; }
   bool rightVisible() const { return visible == WallSide::kBoth || visible == WallSide::kRight; }
+  /// Across-wall extent [o0, o1] of a closed door panel, as offsets along leftNormal() from the
+  /// centre line [m] (o0 < o1). The panel's face is door_recess behind the left face when the left
+  /// side is visible, else behind the right face.
+  Eigen::Vector2d doorPanelOffsets(const WallOpening& o) const {
+    const double h = thickness / 2.0;
+    if (leftVisible() || !rightVisible())
+      return Eigen::Vector2d(h - o.door_recess - o.door_thickness, h - o.door_recess);
+    return Eigen::Vector2d(-h + o.door_recess, -h + o.door_recess + o.door_thickness);
+  }
 };
 
 /// Kinds of box-shaped objects. Mapped objects (World::objects) are part of the building plan;
@@ -152,7 +161,7 @@ World parseWorldYaml(const std::string& text, const std::string& source_name);
 /// Options of the global-map derivation.
 struct GlobalMapOptions {
   /// Corners closer than this are merged into one edge (convex corners win) [m].
-  double merge_distance = 0.03;
+  double merge_distance = 0.04;
   /// A ring vertex is a vertical edge when the boundary turns by more than this [rad].
   double min_corner_angle = 0.35;
   void validate() const;  ///< throws std::invalid_argument naming the bad field

@@ -1,0 +1,100 @@
+// make_map: derives the 2D global map (maps/<site>/map.yaml) from a world description, optionally
+// perturbed as a surveyed building plan would be.
+//   rosrun edgeloc make_map --world maps/mmw4f/world.yaml --out maps/mmw4f/map.yaml
+//       [--survey-noise 0.01 --missing 0.05 --extra 0.05 --seed 1]
+#include <cstdlib>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include "edgeloc/core/global_map.h"
+#include "edgeloc/core/world.h"
+
+namespace {
+
+void usage(std::ostream& os) {
+  os << "Usage: make_map --world WORLD.yaml --out MAP.yaml [options]\n"
+        "Derives the 2D global map (vertical edges and wall faces, map frame) from a world\n"
+        "description, as in maps/README.md.\n"
+        "Options:\n"
+        "  --world FILE         world description (maps/<site>/world.yaml), required\n"
+        "  --out FILE           global map to write (maps/<site>/map.yaml), required\n"
+        "  --survey-noise SIG   Gaussian survey noise per axis [m] (default 0)\n"
+        "  --missing FRAC       fraction of edges dropped, in [0, 1) (default 0)\n"
+        "  --extra FRAC         spurious edges added, as a fraction of the edge count (default 0)\n"
+        "  --seed N             random seed of the perturbation (default 1)\n"
+        "  --merge-distance D   corners closer than D are one edge [m] (default 0.04)\n"
+        "  -h, --help           this text\n";
+}
+
+double parseNumber(const std::string& opt, const std::string& v) {
+  try {
+    std::size_t used = 0;
+    const double d = std::stod(v, &used);
+    if (used != v.size()) throw std::invalid_argument("");
+    return d;
+  } catch (const std::exception&) {
+    throw std::invalid_argument(opt + " expects a number, got '" + v + "'");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string world_path, out_path;
+  edgeloc::SurveyPerturbation pert;
+  edgeloc::GlobalMapOptions opts;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "-h" || a == "--help") {
+        usage(std::cout);
+        return 0;
+      }
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value (or unknown option)");
+      const std::string v = argv[++i];
+      if (a == "--world")
+        world_path = v;
+      else if (a == "--out")
+        out_path = v;
+      else if (a == "--survey-noise")
+        pert.noise_sigma = parseNumber(a, v);
+      else if (a == "--missing")
+        pert.missing_fraction = parseNumber(a, v);
+      else if (a == "--extra")
+        pert.extra_fraction = parseNumber(a, v);
+      else if (a == "--seed")
+        pert.seed = static_cast<std::uint32_t>(parseNumber(a, v));
+      else if (a == "--merge-distance")
+        opts.merge_distance = parseNumber(a, v);
+      else
+        throw std::invalid_argument("unknown option " + a);
+    }
+    if (world_path.empty() || out_path.empty())
+      throw std::invalid_argument("--world and --out are required");
+    pert.validate();
+    opts.validate();
+  } catch (const std::exception& e) {
+    std::cerr << "make_map: " << e.what() << "\n\n";
+    usage(std::cerr);
+    return 2;
+  }
+  try {
+    const edgeloc::World world = edgeloc::loadWorldYaml(world_path);
+    edgeloc::GlobalMap map = edgeloc::deriveGlobalMap(world, opts);
+    const std::size_t n0 = map.edges.size();
+    const bool perturbed =
+        pert.noise_sigma > 0 || pert.missing_fraction > 0 || pert.extra_fraction > 0;
+    if (perturbed) map = edgeloc::perturbGlobalMap(map, pert);
+    edgeloc::saveGlobalMapYaml(out_path, map);
+    const Eigen::Vector4d b = map.bounds();
+    std::cout << "make_map: " << world_path << " -> " << out_path << ": " << map.edges.size()
+              << " edges (" << n0 << " derived" << (perturbed ? ", perturbed" : "") << "), "
+              << map.walls.size() << " wall segments, bounds [" << b[0] << ", " << b[1] << "] .. ["
+              << b[2] << ", " << b[3] << "] m\n";
+  } catch (const std::exception& e) {
+    std::cerr << "make_map: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
