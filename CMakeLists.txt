@@ -23,7 +23,7 @@ add_compile_options(-Wall -Wextra)
 
 set(EDGELOC_ROS_DEPS
   roscpp nodelet pluginlib std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
-  diagnostic_msgs tf2 tf2_ros tf2_eigen tf2_geometry_msgs cv_bridge image_transport message_filters
+  diagnostic_msgs tf2 tf2_msgs tf2_ros tf2_eigen tf2_geometry_msgs cv_bridge image_transport message_filters
   camera_calibration_parsers rosbag)
 
 find_package(catkin REQUIRED COMPONENTS ${EDGELOC_ROS_DEPS} message_generation)

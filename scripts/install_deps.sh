@@ -12,7 +12,7 @@ PKGS=(
   ros-nav-msgs libnav-msgs-dev ros-stereo-msgs libstereo-msgs-dev ros-visualization-msgs libvisualization-msgs-dev
   ros-std-srvs libstd-srvs-dev ros-diagnostic-msgs libdiagnostic-msgs-dev
   libnodeletlib-dev libnodeletlib-tools pluginlib-dev
-  libtf2-ros-dev libtf2-eigen-dev libtf2-geometry-msgs-dev python3-tf2-ros
+  libtf2-ros-dev libtf2-msgs-dev libtf2-eigen-dev libtf2-geometry-msgs-dev python3-tf2-ros
   libcv-bridge-dev libimage-transport-dev libmessage-filters-dev
   libcamera-info-manager-dev libcamera-calibration-parsers-dev
   librosbag-dev python3-rosbag python3-sensor-msgs python3-nav-msgs python3-geometry-msgs

@@ -1,0 +1,30 @@
+# EdgeStereo nodelet (src/nodelets/edge_stereo_nodelet.cpp, core: include/edgeloc/core/edge_stereo.h).
+# Every key is optional; the values here are the defaults. Units: m, rad, s, px.
+
+# Line segment detector: fld (FastLineDetector), lsd, edlines or canny (the thesis' method).
+# docs/perception.md compares them.
+detector: fld
+min_length_px: 20.0          # shorter segments are dropped [px]
+min_contrast: 6.0            # weaker edges are dropped [grey levels]
+
+# Stereo matching of vertical segments on the rectified pair.
+min_depth: 1.0               # nearest matched edge [m] (thesis: 1 m)
+max_depth: 4.0               # farthest matched edge [m] (thesis: 4 m)
+max_angle_diff: 0.035        # orientation difference of a left/right pair [rad]
+max_contrast_diff: 0.4       # relative contrast difference of a pair [0..1]
+ambiguity_margin: 0.3        # cost gap to the second-best candidate; closer ones are dropped
+pixel_noise_px: 0.3          # std of an edge's column, gives each point's covariance [px]
+
+# Heading from the vanishing point.
+vertical_tolerance: 0.07     # vertical lines within this of the tf gravity direction [rad]
+min_supporting_lines: 8      # fewer lines give "no heading"
+max_heading_std: 0.035       # a less certain heading is reported as "no heading" [rad]
+
+min_image_stddev: 2.0        # flatter images (black, saturated, covered) are skipped [grey levels]
+
+# ROS plumbing.
+base_frame: base_link
+queue_size: 5                # ApproximateTime queue
+approximate_sync_slop: 0.02  # max stamp difference of left, right and camera_info [s]
+tf_timeout: 0.2              # wait this long for base_link -> camera at the image stamp [s]
+watchdog_period: 5.0         # report silent or unsynchronised inputs this often [s]
