@@ -352,7 +352,11 @@ void World::validate() const {
           fail(ok + ".door_thickness", "must be > 0, got " + Reader::fmt(o.door_thickness));
         if (!(o.door_recess >= 0.0))
           fail(ok + ".door_recess", "must be >= 0, got " + Reader::fmt(o.door_recess));
-        if (o.door_recess + o.door_thickness > w.thickness + 1e-9)
+        if (w.visible == WallSide::kBoth && 2.0 * o.door_recess >= w.thickness)
+          fail(ok + ".door_recess", "2 x door_recess (" + Reader::fmt(2.0 * o.door_recess) +
+                                        " m) leaves no door panel in a wall of thickness " +
+                                        Reader::fmt(w.thickness) + " m visible on both sides");
+        if (w.visible != WallSide::kBoth && o.door_recess + o.door_thickness > w.thickness + 1e-9)
           fail(ok + ".door_recess",
                "door_recess + door_thickness (" + Reader::fmt(o.door_recess + o.door_thickness) +
                    " m) exceeds the wall thickness " + Reader::fmt(w.thickness) + " m");

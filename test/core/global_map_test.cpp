@@ -305,3 +305,32 @@ TEST(GlobalMapGeometry, CrossesWallAndBounds) {
   EXPECT_NEAR(b[2], 4.1, 1e-9);
   EXPECT_NEAR(b[3], 3.0, 1e-9);
 }
+
+TEST(GlobalMapDerivation, DoorInAWallVisibleOnBothSides) {
+  World w;
+  w.name = "both";
+  Wall a;
+  a.from = {0, 0};
+  a.to = {2, 0};
+  a.thickness = 0.2;
+  a.visible = WallSide::kBoth;
+  WallOpening d;
+  d.at = 0.5;
+  d.width = 0.8;
+  d.frame_width = 0.0;
+  d.door = true;
+  d.door_recess = 0.03;
+  a.openings.push_back(d);
+  w.walls = {a};
+  w.validate();
+  const GlobalMap m = deriveGlobalMap(w);
+  // Jamb corners on both faces (the panel corners 3 cm behind them merge into them).
+  for (double x : {0.0, 0.5, 1.3, 2.0})
+    for (double y : {-0.1, 0.1}) EXPECT_NE(findEdge(m, x, y), nullptr) << x << ", " << y;
+  EXPECT_EQ(m.edges.size(), 8u);
+  // The panel is recessed 3 cm behind both faces.
+  EXPECT_TRUE(hasWall(m, {0.5, 0.07}, {1.3, 0.07}));
+  EXPECT_TRUE(hasWall(m, {0.5, -0.07}, {1.3, -0.07}));
+  w.walls[0].openings[0].door_recess = 0.1;
+  EXPECT_THROW(w.validate(), std::runtime_error);
+}

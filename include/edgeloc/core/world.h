@@ -76,10 +76,12 @@ struct Wall {
   bool leftVisible() const { return visible == WallSide::kBoth || visible == WallSide::kLeft; }
   bool rightVisible() const { return visible == WallSide::kBoth || visible == WallSide::kRight; }
   /// Across-wall extent [o0, o1] of a closed door panel, as offsets along leftNormal() from the
-  /// centre line [m] (o0 < o1). The panel's face is door_recess behind the left face when the left
-  /// side is visible, else behind the right face.
+  /// centre line [m] (o0 < o1). The panel's face is door_recess behind the visible face: behind
+  /// the left face when only it is visible, behind the right face when only it is, and behind
+  /// both faces (the panel fills the middle) when both are.
   Eigen::Vector2d doorPanelOffsets(const WallOpening& o) const {
     const double h = thickness / 2.0;
+    if (visible == WallSide::kBoth) return Eigen::Vector2d(-h + o.door_recess, h - o.door_recess);
     if (leftVisible() || !rightVisible())
       return Eigen::Vector2d(h - o.door_recess - o.door_thickness, h - o.door_recess);
     return Eigen::Vector2d(-h + o.door_recess, -h + o.door_recess + o.door_thickness);
