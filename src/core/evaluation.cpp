@@ -175,11 +175,11 @@ std::string num(double v, int prec) {
 }
 }  // namespace
 
-std::string formatEvaluationTable(const EvaluationResult& r) {
+std::string formatEvaluationTable(const EvaluationResult& r, bool per_cycle) {
   std::ostringstream os;
   os << "distance [m]  time [s]  odometry error [m]  localized error [m]  odom heading [deg]  "
         "loc heading [deg]\n";
-  for (const auto& row : r.table) {
+  for (const auto& row : per_cycle ? r.rows : r.table) {
     os << std::setw(12) << num(row.distance, 2) << "  " << std::setw(8)
        << num(row.t - r.summary.start_time, 1) << "  " << std::setw(18)
        << (row.has_odometry ? num(row.odometry_position_error, 3) : "-") << "  " << std::setw(19)

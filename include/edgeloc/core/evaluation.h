@@ -90,8 +90,9 @@ EvaluationResult evaluateTrajectory(const Trajectory2& truth, const Trajectory2&
                                     const Trajectory2& estimates,
                                     const EvaluationOptions& options = {});
 
-/// The thesis' Table 4 as text: distance, odometry error, localized error (and heading errors).
-std::string formatEvaluationTable(const EvaluationResult& r);
+/// The thesis' Table 4 as text: distance, odometry error, localized error (and heading errors),
+/// one row every table_spacing of travel, or every cycle with per_cycle; then the summary.
+std::string formatEvaluationTable(const EvaluationResult& r, bool per_cycle = false);
 /// One JSON object with the summary (keys *_m, *_deg, lost_cycles, ...).
 std::string evaluationJson(const EvaluationResult& r);
 /// The per-cycle rows as CSV (header line first).

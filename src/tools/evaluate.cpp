@@ -1,0 +1,250 @@
+// evaluate: compares an estimated trajectory with ground truth, odometry beside it (thesis
+// Table 4), from a bag or from CSV files (t,x,y,theta).
+//   rosrun edgeloc evaluate --bag run.bag [--json] [--csv-out rows.csv] [--odometry] [--per-cycle]
+//   rosrun edgeloc evaluate --truth-csv truth.csv --odom-csv odom.csv --estimate-csv est.csv
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "edgeloc/core/evaluation.h"
+#include "edgeloc/ros/conversions.h"
+
+using edgeloc::EvaluationOptions;
+using edgeloc::Pose2;
+using edgeloc::Trajectory2;
+
+namespace {
+
+void usage(std::ostream& os) {
+  os << "Usage: evaluate (--bag FILE | --truth-csv FILE [--odom-csv FILE] [--estimate-csv FILE])\n"
+        "                [--odometry] [--json] [--csv-out FILE] [options]\n"
+        "Compares the estimated trajectory (map -> base_link) with ground truth and prints the\n"
+        "thesis' Table 4: odometry error (aligned to the truth at the start) and localized error\n"
+        "every 2 m of travel, then mean / RMS / max errors, time to the first good fix and lost\n"
+        "cycles.\n"
+        "Input:\n"
+        "  --bag FILE             rosbag with the topics below\n"
+        "  --truth-topic T        geometry_msgs/PoseStamped (default /ground_truth/pose)\n"
+        "  --odom-topic T         nav_msgs/Odometry (default /b21/odom)\n"
+        "  --estimate-topic T     geometry_msgs/PoseWithCovarianceStamped (default /edgeloc/pose)\n"
+        "                         (each topic may also be PoseStamped, PoseWithCovarianceStamped "
+        "or\n"
+        "                         Odometry; the header stamp is the time)\n"
+        "  --truth-csv FILE       CSV t,x,y,theta [s, m, m, rad] (a header line is skipped)\n"
+        "  --odom-csv FILE        CSV of odometry (odom -> base_link)\n"
+        "  --estimate-csv FILE    CSV of estimates (map -> base_link)\n"
+        "Output:\n"
+        "  --odometry             score the odometry alone (as the estimate)\n"
+        "  --json                 print one JSON object with the summary instead of the table\n"
+        "  --per-cycle            print every localization cycle, not one row every 2 m\n"
+        "  --csv-out FILE         write the per-cycle rows (for scripts/plot_evaluation.py)\n"
+        "Options:\n"
+        "  --good-fix M           good-fix threshold [m] (default 0.3)\n"
+        "  --lost M               lost-cycle threshold [m] (default 0.3)\n"
+        "  --spacing M            table row spacing [m of travel] (default 2)\n"
+        "  --max-gap S            longest truth gap to interpolate over [s] (default 1)\n"
+        "  -h, --help             this text\n";
+}
+
+double parseNumber(const std::string& opt, const std::string& v) {
+  try {
+    std::size_t used = 0;
+    const double d = std::stod(v, &used);
+    if (used != v.size()) throw std::invalid_argument("");
+    return d;
+  } catch (const std::exception&) {
+    throw std::invalid_argument(opt + " expects a number, got '" + v + "'");
+  }
+}
+
+Trajectory2 readCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open (expected CSV t,x,y,theta)");
+  Trajectory2 out;
+  std::string line;
+  int lineno = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream ss(line);
+    std::string cell;
+    double v[4];
+    int n = 0;
+    bool numeric = true;
+    while (n < 4 && std::getline(ss, cell, ',')) {
+      try {
+        std::size_t used = 0;
+        v[n] = std::stod(cell, &used);
+      } catch (const std::exception&) {
+        numeric = false;
+        break;
+      }
+      ++n;
+    }
+    if (!numeric && out.empty() && lineno == 1) continue;  // header line
+    if (!numeric || n < 4)
+      throw std::runtime_error(path + ":" + std::to_string(lineno) +
+                               ": expected 4 numbers t,x,y,theta, got '" + line + "'");
+    out.push_back({v[0], Pose2(v[1], v[2], v[3])});
+  }
+  return out;
+}
+
+bool poseOf(const rosbag::MessageInstance& m, edgeloc::StampedPose2* out) {
+  if (auto p = m.instantiate<geometry_msgs::PoseStamped>()) {
+    *out = {p->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(p->pose)};
+    return true;
+  }
+  if (auto p = m.instantiate<geometry_msgs::PoseWithCovarianceStamped>()) {
+    *out = {p->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(p->pose.pose)};
+    return true;
+  }
+  if (auto p = m.instantiate<nav_msgs::Odometry>()) {
+    *out = {p->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(p->pose.pose)};
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string bag_path, truth_csv, odom_csv, est_csv, csv_out;
+  std::string truth_topic = "/ground_truth/pose", odom_topic = "/b21/odom",
+              est_topic = "/edgeloc/pose";
+  bool odometry_only = false, json = false, per_cycle = false;
+  EvaluationOptions opts;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "-h" || a == "--help") {
+        usage(std::cout);
+        return 0;
+      }
+      if (a == "--odometry") {
+        odometry_only = true;
+        continue;
+      }
+      if (a == "--json") {
+        json = true;
+        continue;
+      }
+      if (a == "--per-cycle") {
+        per_cycle = true;
+        continue;
+      }
+      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value (or unknown option)");
+      const std::string v = argv[++i];
+      if (a == "--bag")
+        bag_path = v;
+      else if (a == "--truth-topic")
+        truth_topic = v;
+      else if (a == "--odom-topic")
+        odom_topic = v;
+      else if (a == "--estimate-topic")
+        est_topic = v;
+      else if (a == "--truth-csv")
+        truth_csv = v;
+      else if (a == "--odom-csv")
+        odom_csv = v;
+      else if (a == "--estimate-csv")
+        est_csv = v;
+      else if (a == "--csv-out")
+        csv_out = v;
+      else if (a == "--good-fix")
+        opts.good_fix_threshold = parseNumber(a, v);
+      else if (a == "--lost")
+        opts.lost_threshold = parseNumber(a, v);
+      else if (a == "--spacing")
+        opts.table_spacing = parseNumber(a, v);
+      else if (a == "--max-gap")
+        opts.max_interpolation_gap = parseNumber(a, v);
+      else
+        throw std::invalid_argument("unknown option " + a);
+    }
+    if (bag_path.empty() == truth_csv.empty())
+      throw std::invalid_argument("give either --bag or --truth-csv");
+    opts.validate();
+  } catch (const std::exception& e) {
+    std::cerr << "evaluate: " << e.what() << "\n\n";
+    usage(std::cerr);
+    return 2;
+  }
+
+  try {
+    Trajectory2 truth, odom, est;
+    std::string source;
+    if (!bag_path.empty()) {
+      rosbag::Bag bag;
+      try {
+        bag.open(bag_path, rosbag::bagmode::Read);
+      } catch (const rosbag::BagException& e) {
+        throw std::runtime_error(bag_path + ": cannot open the bag: " + e.what());
+      }
+      rosbag::View view(bag, rosbag::TopicQuery({truth_topic, odom_topic, est_topic}));
+      std::map<std::string, std::size_t> unusable;
+      for (const rosbag::MessageInstance& m : view) {
+        edgeloc::StampedPose2 s;
+        if (!poseOf(m, &s)) {
+          ++unusable[m.getTopic() + " (" + m.getDataType() + ")"];
+          continue;
+        }
+        if (m.getTopic() == truth_topic) truth.push_back(s);
+        if (m.getTopic() == odom_topic) odom.push_back(s);
+        if (m.getTopic() == est_topic) est.push_back(s);
+      }
+      bag.close();
+      for (const auto& [topic, n] : unusable)
+        std::cerr << "evaluate: skipped " << n << " messages of unsupported type on " << topic
+                  << "\n";
+      source = bag_path;
+    } else {
+      truth = readCsv(truth_csv);
+      if (!odom_csv.empty()) odom = readCsv(odom_csv);
+      if (!est_csv.empty()) est = readCsv(est_csv);
+      source = truth_csv;
+    }
+    if (truth.size() < 2)
+      throw std::runtime_error(source + ": " + std::to_string(truth.size()) +
+                               " ground truth poses (need 2 or more; check --truth-topic " +
+                               truth_topic + ")");
+    if (odometry_only) {
+      if (odom.empty())
+        throw std::runtime_error(source + ": --odometry but no odometry (check --odom-topic " +
+                                 odom_topic + " / --odom-csv)");
+      est = edgeloc::alignOdometry(edgeloc::sortedTrajectory(truth, "truth"),
+                                   edgeloc::sortedTrajectory(odom, "odometry"),
+                                   opts.max_interpolation_gap);
+    }
+    if (est.empty())
+      throw std::runtime_error(source + ": no estimates (check --estimate-topic " + est_topic +
+                               " / --estimate-csv, or use --odometry)");
+    const edgeloc::EvaluationResult r = edgeloc::evaluateTrajectory(truth, odom, est, opts);
+    if (r.summary.cycles == 0)
+      throw std::runtime_error(source + ": no estimate falls within the ground truth's time span");
+    if (!csv_out.empty()) {
+      std::ofstream out(csv_out);
+      if (!out) throw std::runtime_error(csv_out + ": cannot write");
+      out << edgeloc::evaluationCsv(r);
+    }
+    if (json)
+      std::cout << edgeloc::evaluationJson(r) << "\n";
+    else
+      std::cout << (odometry_only ? "odometry alone\n" : "")
+                << edgeloc::formatEvaluationTable(r, per_cycle);
+  } catch (const std::exception& e) {
+    std::cerr << "evaluate: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
