@@ -21,6 +21,7 @@ void StereoMatchOptions::validate() const {
   if (!(min_overlap_px > 0)) bad("min_overlap_px", "must be > 0 [px]");
   if (!(min_segment_px > 0)) bad("min_segment_px", "must be > 0 [px]");
   if (!(max_end_row_diff_px >= 0)) bad("max_end_row_diff_px", "must be >= 0 [px]");
+  if (!(min_height_span >= 0)) bad("min_height_span", "must be >= 0 [m]");
   if (!(ambiguity_margin >= 0)) bad("ambiguity_margin", "must be >= 0");
   if (!(pixel_noise_px > 0)) bad("pixel_noise_px", "must be > 0 [px]");
   if (!(score_full_height > 0)) bad("score_full_height", "must be > 0 [m]");
@@ -67,7 +68,7 @@ std::vector<StereoMatch> matchVerticalSegments(const std::vector<Segment>& left,
     const Segment& L = left[i];
     if (L.length < o.min_segment_px) continue;
     const double aL = orientation(L);
-    double c1 = 1e30, c2 = 1e30;
+    double c1 = 1e30, c2 = 1e30, best_dc = 0;
     StereoMatch bm;
     for (size_t j = 0; j < right.size(); ++j) {
       const Segment& Rs = right[j];
@@ -84,9 +85,10 @@ std::vector<StereoMatch> matchVerticalSegments(const std::vector<Segment>& left,
       if (d < d_min || d > d_max) continue;
       const double da = std::abs(aL - orientation(Rs));
       if (da > o.max_angle_diff) continue;
+      // The contrast magnitude enters the cost but is not a gate here: a geometrically
+      // compatible candidate with a different contrast still makes the match ambiguous.
       const double cmax = std::max(L.contrast, Rs.contrast);
       const double dc = cmax > 0 ? std::abs(L.contrast - Rs.contrast) / cmax : 0.0;
-      if (dc > o.max_contrast_diff) continue;
       const double frac = overlap / std::max(L.p2.y() - L.p1.y(), Rs.p2.y() - Rs.p1.y());
       const double cost = da / o.max_angle_diff + dc / o.max_contrast_diff + (1.0 - frac);
       if (cost < c1) {
@@ -94,11 +96,12 @@ std::vector<StereoMatch> matchVerticalSegments(const std::vector<Segment>& left,
         c1 = cost;
         bm.left = int(i), bm.right = int(j), bm.disparity = d, bm.v_top = top, bm.v_bottom = bot;
         bm.cost = cost;
+        best_dc = dc;
       } else if (cost < c2) {
         c2 = cost;
       }
     }
-    if (bm.right < 0 || c2 - c1 < o.ambiguity_margin) continue;
+    if (bm.right < 0 || best_dc > o.max_contrast_diff || c2 - c1 < o.ambiguity_margin) continue;
     best[i] = bm;
     ++chosen_by[bm.right];
   }
@@ -117,6 +120,7 @@ std::vector<StereoMatch> matchVerticalSegments(const std::vector<Segment>& left,
     const double uL = L.uAtRow(vm);
     bm.mid = m.triangulate(uL, vm, bm.disparity);
     if (bm.mid.z() < o.min_depth || bm.mid.z() > o.max_depth) continue;
+    if ((bm.bottom - bm.top).norm() < o.min_height_span) continue;
     bm.mid_covariance = pointCovariance(m, uL, vm, bm.disparity, o.pixel_noise_px);
     out.push_back(bm);
   }

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <opencv2/calib3d.hpp>
@@ -104,6 +105,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   cv::setNumThreads(threads);
+  const bool debug = std::getenv("EDGELOC_BENCH_DEBUG") != nullptr;
 
   StereoModel model;
   model.fx = model.fy = 500.0;
@@ -177,20 +179,26 @@ int main(int argc, char** argv) {
     }
     // Floor points against the true vertical edges (base_link).
     const Eigen::Isometry3d base_world = world_base.inverse();
+    // All true edges count for the error; the visible count (at 1 m height) is for reference.
     std::vector<Eigen::Vector2d> truth;
     for (const auto& e : world.verticalEdges()) {
       const Eigen::Vector3d pb = base_world * Eigen::Vector3d(e.x(), e.y(), 1.0);
+      truth.push_back(pb.head<2>());
       const Eigen::Vector3d pc = base_left.inverse() * pb;
       if (pc.z() < opt.stereo.min_depth || pc.z() > opt.stereo.max_depth) continue;
       const double u = model.fx * pc.x() / pc.z() + model.cx;
       if (u < 0 || u >= model.width) continue;
-      truth.push_back(pb.head<2>());
+      ++n_truth_visible;
     }
-    n_truth_visible += int(truth.size());
     for (const auto& f : r.floor_points) {
       ++n_match;
       double best = 1e9;
       for (const auto& t : truth) best = std::min(best, (t - f.xy).norm());
+      if (debug && best >= 0.10)
+        std::fprintf(stderr,
+                     "pair %d: floor point (%.2f, %.2f) depth %.2f length %.0f px is %.2f m from a "
+                     "true edge\n",
+                     k, f.xy.x(), f.xy.y(), f.depth, f.length_px, best);
       if (best < 0.10) {
         ++n_correct;
         floor_err.push_back(best * 100.0);

@@ -121,7 +121,7 @@ TEST(StereoEdges, FloorPointsInBaseLinkWithScore) {
   T.translation() = Eigen::Vector3d(0.05, 0.1, 1.2);
   // Edge at base (2.55, -0.4) from z 0.2 to 2.0 m: optical x = 0.5, z = 2.5, y from -0.8 to 1.0.
   auto tall = edgePair(m, 0.5, 2.5, -0.8, 1.0, 60, -1);
-  auto shrt = edgePair(m, -0.5, 2.0, -0.1, 0.1, 60, 1);
+  auto shrt = edgePair(m, -0.5, 2.0, -0.25, 0.15, 60, 1);
   const std::vector<Segment> L = {tall.first, shrt.first}, R = {tall.second, shrt.second};
   StereoMatchOptions o;
   const auto matches = matchVerticalSegments(L, R, m, o);
@@ -141,7 +141,11 @@ TEST(StereoEdges, FloorPointsInBaseLinkWithScore) {
   // Range uncertainty along base x (the viewing direction) dominates.
   EXPECT_GT(f.covariance(0, 0), f.covariance(1, 1));
   EXPECT_GT(f.covariance.determinant(), 0.0);
-  // A 0.2 m tall edge scores 10 exp(-0.5 (0.8 / 0.4)^2) = 1.35.
-  EXPECT_NEAR(g.score, 10.0 * std::exp(-2.0), 1e-6);
+  // A 0.4 m tall edge scores 10 exp(-0.5 (0.6 / 0.4)^2) = 3.25.
+  EXPECT_NEAR(g.height_span, 0.4, 1e-6);
+  EXPECT_NEAR(g.score, 10.0 * std::exp(-1.125), 1e-6);
+  // A 0.2 m tall one is below min_height_span and dropped.
+  auto tiny = edgePair(m, -0.5, 2.0, -0.1, 0.1, 60, 1);
+  EXPECT_TRUE(matchVerticalSegments({tiny.first}, {tiny.second}, m, o).empty());
   EXPECT_GT(g.score, 0.0);
 }

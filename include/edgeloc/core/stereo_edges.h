@@ -8,7 +8,9 @@
 // uniqueness tests); candidates must have a similar image orientation, a similar contrast and the
 // same contrast sign. Each candidate gets a cost
 //   angle_diff / max_angle_diff + contrast_diff / max_contrast_diff + (1 - overlap_fraction);
-// the best candidate is accepted only when the second best costs at least ambiguity_margin more,
+// candidates are all right segments that pass the geometric gates (sign, rows, overlap,
+// orientation, disparity); the best one is accepted only when its contrast passes
+// max_contrast_diff and the second best costs at least ambiguity_margin more,
 // and only when no other left segment chose the same right segment (both are dropped otherwise).
 #pragma once
 
@@ -36,6 +38,9 @@ struct StereoMatchOptions {
   /// edge ends where the object (floor, door top, image border) ends, which is the same row in a
   /// rectified pair; an occluder may move one end, rarely both.
   double max_end_row_diff_px = 6.0;
+  /// Matches whose 3D vertical extent is shorter are dropped [m], >= 0: door frames, pillars and
+  /// corners are tall; short matched pieces are mostly far repetitive texture matched wrongly.
+  double min_height_span = 0.3;
   double ambiguity_margin = 0.3;  ///< cost gap to the second candidate, >= 0
   double pixel_noise_px = 0.3;    ///< std of a fitted edge's column [px], > 0
   /// Floor-point score, a Gaussian in the missing height support:
