@@ -1,10 +1,12 @@
-// Reads one component's options from the parameter server: every key is optional (the options
-// struct holds the defaults), a key of the wrong type is an error naming the parameter, unknown
-// keys under the node's private namespace are warned about (a typo otherwise goes unnoticed),
+// Reads one component's options from the parameter server (a nodelet's private namespace) or
+// from a parameter YAML file (launch/params/*.yaml, for the offline runner), with the same keys:
+// every key is optional (the options struct holds the defaults), a key of the wrong type is an
+// error naming the parameter, unknown keys are warned about (a typo otherwise goes unnoticed),
 // and the effective configuration is logged once.
 #pragma once
 
 #include <ros/ros.h>
+#include <yaml-cpp/yaml.h>
 
 #include <set>
 #include <sstream>
@@ -16,22 +18,35 @@ namespace edgeloc {
 
 class ParamReader {
  public:
+  /// From the parameter server, under pnh's namespace.
   ParamReader(const ros::NodeHandle& pnh, std::string component)
-      : pnh_(pnh), component_(std::move(component)) {}
+      : pnh_(pnh), component_(std::move(component)), where_(pnh.getNamespace()) {}
+  /// From a parameter YAML file; throws std::runtime_error naming the file when unreadable.
+  ParamReader(const std::string& yaml_file, std::string component);
 
   /// Reads `key` into `value` when set; leaves the default otherwise. Throws
   /// std::invalid_argument naming the parameter when it is set with the wrong type.
   template <class T>
   void get(const std::string& key, T& value) {
     used_.insert(key);
-    if (!pnh_.hasParam(key)) {
-      record(key, value, false);
-      return;
+    bool set = false;
+    if (yaml_) {
+      const YAML::Node n = yaml_node_[key];
+      if (n) {
+        try {
+          value = n.as<T>();
+        } catch (const YAML::Exception&) {
+          throw std::invalid_argument(wrongType(key));
+        }
+        set = true;
+      }
+    } else if (pnh_.hasParam(key)) {
+      T v{};
+      if (!pnh_.getParam(key, v)) throw std::invalid_argument(wrongType(key));
+      value = v;
+      set = true;
     }
-    T v{};
-    if (!pnh_.getParam(key, v)) throw std::invalid_argument(wrongType(key));
-    value = v;
-    record(key, value, true);
+    record(key, value, set);
   }
   void get(const std::string& key, float& value) {
     double d = value;
@@ -41,30 +56,33 @@ class ParamReader {
   void get(const std::string& key, unsigned& value) {
     int i = static_cast<int>(value);
     get(key, i);
-    if (i < 0) throw std::invalid_argument(pnh_.resolveName(key) + " must be >= 0");
+    if (i < 0) throw std::invalid_argument(where_ + "/" + key + " must be >= 0");
     value = static_cast<unsigned>(i);
   }
-  /// Marks keys that belong to another reader in the same namespace (not warned about).
+  /// Marks keys that belong to another reader of the same namespace (not warned about).
   void allow(const std::string& key) { used_.insert(key); }
 
-  /// Warns about unknown keys and logs the effective configuration once.
-  void finish() const;
+  /// Warns about unknown keys and logs the effective configuration once. Returns the unknown
+  /// keys (for tools, which print them).
+  std::vector<std::string> finish() const;
 
-  /// Runs `validate` (an options struct's validate()) and turns its std::invalid_argument into
-  /// one that names this node's parameter namespace.
+  /// Runs an options struct's validate() and turns its std::invalid_argument into one that
+  /// names where the parameters came from.
   template <class Options>
   void validate(const Options& o) const {
     try {
       o.validate();
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(component_ + " parameters under " + pnh_.getNamespace() + ": " +
-                                  e.what());
+      throw std::invalid_argument(component_ + " parameters in " + where_ + ": " + e.what());
     }
   }
+  const std::string& where() const { return where_; }
+  /// The effective configuration, one "key=value" per entry.
+  const std::vector<std::string>& effective() const { return effective_; }
 
  private:
   std::string wrongType(const std::string& key) const {
-    return "parameter " + pnh_.resolveName(key) + " has the wrong type (see launch/params/)";
+    return "parameter " + where_ + "/" + key + " has the wrong type (see launch/params/)";
   }
   template <class T>
   void record(const std::string& key, const T& v, bool set) {
@@ -72,17 +90,11 @@ class ParamReader {
     o << key << "=" << v << (set ? "" : " (default)");
     effective_.push_back(o.str());
   }
-  template <class T>
-  void record(const std::string& key, const std::vector<T>& v, bool set) {
-    std::ostringstream o;
-    o << key << "=[";
-    for (size_t i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v[i];
-    o << "]" << (set ? "" : " (default)");
-    effective_.push_back(o.str());
-  }
 
   ros::NodeHandle pnh_;
-  std::string component_;
+  bool yaml_ = false;
+  YAML::Node yaml_node_;
+  std::string component_, where_;
   std::set<std::string> used_;
   std::vector<std::string> effective_;
 };

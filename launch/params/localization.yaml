@@ -1,0 +1,36 @@
+# Localization nodelet (src/nodelets/localization_nodelet.cpp, core: include/edgeloc/core/localizer.h).
+# Every key is optional; the values here are the defaults. Units: m, rad, s.
+# map_file, frames and the initial pose come from the launch file's arguments.
+
+# Score (thesis eq. 1, 2, 6).
+sigma_global: 0.05           # Gaussian of a global map vertical edge [m]
+sigma_local: 0.05            # Gaussian of a mature local map point [m]
+
+# Hill climbing (thesis: +-30 cm, 8 cm step refined to 1 cm).
+window_xy: 0.30              # [m]
+step_initial: 0.08           # [m]
+step_final: 0.01             # [m]
+window_theta: 0.1047         # x, y, theta search half-width without a vanishing point [rad]
+map_axis_offset: 0.0         # the map's Manhattan axes relative to its x axis [rad]
+
+global_on_start: true        # without an initial pose, search the whole map
+min_points: 3                # fewer vertical edges: heading-only correction or dead reckoning
+
+# Lost detection and recovery.
+lost_score: 0.3              # cycles scoring below are bad [0..1]
+lost_sharpness: 0.15         # cycles whose score peak is flatter are bad [0..1]
+lost_after: 1                # bad cycles in a row before the robot counts as lost
+lost_search_radius: 1.0      # widened search when lost [m]
+global_when_lost: true       # then search globally
+
+detect_changes: true         # collect persistent unmapped vertical edges (thesis 5.3)
+odom_noise_xy: 0.05          # pose uncertainty growth while dead reckoning [m per m]
+odom_noise_theta: 0.05       # [rad per rad]
+
+# tf.
+transform_tolerance: 0.1     # map -> odom is stamped this far ahead [s] (amcl's convention)
+tf_publish_rate: 20.0        # map -> odom republish rate [Hz]
+tf_buffer_duration: 60.0     # [s]
+diagnostics_period: 1.0      # [s]
+initial_std_xy: 0.1          # std of an initial pose given by parameters [m]
+initial_std_yaw: 0.05        # [rad]
