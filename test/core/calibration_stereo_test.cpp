@@ -1,0 +1,106 @@
+// Stereo calibration on OpenCV's 13 chessboard pairs: the targets, the rectification written for
+// image_proc, and the robust averaging.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <Eigen/Core>
+
+#include <cstdlib>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <random>
+
+#include "edgeloc/core/calibration/stereo.h"
+#include "edgeloc/core/geometry.h"
+
+using namespace edgeloc;
+using namespace edgeloc::calib;
+
+namespace {
+
+std::string dataDir() {
+  const char* env = std::getenv("EDGELOC_DATA_DIR");
+  return env && *env ? env : EDGELOC_DATA_DIR_DEFAULT;
+}
+
+}  // namespace
+
+TEST(CalibrationStereo, MeanRotationRecoversTheCentre) {
+  const Eigen::Matrix3d R0 = rotationRPY(0.1, -0.2, 0.3);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 0.01);
+  std::vector<Eigen::Matrix3d> Rs;
+  for (int i = 0; i < 200; ++i) Rs.push_back(R0 * rotationRPY(n(rng), n(rng), n(rng)));
+  EXPECT_LT(rad2deg(rotationAngle(meanRotation(Rs), R0)), 0.1);
+}
+
+TEST(CalibrationStereo, MismatchedPairsAreRefused) {
+  View v;
+  EXPECT_THROW(calibrateStereo({v, v}, {v}, StereoOptions()), std::runtime_error);
+  StereoOptions o;
+  o.outlier_factor = 1.0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+TEST(CalibrationStereo, OpenCvPairsMeetTargetsAndRectify) {
+  struct stat st;
+  const std::string dir = dataDir() + "/calib/opencv_chessboard_stereo";
+  if (::stat(dir.c_str(), &st) != 0) FAIL() << "data directory missing: " << dir;
+  PatternOptions p;
+  p.cols = 9;
+  p.rows = 6;
+  p.square = 0.025;
+  std::vector<std::string> fl, fr;
+  const auto lv = detectViews(expandImages(dir + "/left*.jpg"), p, &fl);
+  const auto rv = detectViews(expandImages(dir + "/right*.jpg"), p, &fr);
+  ASSERT_TRUE(fl.empty() && fr.empty());
+  ASSERT_EQ(lv.size(), 13u);
+  ASSERT_EQ(rv.size(), 13u);
+  const StereoResult r = calibrateStereo(lv, rv, StereoOptions());
+  EXPECT_LE(r.rms_px, 0.45);
+  EXPECT_LE(r.epipolar_px, 0.40);
+  EXPECT_GE(r.pairs_used, 10);
+  // Independent reference: OpenCV's stereo_calib sample, 3.34 squares = 83.6 mm.
+  EXPECT_NEAR(r.baseline_m, 0.0836, 0.004);
+  EXPECT_LT(r.rotation_deg, 3.0);
+  // The right camera is to the right: x of the left camera centre in the right frame is < 0.
+  EXPECT_LT(r.right_T_left.translation().x(), 0.0);
+  EXPECT_LT(r.spread_rot_deg, 1.0);
+
+  // Files as image_proc reads them; a rectified stereo model comes out of them.
+  char tmpl[] = "/tmp/edgeloc_stereo_XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  saveCameraInfoYaml(std::string(tmpl) + "/left.yaml", r.left);
+  saveCameraInfoYaml(std::string(tmpl) + "/right.yaml", r.right);
+  const CameraInfo L = loadCameraInfoYaml(std::string(tmpl) + "/left.yaml");
+  const CameraInfo R = loadCameraInfoYaml(std::string(tmpl) + "/right.yaml");
+  const StereoModel m = StereoModel::fromCameraInfos(L, R);
+  EXPECT_NEAR(m.baseline, r.baseline_m, 1e-4);
+
+  // Rectified corresponding corners lie on the same row.
+  double dy = 0;
+  size_t n = 0;
+  for (size_t i = 0; i < lv.size(); ++i) {
+    if (r.pairs[i].rejected) continue;
+    std::vector<cv::Point2d> pl, pr, ql, qr;
+    for (const auto& q : lv[i].image_points) pl.emplace_back(q.x(), q.y());
+    for (const auto& q : rv[i].image_points) pr.emplace_back(q.x(), q.y());
+    cv::Mat K1, D1(L.D, true), R1, P1, K2, D2(R.D, true), R2, P2;
+    cv::eigen2cv(L.K, K1);
+    cv::eigen2cv(L.R, R1);
+    cv::eigen2cv(L.P, P1);
+    cv::eigen2cv(R.K, K2);
+    cv::eigen2cv(R.R, R2);
+    cv::eigen2cv(R.P, P2);
+    cv::undistortPoints(pl, ql, K1, D1, R1, P1);
+    cv::undistortPoints(pr, qr, K2, D2, R2, P2);
+    // Same board point order in both (the pair may have been reversed internally): match by
+    // nearest row instead of index when orders differ.
+    const bool reversed = (ql.back() - ql.front()).dot(qr.back() - qr.front()) < 0;
+    for (size_t j = 0; j < ql.size(); ++j) {
+      dy += std::abs(ql[j].y - qr[reversed ? ql.size() - 1 - j : j].y);
+      ++n;
+    }
+  }
+  EXPECT_LT(dy / n, 0.5) << "rectified rows differ";
+}

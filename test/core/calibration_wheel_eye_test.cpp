@@ -1,0 +1,151 @@
+// Wheel-eye (AX=XB) calibration: ViSP's Franka eye-in-hand data against the published eMc,
+// a simulated B21 pan-tilt calibration with known X, the degenerate pan-only motion, and
+// messages on malformed pose files.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "edgeloc/core/calibration/benchmark.h"
+#include "edgeloc/core/geometry.h"
+
+using namespace edgeloc;
+using namespace edgeloc::calib;
+
+namespace {
+
+std::string dataDir() {
+  const char* env = std::getenv("EDGELOC_DATA_DIR");
+  return env && *env ? env : EDGELOC_DATA_DIR_DEFAULT;
+}
+
+std::string tempDir() {
+  char tmpl[] = "/tmp/edgeloc_wheel_eye_XXXXXX";
+  return ::mkdtemp(tmpl) ? std::string(tmpl) : std::string("/tmp");
+}
+
+std::string messageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(CalibrationWheelEye, FrankaMatchesPublishedEmc) {
+  struct stat st;
+  const std::string dir = dataDir() + "/calib/visp_eye_in_hand";
+  if (::stat(dir.c_str(), &st) != 0) FAIL() << "data directory missing: " << dir;
+  PatternOptions p;
+  p.cols = 9;
+  p.rows = 6;
+  p.square = 0.0236;
+  const auto stations = loadVispEyeInHand(
+      dir + "/franka_image-*.png", dir + "/franka_pose_rPe_*.yaml", dir + "/franka_camera.xml", p);
+  ASSERT_EQ(stations.size(), 8u);
+  const CameraInfo cam = loadIntrinsics(dir + "/franka_camera.xml");
+  const WheelEyeResult r = calibrateWheelEye(stations, WheelEyeOptions(), &cam);
+  Eigen::Isometry3d ref = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d tu(0.00178, 0.00917, 1.58178);
+  ref.linear() = Eigen::AngleAxisd(tu.norm(), tu.normalized()).matrix();
+  ref.translation() = Eigen::Vector3d(0.05772, -0.03392, -0.04228);
+  const PoseError e = poseError(r.effector_T_cam_visp, ref);
+  EXPECT_LT(e.rot_deg, 0.05);
+  EXPECT_LT(e.trans_mm, 0.5);
+  // Residuals are reported per station and are of the published size (0.456 deg, 5.41 mm).
+  ASSERT_EQ(r.residuals.size(), 8u);
+  EXPECT_GT(r.residual_rotation_deg, 0.0);
+  EXPECT_LT(r.residual_rotation_deg, 2.0);
+  EXPECT_LT(r.residual_translation_mm, 20.0);
+  // The reprojection refinement stays close to the AX=XB solution on real data.
+  EXPECT_TRUE(r.refined);
+  EXPECT_LT(poseError(r.effector_T_cam, r.effector_T_cam_visp).trans_mm, 10.0);
+}
+
+TEST(CalibrationWheelEye, SimulatedB21RecoversX) {
+  const auto exact = simulateB21WheelEye({-0.25, 0.0, 0.25}, {-0.15, 0.0, 0.15}, 0.0, 1);
+  EXPECT_LT(exact.error.rot_deg, 1e-6);
+  EXPECT_LT(exact.error.trans_mm, 1e-4);
+  const auto noisy = simulateB21WheelEye({-0.25, -0.125, 0.0, 0.125, 0.25},
+                                         {-0.3, -0.15, 0.0, 0.15, 0.3}, 0.3, 11);
+  EXPECT_GE(noisy.result.stations_used, 9);
+  EXPECT_LT(noisy.error.rot_deg, 0.1);
+  EXPECT_LT(noisy.error.trans_mm, 2.0);
+  EXPECT_NEAR(noisy.result.reprojection_rms_px, 0.3 * std::sqrt(2.0), 0.1);
+}
+
+TEST(CalibrationWheelEye, PanOnlyIsRefused) {
+  const std::string m = messageOf([] {
+    simulateB21WheelEye({-0.4, -0.2, 0.0, 0.2, 0.4}, {0.0}, 0.3, 1);
+  });
+  EXPECT_NE(m.find("degenerate"), std::string::npos) << m;
+  EXPECT_NE(m.find("tilt"), std::string::npos) << m;
+  // Too few stations.
+  const std::string m2 = messageOf([] { simulateB21WheelEye({0.0, 0.2}, {0.0}, 0.3, 1); });
+  EXPECT_NE(m2.find("stations"), std::string::npos) << m2;
+}
+
+TEST(CalibrationWheelEye, ReversedBoardOrderIsUndone) {
+  SyntheticWheelEyeOptions o;
+  for (double pan : {-0.2, 0.0, 0.2})
+    for (double tilt : {-0.25, 0.0, 0.25}) o.pan_tilt.emplace_back(pan, tilt);
+  o.pixel_noise = 0.0;
+  auto st = generateSyntheticWheelEye(o);
+  ASSERT_GE(st.size(), 6u);
+  // Station 3 detected in reverse order: pose turned 180 deg about the board centre.
+  const Eigen::Vector3d c = st[3].board_center;
+  Eigen::Isometry3d F = Eigen::Isometry3d::Identity();
+  F.linear() = Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitZ()).matrix();
+  F.translation() = Eigen::Vector3d(2 * c.x(), 2 * c.y(), 0);
+  st[3].cam_T_board = st[3].cam_T_board * F;
+  for (auto& P : st[3].object_points) P = F * P;
+  const auto r = calibrateWheelEye(st, WheelEyeOptions());
+  EXPECT_EQ(r.board_flips, 1);
+  EXPECT_LT(poseError(r.effector_T_cam, o.head.tilt_to_left_optical).trans_mm, 1e-3);
+}
+
+TEST(CalibrationWheelEye, PoseFilesNameTheLine) {
+  const std::string d = tempDir();
+  {
+    std::ofstream f(d + "/poses.txt");
+    f << "# image pan tilt [rad]\nimg1.png 0.0 0.0\n\nimg2.png 0.1\n";
+  }
+  std::string m = messageOf([&] { loadPanTiltFile(d + "/poses.txt"); });
+  EXPECT_NE(m.find("poses.txt:4"), std::string::npos) << m;
+  {
+    std::ofstream f(d + "/deg.txt");
+    f << "img1.png 30 10\n";
+  }
+  m = messageOf([&] { loadPanTiltFile(d + "/deg.txt"); });
+  EXPECT_NE(m.find("deg.txt:1"), std::string::npos) << m;
+  EXPECT_NE(m.find("degrees"), std::string::npos) << m;
+  {
+    std::ofstream f(d + "/ok.txt");
+    f << "img1.png 0.1 -0.2  # first\n/abs/img2.png -0.3 0.25\n";
+  }
+  const auto recs = loadPanTiltFile(d + "/ok.txt");
+  ASSERT_EQ(recs.size(), 2u);
+  EXPECT_EQ(recs[0].image, d + "/img1.png");
+  EXPECT_EQ(recs[1].image, "/abs/img2.png");
+  EXPECT_DOUBLE_EQ(recs[1].tilt, 0.25);
+  EXPECT_EQ(recs[1].line, 2);
+  {
+    std::ofstream f(d + "/bad_pose.yaml");
+    f << "rows: 6\ncols: 1\ndata:\n  - [0.1]\n  - [0.2]\n";
+  }
+  m = messageOf([&] { loadVispPoseYaml(d + "/bad_pose.yaml"); });
+  EXPECT_NE(m.find("bad_pose.yaml"), std::string::npos) << m;
+  {
+    std::ofstream f(d + "/pose.yaml");
+    f << "rows: 6\ncols: 1\ndata:\n  - [0.1]\n  - [0.2]\n  - [0.3]\n  - [0]\n  - [0]\n  - "
+         "[1.5707963267948966]\n";
+  }
+  const Eigen::Isometry3d T = loadVispPoseYaml(d + "/pose.yaml");
+  EXPECT_NEAR(T.translation().z(), 0.3, 1e-12);
+  EXPECT_NEAR(rad2deg(yawOf(T.linear())), 90.0, 1e-9);
+  EXPECT_NE(urdfJointSnippet(T).find("xyz=\"0.1 0.2 0.3\""), std::string::npos);
+}
