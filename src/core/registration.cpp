@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace edgeloc {
 
@@ -34,6 +35,7 @@ void RegistrationOptions::validate() const {
         "RegistrationOptions.step_theta_final must not exceed step_theta_initial");
   if (max_iterations < 1)
     throw std::invalid_argument("RegistrationOptions.max_iterations must be at least 1");
+  if (restarts < 0) throw std::invalid_argument("RegistrationOptions.restarts must be >= 0");
 }
 
 bool segmentCrossesWalls(const std::vector<MapWall>& walls, const Eigen::Vector2d& a,
@@ -59,6 +61,10 @@ Registrar::Registrar(std::shared_ptr<const GlobalMap> map, std::shared_ptr<const
     : map_(std::move(map)), scorer_(std::move(scorer)), opt_(opt) {
   opt_.validate();
   if (!map_ || !scorer_) throw std::invalid_argument("Registrar: map and scorer are required");
+  if (opt_.cov_step_xy < 2.0 * scorer_->options().fast_resolution - 1e-12)
+    throw std::invalid_argument(
+        "RegistrationOptions.cov_step_xy must be at least two cells of the fast grid "
+        "(ScoreGridOptions.fast_resolution): a bilinear surface is flat inside a cell");
 }
 
 RegistrationResult Registrar::register2D(const std::vector<FloorPoint>& points,
@@ -122,6 +128,8 @@ RegistrationResult Registrar::climb(const std::vector<FloorPoint>& points, const
     return r;
   }
   double step = opt_.step_initial, tstep = opt_.step_theta_initial;
+  int restarts_left = opt_.restarts;
+  double round_start = best_s;
   while (r.iterations < opt_.max_iterations) {
     Pose2 nb_best = best;
     double nb_s = best_s;
@@ -144,7 +152,14 @@ RegistrationResult Registrar::climb(const std::vector<FloorPoint>& points, const
       ++r.iterations;
       continue;
     }
-    if (step <= opt_.step_final + eps && (fix_theta || tstep <= opt_.step_theta_final + eps)) break;
+    if (step <= opt_.step_final + eps && (fix_theta || tstep <= opt_.step_theta_final + eps)) {
+      // Iterated hill climbing: restart from the optimum with a medium step while it helps.
+      if (restarts_left-- <= 0 || best_s <= round_start) break;
+      round_start = best_s;
+      step = opt_.step_initial / 2.0;
+      tstep = opt_.step_theta_initial / 2.0;
+      continue;
+    }
     step = std::max(opt_.step_final, step / 2.0);
     tstep = std::max(opt_.step_theta_final, tstep / 2.0);
   }
@@ -204,19 +219,20 @@ Eigen::Matrix3d Registrar::covariance(const std::vector<FloorPoint>& points, con
   // Positive definite inverse with caps for unconstrained directions; theta is scaled by 1 m
   // so that the eigen-decomposition mixes comparable units.
   const Eigen::Vector3d cap(opt_.cov_max_std_xy, opt_.cov_max_std_xy, opt_.cov_max_std_theta);
+  const double min_cap = cap.head(n).minCoeff();
+  const double lam_min = 1.0 / (min_cap * min_cap * 1e4);
+  auto inverse_pd = [lam_min](const auto& Hn) {
+    using M = std::decay_t<decltype(Hn)>;
+    Eigen::SelfAdjointEigenSolver<M> es(Hn);
+    auto inv = es.eigenvalues().eval();
+    for (int i = 0; i < inv.size(); ++i) inv[i] = inv[i] > lam_min ? 1.0 / inv[i] : 1.0 / lam_min;
+    return M(es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose());
+  };
   Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-  {
-    const Eigen::MatrixXd Hn = H.topLeftCorner(n, n);
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Hn);
-    const double min_cap = cap.head(n).minCoeff();
-    Eigen::VectorXd inv(n);
-    for (int i = 0; i < n; ++i) {
-      const double lam = es.eigenvalues()[i];
-      inv[i] = lam > 1.0 / (min_cap * min_cap * 1e4) ? 1.0 / lam : min_cap * min_cap * 1e4;
-    }
-    const Eigen::MatrixXd Cn = es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
-    C.topLeftCorner(n, n) = Cn;
-  }
+  if (n == 2)
+    C.topLeftCorner<2, 2>() = inverse_pd(Eigen::Matrix2d(H.topLeftCorner<2, 2>()));
+  else
+    C = inverse_pd(H);
   for (int i = 0; i < n; ++i)
     if (C(i, i) > cap[i] * cap[i]) {
       const double s = cap[i] / std::sqrt(C(i, i));

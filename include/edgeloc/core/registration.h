@@ -29,13 +29,16 @@ struct RegistrationOptions {
   double step_theta_final = deg2rad(0.25);   ///< [rad]
   bool coarse_lattice = true;                ///< start from the best lattice pose of the window
   int max_iterations = 500;                  ///< hill-climbing moves at most
-  double cov_step_xy = 0.01;                 ///< finite-difference step of the Hessian [m]
-  double cov_step_theta = deg2rad(0.5);      ///< [rad]
-  double cov_log_floor = 0.05;               ///< eps of -log(eps + value / max) per point [-]
-  double cov_floor_theta = deg2rad(0.25);    ///< std floor of theta [rad]
-  double cov_max_std_xy = 2.0;               ///< std cap for unconstrained directions [m]
-  double cov_max_std_theta = 0.5;            ///< [rad]
-  double peak_ring_sigmas = 2.0;             ///< radius of the peak-shape ring [combined sigmas]
+  /// Finite-difference step of the Hessian [m]; at least two cells of the fast grid, since a
+  /// bilinear surface is flat inside a cell.
+  double cov_step_xy = 0.04;
+  double cov_step_theta = deg2rad(1.0);  ///< [rad]
+  int restarts = 2;             ///< climbs restarted from the optimum with a medium step (iterated)
+  double cov_log_floor = 0.05;  ///< eps of -log(eps + value / max) per point [-]
+  double cov_floor_theta = deg2rad(0.25);  ///< std floor of theta [rad]
+  double cov_max_std_xy = 2.0;             ///< std cap for unconstrained directions [m]
+  double cov_max_std_theta = 0.5;          ///< [rad]
+  double peak_ring_sigmas = 2.0;           ///< radius of the peak-shape ring [combined sigmas]
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
 };

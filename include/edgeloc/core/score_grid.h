@@ -32,7 +32,7 @@ struct ScoreGridOptions {
   double max_score = 10.0;        ///< peak of a Gaussian (thesis: 10)
   double cutoff_sigmas = 4.0;     ///< Gaussians are drawn out to this many sigmas
   double margin = 1.0;            ///< grid margin around the map bounds [m]
-  double fast_resolution = 0.02;  ///< cell of the blurred grid of the fast score [m]
+  double fast_resolution = 0.01;  ///< cell of the blurred grid of the fast score [m]
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
   /// sqrt(sigma_global^2 + sigma_local^2) [m]

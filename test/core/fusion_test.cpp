@@ -1,0 +1,126 @@
+// MapFuser (thesis step 5): odometry motion of old points, Mahalanobis pairing and
+// covariance-weighted averaging, unpaired points added, unseen points dropped.
+#include <gtest/gtest.h>
+
+#include "edgeloc/core/fusion.h"
+
+using namespace edgeloc;
+
+namespace {
+FloorPoint pt(double x, double y, double var = 1e-4, float score = 10.0f) {
+  FloorPoint p;
+  p.p = {x, y};
+  p.cov = Eigen::Matrix2d::Identity() * var;
+  p.score = score;
+  return p;
+}
+LocalMap lm(double stamp, std::vector<FloorPoint> pts) {
+  LocalMap m;
+  m.stamp = stamp;
+  m.points = std::move(pts);
+  return m;
+}
+}  // namespace
+
+TEST(Fusion, OldPointsMovedWithOdometryExactly) {
+  MapFuserOptions o;
+  o.min_observations = 1;
+  o.odom_noise_per_m = 0.0;
+  MapFuser f(o);
+  // A world point at (3, 1) in odom; the robot moves and turns between the maps.
+  const Eigen::Vector2d w(3.0, 1.0);
+  const Pose2 o0(0.0, 0.0, 0.0), o1(0.2, 0.05, deg2rad(10));
+  f.addLocalMap(lm(0.0, {pt((o0.inverse() * w).x(), (o0.inverse() * w).y())}), o0);
+  f.addLocalMap(lm(0.5, {}), o1);
+  const MatureMap m = f.mature();
+  ASSERT_EQ(m.points.size(), 1u);
+  const Eigen::Vector2d expect = o1.inverse() * w;
+  EXPECT_NEAR(m.points[0].p.x(), expect.x(), 1e-12);
+  EXPECT_NEAR(m.points[0].p.y(), expect.y(), 1e-12);
+  // Covariance rotated with the frame: an anisotropic one turns by -10 deg.
+  MapFuser g(o);
+  FloorPoint a = pt(2, 0);
+  a.cov << 4e-4, 0, 0, 1e-4;
+  g.addLocalMap(lm(0.0, {a}), o0);
+  g.addLocalMap(lm(0.5, {}), o1);
+  const Eigen::Matrix2d R = o1.rotation().transpose();
+  EXPECT_TRUE(g.mature().points[0].cov.isApprox(R * a.cov * R.transpose(), 1e-12));
+  EXPECT_EQ(m.stamp, 0.5);
+  EXPECT_EQ(m.maps_merged, 2u);
+  EXPECT_NEAR(m.distance_travelled, std::hypot(0.2, 0.05), 1e-12);
+}
+
+TEST(Fusion, PairsAveragedByCovarianceUnpairedAddedUnseenDropped) {
+  MapFuserOptions o;  // min_observations 2
+  o.odom_noise_per_m = 0.0;
+  MapFuser f(o);
+  const Pose2 id;
+  FloorPoint a = pt(2.0, 0.0, 1e-4), b = pt(2.02, 0.0, 3e-4);
+  f.addLocalMap(lm(0.0, {a, pt(3.0, 1.0)}), id);
+  f.addLocalMap(lm(0.3, {b, pt(1.0, -1.0)}), id);
+  // Only one map held: everything is published.
+  MapFuser single(o);
+  single.addLocalMap(lm(0.0, {a, pt(3.0, 1.0)}), id);
+  EXPECT_EQ(single.mature().points.size(), 2u);
+
+  const MatureMap m = f.mature();
+  ASSERT_EQ(m.points.size(), 1u) << "the two unpaired points were seen once only";
+  // Information-weighted mean: (2/1e-4 + 2.02/3e-4) / (1/1e-4 + 1/3e-4) = 2.005.
+  EXPECT_NEAR(m.points[0].p.x(), 2.005, 1e-9);
+  EXPECT_NEAR(m.points[0].cov(0, 0), 1.0 / (1.0 / 1e-4 + 1.0 / 3e-4), 1e-12);
+  EXPECT_EQ(m.points[0].observations, 2u);
+
+  // With min_observations 1 the unpaired points are added.
+  MapFuserOptions o1 = o;
+  o1.min_observations = 1;
+  MapFuser g(o1);
+  g.addLocalMap(lm(0.0, {a, pt(3.0, 1.0)}), id);
+  g.addLocalMap(lm(0.3, {b, pt(1.0, -1.0)}), id);
+  EXPECT_EQ(g.mature().points.size(), 3u);
+}
+
+TEST(Fusion, GateRefusesFarPairsAndPairsOneToOne) {
+  MapFuserOptions o;
+  o.min_observations = 1;
+  const auto fused = fusePointSets({{pt(0, 0)}, {pt(0.1, 0.0), pt(0.005, 0.0)}}, o);
+  // sigma 1 cm each: 0.1 m is 7 sigma (refused), 5 mm is inside; one-to-one: 2 points.
+  ASSERT_EQ(fused.size(), 2u);
+  EXPECT_NEAR(fused[0].p.x(), 0.0025, 1e-9);
+  EXPECT_EQ(fused[0].observations, 2u);
+  EXPECT_EQ(fused[1].observations, 1u);
+}
+
+TEST(Fusion, KeepsLastMapsWithinTravelAndHeading) {
+  MapFuserOptions o;
+  MapFuser f(o);
+  for (int i = 0; i < 5; ++i) f.addLocalMap(lm(i * 0.5, {pt(2, 0)}), Pose2(0.1 * i, 0, 0));
+  EXPECT_EQ(f.mapsHeld(), 3u);
+  f.addLocalMap(lm(3.0, {pt(2, 0)}), Pose2(1.0, 0, 0));  // a 0.6 m jump: older maps go
+  EXPECT_EQ(f.mapsHeld(), 1u);
+  HeadingObs h;
+  h.valid = true;
+  h.stamp = 2.9;
+  h.heading = 0.05;
+  f.addHeading(h);
+  HeadingObs far = h;
+  far.stamp = 1.0;
+  far.heading = 0.2;
+  f.addHeading(far);
+  const MatureMap m = f.mature();
+  EXPECT_TRUE(m.heading.valid);
+  EXPECT_DOUBLE_EQ(m.heading.heading, 0.05);
+  EXPECT_THROW(f.addLocalMap(lm(1.0, {}), Pose2()), std::invalid_argument);
+  const FloatGrid g = f.scoreGrid();
+  EXPECT_NEAR(sampleBilinear(g, 2.0, 0.0), 10.0, 0.15);
+}
+
+TEST(Fusion, ValidateNamesField) {
+  MapFuserOptions o;
+  o.max_travel = 0;
+  try {
+    MapFuser f(o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_travel"), std::string::npos);
+  }
+}
