@@ -143,8 +143,9 @@ TEST(World, Mmw4fCorridorHasEdgesEveryTwoMetresOnBothSides) {
       if (std::abs(e.p.y() - 2.0) < 0.2) ++north;
     }
     EXPECT_GE(south, 1) << "no edge on the south wall in x [" << x0 << ", " << x0 + 2 << ")";
-    if (x0 >= 2.0)
+    if (x0 >= 2.0) {
       EXPECT_GE(north, 1) << "no edge on the north wall in x [" << x0 << ", " << x0 + 2 << ")";
+    }
   }
   // Unmapped furniture is skipped: the chair at (4.8, 0.3) gives no edge near it.
   for (const MapEdge& e : m.edges) EXPECT_GT((e.p - Eigen::Vector2d(4.8, 0.3)).norm(), 0.2);
