@@ -125,6 +125,9 @@ int main(int argc, char** argv) {
                           dir + "visp_eye_in_hand/franka_camera.xml", fb, progress);
     const CameraInfo fcam = loadIntrinsics(dir + "visp_eye_in_hand/franka_camera.xml");
     const auto he = calibrateWheelEye(stations, WheelEyeOptions(), &fcam);
+    WheelEyeOptions wr;
+    wr.refine_reprojection = true;
+    const auto her = calibrateWheelEye(stations, wr, &fcam);
     Eigen::Isometry3d ref = Eigen::Isometry3d::Identity();
     const Eigen::Vector3d tu(0.00178, 0.00917, 1.58178);
     ref.linear() = Eigen::AngleAxisd(tu.norm(), tu.normalized()).matrix();
@@ -132,13 +135,13 @@ int main(int argc, char** argv) {
     // The published eMc is ViSP's AX=XB solution: compare ours (same solver) with it, and
     // report how far the reprojection refinement moves it.
     const PoseError fe = poseError(he.effector_T_cam_visp, ref);
-    const PoseError fr = poseError(he.effector_T_cam, ref);
+    const PoseError fr = poseError(her.effector_T_cam, ref);
     rows.push_back({"franka eMc (ViSP AX=XB) rotation vs published", fe.rot_deg, 0.05, "deg"});
     rows.push_back({"franka eMc (ViSP AX=XB) translation vs published", fe.trans_mm, 0.5, "mm"});
     const Eigen::Vector3d t = he.effector_T_cam_visp.translation(),
                           r = thetaU(he.effector_T_cam_visp.linear());
-    const Eigen::Vector3d tr = he.effector_T_cam.translation(),
-                          rr = thetaU(he.effector_T_cam.linear());
+    const Eigen::Vector3d tr = her.effector_T_cam.translation(),
+                          rr = thetaU(her.effector_T_cam.linear());
     Json jf;
     jf.add("translation_m", std::vector<double>{t.x(), t.y(), t.z()})
         .add("thetau_rad", std::vector<double>{r.x(), r.y(), r.z()})
@@ -148,7 +151,9 @@ int main(int argc, char** argv) {
         .add("refined_thetau_rad", std::vector<double>{rr.x(), rr.y(), rr.z()})
         .add("refined_vs_published_rotation_deg", fr.rot_deg)
         .add("refined_vs_published_translation_mm", fr.trans_mm)
-        .add("refined_reprojection_rms_px", he.reprojection_rms_px)
+        .add("refined_reprojection_rms_px", her.reprojection_rms_px)
+        .add("refined_residual_rotation_deg", her.residual_rotation_deg)
+        .add("refined_residual_translation_mm", her.residual_translation_mm)
         .add("residual_rotation_deg", he.residual_rotation_deg)
         .add("residual_translation_mm", he.residual_translation_mm)
         .add("stations_used", he.stations_used);
@@ -211,7 +216,7 @@ int main(int argc, char** argv) {
       std::printf(
           "franka refined (reprojection LM): t = (%.5f, %.5f, %.5f) m, %.3f deg / %.2f mm "
           "from published, reprojection %.3f px\n",
-          tr.x(), tr.y(), tr.z(), fr.rot_deg, fr.trans_mm, he.reprojection_rms_px);
+          tr.x(), tr.y(), tr.z(), fr.rot_deg, fr.trans_mm, her.reprojection_rms_px);
       std::printf(
           "simulated B21: %d stations, ViSP AX=XB alone %.3f deg / %.2f mm, refined "
           "%.3f deg / %.2f mm\n",

@@ -34,7 +34,9 @@ const char* kHelp =
     "  --intrinsics FILE   ViSP camera XML or camera_info YAML (distortion is undone)\n"
     "Options:\n"
     "  --pattern chessboard|circles, --size COLSxROWS (9x6), --square M (0.025)\n"
-    "  --no-refine         ViSP's AX=XB solution only (no reprojection refinement)\n"
+    "  --refine, --no-refine   after ViSP's AX=XB, refine X and the board pose jointly on the\n"
+    "                      reprojection error (trusts B exactly). Default: on with --pan-tilt\n"
+    "                      (encoder angles), off with --poses (a robot arm's pose errors)\n"
     "  --out DIR           output directory (default .): head.yaml (tilt_to_left_optical = X),\n"
     "                      wheel_eye_joint.urdf (joint snippet), eMc.yaml (vpPoseVector)\n"
     "  --json              print the result as JSON on stdout (progress on stderr)\n"
@@ -57,7 +59,7 @@ int main(int argc, char** argv) {
     ArgParser a(
         argc, argv,
         {"intrinsics", "pan-tilt", "head", "images", "poses", "pattern", "size", "square", "out"},
-        {"json", "no-refine"});
+        {"json", "no-refine", "refine"});
     intrinsics = a.get("intrinsics");
     pan_tilt = a.get("pan-tilt");
     images = a.get("images");
@@ -69,7 +71,10 @@ int main(int argc, char** argv) {
     pattern.type = parsePatternType(a.get("pattern", "chessboard"));
     parseBoardSize(a.get("size", "9x6"), pattern.cols, pattern.rows);
     pattern.square = a.getDouble("square", 0.025);
-    opts.refine_reprojection = !a.has("no-refine");
+    if (a.has("refine") && a.has("no-refine"))
+      throw std::invalid_argument("--refine and --no-refine exclude each other");
+    // Pan-tilt encoders through the head model give exact B: refine by default there.
+    opts.refine_reprojection = a.has("refine") || (!pan_tilt.empty() && !a.has("no-refine"));
     out_dir = a.get("out", ".");
     json = a.has("json");
     pattern.validate();
@@ -122,6 +127,10 @@ int main(int argc, char** argv) {
       std::cerr << "[" << i + 1 << "/" << files.size() << "] " << baseName(files[i])
                 << ": board at " << s.cam_T_board.translation().norm() << " m\n";
     }
+    if (st.size() < files.size() && static_cast<int>(st.size()) < opts.min_stations)
+      throw std::runtime_error("pattern found in only " + std::to_string(st.size()) + " of " +
+                               std::to_string(files.size()) +
+                               " images; check --pattern, --size and --square");
     const WheelEyeResult r = calibrateWheelEye(st, opts, &cam);
     head.tilt_to_left_optical = r.effector_T_cam;
     ::mkdir(out_dir.c_str(), 0755);

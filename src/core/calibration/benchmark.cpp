@@ -104,7 +104,9 @@ SimulatedWheelEye simulateB21WheelEye(const std::vector<double>& pans,
   cam.P.leftCols<3>() = cam.K;
   o.camera = cam;
   const auto st = generateSyntheticWheelEye(o);
-  s.result = calibrateWheelEye(st, WheelEyeOptions(), &cam);
+  WheelEyeOptions wo;
+  wo.refine_reprojection = true;  // B is exact here (simulated encoders)
+  s.result = calibrateWheelEye(st, wo, &cam);
   s.estimate = s.result.effector_T_cam;
   s.error = poseError(s.estimate, s.truth);
   s.error_visp = poseError(s.result.effector_T_cam_visp, s.truth);

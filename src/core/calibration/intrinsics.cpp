@@ -326,9 +326,11 @@ void saveVispCameraXml(const std::string& path, const IntrinsicsResult& r,
   c1.initPersProjWithDistortion(r.visp.px, r.visp.py, r.visp.u0, r.visp.v0, r.visp.kud, r.visp.kdu);
   const unsigned w = static_cast<unsigned>(r.camera.width),
                  h = static_cast<unsigned>(r.camera.height);
-  if (xml.save(c0, path, camera_name, w, h) != vpXmlParserCamera::SEQUENCE_OK ||
-      xml.save(c1, path, camera_name, w, h) != vpXmlParserCamera::SEQUENCE_OK)
-    throw std::runtime_error(path + ": cannot write ViSP camera XML");
+  const bool ok = silenced([&] {
+    return xml.save(c0, path, camera_name, w, h) == vpXmlParserCamera::SEQUENCE_OK &&
+           xml.save(c1, path, camera_name, w, h) == vpXmlParserCamera::SEQUENCE_OK;
+  });
+  if (!ok) throw std::runtime_error(path + ": cannot write ViSP camera XML");
 }
 
 CameraInfo loadIntrinsics(const std::string& path) {

@@ -37,8 +37,10 @@ struct WheelEyeOptions {
   double min_axis_spread_deg = 10.0;  ///< [deg] largest angle between two motion axes
   /// After ViSP's AX=XB solution, refine X and the board pose in the base frame jointly by
   /// Levenberg-Marquardt on the reprojection error of all stations (needs a camera and the
-  /// stations' image points; the statistically efficient estimate under pixel noise).
-  bool refine_reprojection = true;
+  /// stations' image points; the statistically efficient estimate under pixel noise when B is
+  /// exact, e.g. pan-tilt encoders through a kinematic model). Off by default: it trusts B
+  /// fully, and on a real arm with pose errors it can move X away (see docs/calibration.md).
+  bool refine_reprojection = false;
   void validate() const;
 };
 
