@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <sstream>
 #include <stdexcept>
 
@@ -98,12 +99,14 @@ EdgeStereoStatus EdgeStereoProcessor::checkInput(const cv::Mat& left, const cv::
 EdgeStereoResult EdgeStereoProcessor::process(const cv::Mat& left, const cv::Mat& right,
                                               const StereoModel& m,
                                               const Eigen::Isometry3d& T) const {
-  using clock = std::chrono::steady_clock;
-  auto ms = [](clock::time_point a, clock::time_point b) {
-    return std::chrono::duration<double, std::milli>(b - a).count();
+  auto cpu_ms = []() {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
   };
   EdgeStereoResult r;
-  const auto t0 = clock::now();
+  const auto w0 = std::chrono::steady_clock::now();
+  const double t0 = cpu_ms();
   r.status = checkInput(left, right, m, T, &r.message);
   if (!r.ok()) return r;
   const Intrinsics K{m.fx, m.fy, m.cx, m.cy};
@@ -111,14 +114,14 @@ EdgeStereoResult EdgeStereoProcessor::process(const cv::Mat& left, const cv::Mat
   const Eigen::Vector3d up = R_base_cam.transpose() * Eigen::Vector3d::UnitZ();
 
   const std::vector<Segment> ls = detectSegments(left, options_.edges);
-  const auto t1 = clock::now();
+  const double t1 = cpu_ms();
   const std::vector<Segment> rs = detectSegments(right, options_.edges);
-  const auto t2 = clock::now();
+  const double t2 = cpu_ms();
   r.left_segments = int(ls.size());
   r.right_segments = int(rs.size());
 
   r.heading = estimateHeading(ls, K, R_base_cam, options_.heading);
-  const auto t3 = clock::now();
+  const double t3 = cpu_ms();
 
   // Vertical groups for matching: with a valid heading, the refined vertical direction (it
   // corrects a slightly wrong tf tilt); otherwise the tf prior with its looser tolerance.
@@ -137,12 +140,14 @@ EdgeStereoResult EdgeStereoProcessor::process(const cv::Mat& left, const cv::Mat
   }
   r.matches = matchVerticalSegments(r.left_vertical, r.right_vertical, m, options_.stereo);
   r.floor_points = floorPoints(r.matches, r.left_vertical, T, options_.stereo);
-  const auto t4 = clock::now();
-  r.times.edges_left = ms(t0, t1);
-  r.times.edges_right = ms(t1, t2);
-  r.times.vanishing = ms(t2, t3);
-  r.times.matching = ms(t3, t4);
-  r.times.total = ms(t0, t4);
+  const double t4 = cpu_ms();
+  r.times.edges_left = t1 - t0;
+  r.times.edges_right = t2 - t1;
+  r.times.vanishing = t3 - t2;
+  r.times.matching = t4 - t3;
+  r.times.total = t4 - t0;
+  r.times.total_wall =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
   return r;
 }
 

@@ -8,13 +8,16 @@
 // -10..10 deg), pan (-0.3..0.3 rad) and tilt (0..0.15 rad); replace makePair() by rendered or
 // recorded pairs when they exist. Real images: the York Urban training images (edges, Manhattan
 // frame without prior, heading with the true vertical as the gravity prior).
-// Timings are medians over the pairs of the fastest of --repeats runs (default 3) per pair,
-// single-threaded OpenCV by default (--threads 1).
+// Timings are CPU time of the calling thread (the cost on one core; wall-clock on a shared
+// machine measures its load), medians over the pairs of the fastest of --repeats runs (default 3)
+// per pair, single-threaded OpenCV by default (--threads 1); the wall-clock median of the whole
+// step is reported too (edge_stereo_wall_ms_median).
 #include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <opencv2/calib3d.hpp>
@@ -30,13 +33,17 @@
 #include "edgeloc/core/synthetic_corridor.h"
 
 using namespace edgeloc;
-using clk = std::chrono::steady_clock;
 
 namespace {
 
-double msSince(clk::time_point t0) {
-  return std::chrono::duration<double, std::milli>(clk::now() - t0).count();
+// CPU time of the calling thread [ms]: the cost on one core, not the scheduler's delays on a
+// shared machine (OpenCV runs single-threaded here, in the calling thread).
+double cpuMs() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
+double msSince(double t0) { return cpuMs() - t0; }
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -125,7 +132,8 @@ int main(int argc, char** argv) {
 
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(0.0, 1.0);
-  std::vector<double> t_el, t_er, t_vp, t_match, t_total, t_sgbm, head_err, roll_err, pitch_err;
+  std::vector<double> t_wall, t_el, t_er, t_vp, t_match, t_total, t_sgbm, head_err, roll_err,
+      pitch_err;
   int n_valid = 0, n_match = 0, n_correct = 0, n_truth_visible = 0;
   std::vector<double> floor_err;
   for (int k = 0; k < pairs; ++k) {
@@ -160,10 +168,11 @@ int main(int argc, char** argv) {
     t_vp.push_back(r.times.vanishing);
     t_match.push_back(r.times.matching);
     t_total.push_back(r.times.total);
+    t_wall.push_back(r.times.total_wall);
     double best_sgbm = 1e30;
     for (int rep = 0; rep < repeats; ++rep) {
       cv::Mat disp;
-      const auto ts = clk::now();
+      const double ts = cpuMs();
       sgbm->compute(L, R, disp);
       best_sgbm = std::min(best_sgbm, msSince(ts));
     }
@@ -236,13 +245,13 @@ int main(int argc, char** argv) {
         double te = 1e30, tf = 1e30, th = 1e30;
         std::vector<Segment> segs;
         for (int rep = 0; rep < repeats; ++rep) {
-          auto t0 = clk::now();
+          double t0 = cpuMs();
           segs = detectSegments(img, opt.edges);
           te = std::min(te, msSince(t0));
-          t0 = clk::now();
+          t0 = cpuMs();
           estimateManhattanFrame(segs, K, mo);
           tf = std::min(tf, msSince(t0));
-          t0 = clk::now();
+          t0 = cpuMs();
           estimateHeading(segs, K, R_base_cam, opt.heading);
           th = std::min(th, msSince(t0));
         }
@@ -266,7 +275,8 @@ int main(int argc, char** argv) {
         "\"edges_left_ms_median\": %.3f, "
         "\"edges_right_ms_median\": %.3f, \"vanishing_ms_median\": %.3f, "
         "\"matching_ms_median\": %.3f, \"edge_stereo_ms_median\": %.3f, "
-        "\"edge_stereo_ms_p90\": %.3f, \"sgbm_ms_median\": %.3f, \"sgbm_ratio\": %.2f, "
+        "\"edge_stereo_ms_p90\": %.3f, \"edge_stereo_wall_ms_median\": %.3f, \"sgbm_ms_median\": "
+        "%.3f, \"sgbm_ratio\": %.2f, "
         "\"heading_valid_fraction\": %.3f, \"heading_err_deg_median\": %.3f, "
         "\"heading_err_deg_max\": %.3f, \"roll_err_deg_median\": %.3f, "
         "\"pitch_err_deg_median\": %.3f, \"floor_points_per_pair\": %.2f, "
@@ -274,8 +284,8 @@ int main(int argc, char** argv) {
         "\"floor_err_cm_median\": %.2f, \"yud_images\": %d, \"yud_edges_ms_median\": %.3f, "
         "\"yud_manhattan_ms_median\": %.3f, \"yud_heading_ms_median\": %.3f}\n",
         pairs, repeats, toString(opt.edges.detector), threads, median(t_el), median(t_er),
-        median(t_vp), median(t_match), es, percentile(t_total, 0.9), sg, es > 0 ? sg / es : 0.0,
-        double(n_valid) / pairs, median(head_err),
+        median(t_vp), median(t_match), es, percentile(t_total, 0.9), median(t_wall), sg,
+        es > 0 ? sg / es : 0.0, double(n_valid) / pairs, median(head_err),
         head_err.empty() ? 0.0 : *std::max_element(head_err.begin(), head_err.end()),
         median(roll_err), median(pitch_err), double(n_match) / pairs,
         double(n_truth_visible) / pairs, precision, median(floor_err), y_images, median(y_edges),
@@ -287,7 +297,8 @@ int main(int argc, char** argv) {
         "  edges left %.2f ms, edges right %.2f ms, vanishing point %.2f ms, matching + "
         "triangulation %.2f ms\n",
         median(t_el), median(t_er), median(t_vp), median(t_match));
-    std::printf("  whole step %.2f ms (p90 %.2f); StereoSGBM %.2f ms: %.1fx faster\n", es,
+    std::printf("  wall-clock median of the whole step %.2f ms\n", median(t_wall));
+    std::printf("  whole step %.2f ms CPU (p90 %.2f); StereoSGBM %.2f ms: %.1fx faster\n", es,
                 percentile(t_total, 0.9), sg, es > 0 ? sg / es : 0.0);
     std::printf(
         "  heading valid %d/%d, error median %.3f deg max %.3f deg; roll err %.3f, pitch "

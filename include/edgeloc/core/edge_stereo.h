@@ -40,9 +40,11 @@ enum class EdgeStereoStatus {
 };
 const char* toString(EdgeStereoStatus s);
 
-/// Wall-clock time of each stage [ms].
+/// Time of each stage [ms]: CPU time of the calling thread (what the step costs on one core,
+/// independent of other load on the machine); total_wall is the wall-clock time of process().
 struct EdgeStereoTimes {
   double edges_left = 0, edges_right = 0, vanishing = 0, matching = 0, total = 0;
+  double total_wall = 0;
 };
 
 struct EdgeStereoResult {
@@ -55,10 +57,10 @@ struct EdgeStereoResult {
   /// hypothesis, if any.
   GroupedSegments left_groups;
   std::vector<Segment> left_vertical, right_vertical;  ///< inputs of the matcher
-  HeadingObservation heading;
-  std::vector<StereoMatch> matches;           ///< indices refer to left_vertical / right_vertical
-  std::vector<FloorPoint> floor_points;       ///< one per match, same order
-  int left_segments = 0, right_segments = 0;  ///< detected before grouping
+  HeadingEstimate heading;
+  std::vector<StereoMatch> matches;             ///< indices refer to left_vertical / right_vertical
+  std::vector<VerticalEdgePoint> floor_points;  ///< one per match, same order
+  int left_segments = 0, right_segments = 0;    ///< detected before grouping
   EdgeStereoTimes times;
 };
 
