@@ -2,10 +2,15 @@
 // a simulated B21 pan-tilt calibration with known X, the degenerate pan-only motion, and
 // messages on malformed pose files.
 #include <gtest/gtest.h>
+
 #include <sys/stat.h>
+#include <Eigen/Core>
 
 #include <cstdlib>
 #include <fstream>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "edgeloc/core/calibration/benchmark.h"
 #include "edgeloc/core/geometry.h"
@@ -151,4 +156,75 @@ TEST(CalibrationWheelEye, PoseFilesNameTheLine) {
   EXPECT_NEAR(T.translation().z(), 0.3, 1e-12);
   EXPECT_NEAR(rad2deg(yawOf(T.linear())), 90.0, 1e-9);
   EXPECT_NE(urdfJointSnippet(T).find("xyz=\"0.1 0.2 0.3\""), std::string::npos);
+}
+
+// End to end on rendered images: a chessboard seen through the B21 head at pan/tilt stations,
+// written with a pan-tilt pose file, detected, and solved as calibrate_wheel_eye --pan-tilt does.
+TEST(CalibrationWheelEye, RenderedPanTiltImages) {
+  HeadGeometry head = nominalB21Head();
+  head.tilt_to_left_optical =
+      head.tilt_to_left_optical * makeIsometry(0.01, 0.006, -0.012, 0.02, -0.015, 0.01);
+  CameraInfo cam;
+  cam.width = 640;
+  cam.height = 480;
+  cam.K << 525, 0, 319.5, 0, 525, 239.5, 0, 0, 1;
+  cam.D.assign(5, 0.0);
+  cam.P.leftCols<3>() = cam.K;
+  PatternOptions board;
+  board.square = 0.05;
+  // Texture: (cols+1) x (rows+1) squares of S px with a one-square white margin.
+  const int S = 40, M = S;
+  cv::Mat tex(2 * M + (board.rows + 1) * S, 2 * M + (board.cols + 1) * S, CV_8U, cv::Scalar(255));
+  for (int r = 0; r <= board.rows; ++r)
+    for (int c = 0; c <= board.cols; ++c)
+      if ((r + c) % 2 == 0) tex(cv::Rect(M + c * S, M + r * S, S, S)).setTo(0);
+  const double k = board.square / S;
+  Eigen::Matrix3d A;
+  A << k, 0, -(M + S - 0.5) * k, 0, k, -(M + S - 0.5) * k, 0, 0, 1;
+  const Eigen::Isometry3d cam0 = head.baseToLeftOptical(0, 0);
+  const Eigen::Isometry3d W =
+      cam0 * Eigen::Translation3d(-4 * board.square, -2.5 * board.square, 0.9);
+  const std::string d = tempDir();
+  std::ofstream poses(d + "/stations.txt");
+  poses << "# image pan tilt [rad]\n";
+  int n = 0;
+  for (double pan : {-0.2, 0.0, 0.2})
+    for (double tilt : {-0.15, 0.0, 0.15}) {
+      const Eigen::Isometry3d cMo = head.baseToLeftOptical(pan, tilt).inverse() * W;
+      Eigen::Matrix3d Rt;
+      Rt.col(0) = cMo.linear().col(0);
+      Rt.col(1) = cMo.linear().col(1);
+      Rt.col(2) = cMo.translation();
+      const Eigen::Matrix3d H = cam.K * Rt * A;
+      cv::Mat Hc, img;
+      cv::eigen2cv(H, Hc);
+      cv::warpPerspective(tex, img, Hc, cv::Size(640, 480), cv::INTER_AREA, cv::BORDER_CONSTANT,
+                          cv::Scalar(128));
+      const std::string name = "st" + std::to_string(++n) + ".png";
+      cv::imwrite(d + "/" + name, img);
+      poses << name << " " << pan << " " << tilt << "\n";
+    }
+  poses.close();
+  std::vector<WheelEyeStation> st;
+  for (const auto& rec : loadPanTiltFile(d + "/stations.txt")) {
+    View v;
+    std::string why;
+    ASSERT_TRUE(detectPattern(rec.image, board, v, &why)) << why;
+    WheelEyeStation s;
+    s.name = rec.image;
+    s.base_T_effector = head.baseToTilt(rec.pan, rec.tilt);
+    s.cam_T_board = estimateBoardPose(v, cam);
+    s.board_center = 0.5 * (v.object_points.front() + v.object_points.back());
+    s.image_points = v.image_points;
+    s.object_points = v.object_points;
+    st.push_back(s);
+  }
+  ASSERT_EQ(st.size(), 9u);
+  WheelEyeOptions o;
+  o.refine_reprojection = true;
+  const auto r = calibrateWheelEye(st, o, &cam);
+  const PoseError e = poseError(r.effector_T_cam, head.tilt_to_left_optical);
+  EXPECT_LT(e.rot_deg, 0.1);
+  EXPECT_LT(e.trans_mm, 2.0);
+  EXPECT_LT(r.reprojection_rms_px, 0.5);
 }
