@@ -1,1 +1,13 @@
-<library path="lib/libedgeloc_nodelets"></library>
+<library path="lib/libedgeloc_nodelets">
+  <class name="edgeloc/EdgeStereo" type="edgeloc::EdgeStereoNodelet" base_class_type="nodelet::Nodelet">
+    <description>Manhattan edges, vanishing-point heading and stereo vertical edges of a rectified
+      stereo pair: publishes the heading observation, the local edge map, a debug image and markers.</description>
+  </class>
+  <class name="edgeloc/MapFusion" type="edgeloc::MapFusionNodelet" base_class_type="nodelet::Nodelet">
+    <description>Fuses the last local edge maps with odometry into the mature local map.</description>
+  </class>
+  <class name="edgeloc/Localization" type="edgeloc::LocalizationNodelet" base_class_type="nodelet::Nodelet">
+    <description>Registers mature local maps on the global map, global localization, and the
+      retroactive map -> odom correction on tf.</description>
+  </class>
+</library>

@@ -127,17 +127,18 @@ std::vector<StereoMatch> matchVerticalSegments(const std::vector<Segment>& left,
   return out;
 }
 
-std::vector<FloorPoint> floorPoints(const std::vector<StereoMatch>& matches,
-                                    const std::vector<Segment>& left, const Eigen::Isometry3d& T,
-                                    const StereoMatchOptions& o) {
+std::vector<VerticalEdgePoint> floorPoints(const std::vector<StereoMatch>& matches,
+                                           const std::vector<Segment>& left,
+                                           const Eigen::Isometry3d& T,
+                                           const StereoMatchOptions& o) {
   o.validate();
-  std::vector<FloorPoint> out;
+  std::vector<VerticalEdgePoint> out;
   out.reserve(matches.size());
   const Eigen::Matrix3d R = T.linear();
   for (const auto& mt : matches) {
     if (mt.left < 0 || mt.left >= int(left.size())) continue;
     const Segment& s = left[mt.left];
-    FloorPoint f;
+    VerticalEdgePoint f;
     const Eigen::Vector3d pm = T * mt.mid, pt = T * mt.top, pb = T * mt.bottom;
     f.xy = pm.head<2>();
     f.covariance = (R * mt.mid_covariance * R.transpose()).topLeftCorner<2, 2>();

@@ -253,10 +253,10 @@ Eigen::Vector2d cameraRollPitchFromUp(const Eigen::Vector3d& up_cam) {
   return Eigen::Vector2d(roll, pitch);
 }
 
-HeadingObservation estimateHeading(const std::vector<Segment>& segments, const Intrinsics& K,
-                                   const Eigen::Matrix3d& R_base_cam, const HeadingOptions& o) {
+HeadingEstimate estimateHeading(const std::vector<Segment>& segments, const Intrinsics& K,
+                                const Eigen::Matrix3d& R_base_cam, const HeadingOptions& o) {
   o.validate();
-  HeadingObservation h;
+  HeadingEstimate h;
   const Eigen::Vector3d up = (R_base_cam.transpose() * Eigen::Vector3d::UnitZ()).normalized();
   const Eigen::Vector3d vp_up = K.project(up);
   const double sin_vtol = std::sin(o.vertical_tolerance);

@@ -128,8 +128,8 @@ TEST(StereoEdges, FloorPointsInBaseLinkWithScore) {
   ASSERT_EQ(matches.size(), 2u);
   const auto fp = floorPoints(matches, L, T, o);
   ASSERT_EQ(fp.size(), 2u);
-  const FloorPoint& f = matches[0].left == 0 ? fp[0] : fp[1];
-  const FloorPoint& g = matches[0].left == 0 ? fp[1] : fp[0];
+  const VerticalEdgePoint& f = matches[0].left == 0 ? fp[0] : fp[1];
+  const VerticalEdgePoint& g = matches[0].left == 0 ? fp[1] : fp[0];
   EXPECT_NEAR(f.xy.x(), 2.55, 1e-6);
   EXPECT_NEAR(f.xy.y(), -0.4, 1e-6);
   EXPECT_NEAR(f.z_bottom, 0.2, 1e-6);

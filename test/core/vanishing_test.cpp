@@ -123,7 +123,7 @@ TEST(Vanishing, HeadingOfTiltedPannedCamera) {
   Eigen::Matrix3d R;
   R.col(0) = R_cam_manh.col(2), R.col(1) = R_cam_manh.col(0), R.col(2) = R_cam_manh.col(1);
   const auto segs = syntheticLines(R, 20, 15, 0.4, 9);
-  const HeadingObservation h = estimateHeading(segs, kK, R_base_cam, HeadingOptions());
+  const HeadingEstimate h = estimateHeading(segs, kK, R_base_cam, HeadingOptions());
   ASSERT_TRUE(h.valid) << h.reason;
   EXPECT_NEAR(rad2deg(h.heading), 7.0, 0.15);
   EXPECT_GT(h.variance, 0.0);
@@ -132,7 +132,7 @@ TEST(Vanishing, HeadingOfTiltedPannedCamera) {
   EXPECT_NEAR(h.camera_roll, 0.0, deg2rad(0.2));
   EXPECT_GE(h.supporting_lines, 50);
   // A tf prior that is off by 1 deg in tilt is corrected by the image.
-  const HeadingObservation h2 =
+  const HeadingEstimate h2 =
       estimateHeading(segs, kK, baseToCamera(pan, tilt + deg2rad(1.0), 0.0), HeadingOptions());
   ASSERT_TRUE(h2.valid) << h2.reason;
   EXPECT_NEAR(rad2deg(h2.heading), 7.0, 0.3);
@@ -143,11 +143,11 @@ TEST(Vanishing, NoHeadingFromClutterOrTooFewEdges) {
   const Eigen::Matrix3d R_base_cam = baseToCamera(0, 0, 0);
   // People and clutter: random segments only.
   const auto clutter = syntheticLines(Eigen::Matrix3d::Identity(), 0, 150, 0.3, 4);
-  const HeadingObservation h = estimateHeading(clutter, kK, R_base_cam, HeadingOptions());
+  const HeadingEstimate h = estimateHeading(clutter, kK, R_base_cam, HeadingOptions());
   EXPECT_FALSE(h.valid);
   EXPECT_FALSE(h.reason.empty());
   // Two segments are not evidence.
-  const HeadingObservation h2 = estimateHeading(
+  const HeadingEstimate h2 = estimateHeading(
       std::vector<Segment>(clutter.begin(), clutter.begin() + 2), kK, R_base_cam, HeadingOptions());
   EXPECT_FALSE(h2.valid);
   EXPECT_FALSE(estimateHeading({}, kK, R_base_cam, HeadingOptions()).valid);

@@ -64,7 +64,7 @@ struct StereoMatch {
 };
 
 /// A vertical edge on the floor plane of base_link.
-struct FloorPoint {
+struct VerticalEdgePoint {
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();          ///< base_link x, y [m]
   Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();  ///< of xy [m^2]
   double contrast = 0;                                   ///< left segment's contrast [grey levels]
@@ -83,9 +83,9 @@ std::vector<StereoMatch> matchVerticalSegments(const std::vector<Segment>& left,
                                                const StereoMatchOptions& options);
 
 /// Floor points of the matches; base_to_left_optical maps left optical coordinates into base_link.
-std::vector<FloorPoint> floorPoints(const std::vector<StereoMatch>& matches,
-                                    const std::vector<Segment>& left,
-                                    const Eigen::Isometry3d& base_to_left_optical,
-                                    const StereoMatchOptions& options);
+std::vector<VerticalEdgePoint> floorPoints(const std::vector<StereoMatch>& matches,
+                                           const std::vector<Segment>& left,
+                                           const Eigen::Isometry3d& base_to_left_optical,
+                                           const StereoMatchOptions& options);
 
 }  // namespace edgeloc

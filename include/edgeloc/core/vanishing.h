@@ -80,7 +80,7 @@ struct HeadingOptions {
 };
 
 /// Heading of base_link from one image.
-struct HeadingObservation {
+struct HeadingEstimate {
   bool valid = false;
   std::string reason;  ///< why not valid (empty when valid)
   /// Yaw of base_link relative to the nearest Manhattan axis [rad], in (-pi/4, pi/4]: with a
@@ -100,9 +100,8 @@ struct HeadingObservation {
 /// base_link (base_link z must be up, i.e. a gravity-aligned base; pass the rotation relative to
 /// a gravity-aligned frame otherwise). The camera's roll, pitch and pan come from it, so a tilted
 /// or panned camera still yields the base heading.
-HeadingObservation estimateHeading(const std::vector<Segment>& segments, const Intrinsics& K,
-                                   const Eigen::Matrix3d& R_base_cam,
-                                   const HeadingOptions& options);
+HeadingEstimate estimateHeading(const std::vector<Segment>& segments, const Intrinsics& K,
+                                const Eigen::Matrix3d& R_base_cam, const HeadingOptions& options);
 
 /// Camera roll and pitch [rad] (REP-103 body axes x forward = optical z, y left, z up) from the
 /// up direction in the optical frame.

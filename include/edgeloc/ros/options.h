@@ -1,0 +1,22 @@
+// The parameter keys of each core component, read by the nodelets (from the parameter server)
+// and by the offline runner localize_bag (from launch/params/*.yaml) with one function each, so
+// both run with the same configuration. Keys and defaults are documented in launch/params/.
+#pragma once
+
+#include "edgeloc/core/edge_stereo.h"
+#include "edgeloc/core/fusion.h"
+#include "edgeloc/core/localizer.h"
+#include "edgeloc/ros/param_reader.h"
+
+namespace edgeloc {
+
+/// Reads and validates (throws std::invalid_argument naming the parameter).
+EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p);
+MapFuserOptions loadMapFuserOptions(ParamReader& p);
+LocalizerOptions loadLocalizerOptions(ParamReader& p);
+
+/// Keys in the same files that only the ROS shells read (frames, queues, tf timing): the
+/// offline runner marks them as known.
+void allowRosKeys(ParamReader& p);
+
+}  // namespace edgeloc

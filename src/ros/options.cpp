@@ -1,0 +1,94 @@
+#include "edgeloc/ros/options.h"
+
+namespace edgeloc {
+
+EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p) {
+  EdgeStereoOptions o;
+  std::string detector = toString(o.edges.detector);
+  p.get("detector", detector);
+  try {
+    o.edges.detector = lineDetectorFromString(detector);
+  } catch (const std::invalid_argument&) {
+    throw std::invalid_argument(p.where() + "/detector: '" + detector +
+                                "' is not one of fld, lsd, edlines, canny");
+  }
+  p.get("min_length_px", o.edges.min_length_px);
+  p.get("min_contrast", o.edges.min_contrast);
+  p.get("min_depth", o.stereo.min_depth);
+  p.get("max_depth", o.stereo.max_depth);
+  p.get("max_angle_diff", o.stereo.max_angle_diff);
+  p.get("max_contrast_diff", o.stereo.max_contrast_diff);
+  p.get("ambiguity_margin", o.stereo.ambiguity_margin);
+  p.get("pixel_noise_px", o.stereo.pixel_noise_px);
+  p.get("vertical_tolerance", o.heading.vertical_tolerance);
+  p.get("min_supporting_lines", o.heading.min_supporting_lines);
+  p.get("max_heading_std", o.heading.max_heading_std);
+  p.get("min_image_stddev", o.min_image_stddev);
+  p.validate(o);
+  return o;
+}
+
+MapFuserOptions loadMapFuserOptions(ParamReader& p) {
+  MapFuserOptions o;
+  int max_maps = static_cast<int>(o.max_maps);
+  p.get("max_maps", max_maps);
+  if (max_maps < 1) throw std::invalid_argument(p.where() + "/max_maps must be >= 1");
+  o.max_maps = static_cast<size_t>(max_maps);
+  p.get("max_travel", o.max_travel);
+  p.get("gate_mahalanobis", o.gate_mahalanobis);
+  p.get("gate_euclidean_max", o.gate_euclidean_max);
+  p.get("min_observations", o.min_observations);
+  p.get("odom_noise_per_m", o.odom_noise_per_m);
+  p.get("heading_max_age", o.heading_max_age);
+  p.validate(o);
+  return o;
+}
+
+LocalizerOptions loadLocalizerOptions(ParamReader& p) {
+  LocalizerOptions o;
+  p.get("sigma_global", o.score.sigma_global);
+  p.get("sigma_local", o.score.sigma_local);
+  p.get("window_xy", o.registration.window_xy);
+  p.get("step_initial", o.registration.step_initial);
+  p.get("step_final", o.registration.step_final);
+  p.get("window_theta", o.registration.window_theta);
+  p.get("map_axis_offset", o.map_axis_offset);
+  p.get("global_on_start", o.global_on_start);
+  p.get("min_points", o.min_points);
+  p.get("lost_score", o.lost_score);
+  p.get("lost_sharpness", o.lost_sharpness);
+  p.get("lost_after", o.lost_after);
+  p.get("lost_search_radius", o.lost_search_radius);
+  p.get("global_when_lost", o.global_when_lost);
+  p.get("detect_changes", o.detect_changes);
+  p.get("odom_noise_xy", o.odom_noise_xy);
+  p.get("odom_noise_theta", o.odom_noise_theta);
+  p.validate(o);
+  return o;
+}
+
+void allowRosKeys(ParamReader& p) {
+  for (const char* k : {"base_frame",
+                        "odom_frame",
+                        "map_frame",
+                        "queue_size",
+                        "approximate_sync_slop",
+                        "tf_timeout",
+                        "watchdog_period",
+                        "min_maps_to_publish",
+                        "grid_resolution",
+                        "tf_buffer_duration",
+                        "transform_tolerance",
+                        "tf_publish_rate",
+                        "diagnostics_period",
+                        "initial_std_xy",
+                        "initial_std_yaw",
+                        "map_file",
+                        "initial_pose_known",
+                        "initial_x",
+                        "initial_y",
+                        "initial_yaw"})
+    p.allow(k);
+}
+
+}  // namespace edgeloc

@@ -1,0 +1,108 @@
+// rostest node: collects the localizer's poses (/edgeloc/pose) and the bag's ground truth
+// (/ground_truth/pose) while a recorded run replays through the nodelet stack, then checks every
+// pose against ground truth and against 3 sigma of its own covariance (edgeloc::PoseChecker,
+// the same checker the offline runner's test uses), and that map -> base_link is on tf.
+// Waits on wall time: sim time stands still until /clock arrives.
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <mutex>
+
+#include "edgeloc/core/pose_check.h"
+#include "edgeloc/ros/conversions.h"
+
+namespace {
+
+struct Collected {
+  std::mutex m;
+  edgeloc::PoseChecker* checker = nullptr;
+  unsigned truth = 0, poses = 0;
+  ros::WallTime last_truth;
+};
+
+Collected g;
+
+}  // namespace
+
+TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
+  ros::NodeHandle nh, pnh("~");
+  edgeloc::PoseCheckOptions o;
+  double timeout = 240.0, idle = 4.0;
+  int min_poses = 10;
+  pnh.param("max_position_error", o.max_position_error, o.max_position_error);
+  pnh.param("max_heading_error", o.max_heading_error, o.max_heading_error);
+  pnh.param("sigma_factor", o.sigma_factor, o.sigma_factor);
+  pnh.param("covariance_floor", o.covariance_floor, o.covariance_floor);
+  pnh.param("settle_time", o.settle_time, o.settle_time);
+  pnh.param("min_poses", min_poses, min_poses);
+  pnh.param("timeout", timeout, timeout);
+  pnh.param("idle_end", idle, idle);
+  o.min_poses = static_cast<unsigned>(min_poses);
+  edgeloc::PoseChecker checker(o);
+  g.checker = &checker;
+
+  tf2_ros::Buffer tf(ros::Duration(60));
+  tf2_ros::TransformListener listener(tf);
+  ros::Subscriber truth_sub = nh.subscribe<geometry_msgs::PoseStamped>(
+      "/ground_truth/pose", 200, [](const geometry_msgs::PoseStamped::ConstPtr& m) {
+        std::lock_guard<std::mutex> l(g.m);
+        g.checker->addTruth(m->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(m->pose));
+        ++g.truth;
+        g.last_truth = ros::WallTime::now();
+      });
+  bool tf_ok = false;
+  std::string tf_error = "never looked up";
+  ros::Subscriber pose_sub = nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
+      "/edgeloc/pose", 200, [&](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
+        Eigen::Matrix3d cov;
+        const auto& c = m->pose.covariance;  // 6x6 row-major: x y z roll pitch yaw
+        const int idx[3] = {0, 1, 5};
+        for (int r = 0; r < 3; ++r)
+          for (int k = 0; k < 3; ++k) cov(r, k) = c[idx[r] * 6 + idx[k]];
+        std::lock_guard<std::mutex> l(g.m);
+        g.checker->addEstimate(m->header.stamp.toSec(),
+                               edgeloc::ros_conv::pose2FromPose(m->pose.pose), cov);
+        ++g.poses;
+        try {
+          tf.lookupTransform("map", "base_link", ros::Time(0));
+          tf_ok = true;
+        } catch (const tf2::TransformException& e) {
+          tf_error = e.what();
+        }
+      });
+
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const ros::WallTime start = ros::WallTime::now();
+  while (ros::ok() && (ros::WallTime::now() - start).toSec() < timeout) {
+    ros::WallDuration(0.2).sleep();
+    std::lock_guard<std::mutex> l(g.m);
+    if (g.truth > 0 && (ros::WallTime::now() - g.last_truth).toSec() > idle) break;  // bag ended
+  }
+  spinner.stop();
+  std::lock_guard<std::mutex> l(g.m);
+  ASSERT_GT(g.truth, 0u) << "no /ground_truth/pose arrived within " << timeout
+                         << " s: did the bag play?";
+  ASSERT_GT(g.poses, 0u) << "the localizer published no /edgeloc/pose";
+  const edgeloc::PoseCheckResult r = checker.check();
+  std::printf(
+      "pose check: %u truth, %u poses, %u checked, mean %.3f m, max %.3f m, max heading "
+      "%.2f deg, failures: position %u heading %u covariance %u\n",
+      g.truth, g.poses, r.checked, r.mean_position_error, r.max_position_error,
+      edgeloc::rad2deg(r.max_heading_error), r.position_failures, r.heading_failures,
+      r.covariance_failures);
+  for (const auto& s : r.messages) ADD_FAILURE() << s;
+  EXPECT_TRUE(r.ok(o));
+  EXPECT_TRUE(tf_ok) << "map -> base_link was not available on tf: " << tf_error;
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "pose_checker");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
