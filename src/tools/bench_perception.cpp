@@ -1,17 +1,17 @@
 // Timing and accuracy of the edge-stereo perception, against OpenCV's StereoSGBM on the same pairs.
 //
 //   rosrun edgeloc bench_perception [--json] [--pairs N] [--detector fld|lsd|edlines|canny]
-//                                   [--yud DIR | --no-yud] [--threads N]
+//                                   [--yud DIR | --no-yud] [--threads N] [--repeats N]
 //
 // Stereo input: synthetic 640x480 pairs of a ray-cast corridor with known geometry
 // (synthetic_corridor.h), seen through the nominal B21 head at random robot poses (heading
-// -10..10 deg), pan (-0.3..0.3 rad) and tilt (0..0.15 rad); replace makePair() by rendered or
-// recorded pairs when they exist. Real images: the York Urban training images (edges, Manhattan
-// frame without prior, heading with the true vertical as the gravity prior).
-// Timings are CPU time of the calling thread (the cost on one core; wall-clock on a shared
-// machine measures its load), medians over the pairs of the fastest of --repeats runs (default 3)
-// per pair, single-threaded OpenCV by default (--threads 1); the wall-clock median of the whole
-// step is reported too (edge_stereo_wall_ms_median).
+// -10..10 deg), pan (-0.3..0.3 rad) and tilt (0..0.15 rad); the processor takes any pair of
+// mono8 cv::Mat, so rendered or recorded pairs can replace renderCorridor() when they exist. Real
+// images: the York Urban training images (edges, Manhattan frame without prior, heading with the
+// true vertical as the gravity prior). Timings are CPU time of the calling thread (the cost on one
+// core; wall-clock on a shared machine measures its load), medians over the pairs of the fastest of
+// --repeats runs (default 3) per pair, single-threaded OpenCV by default (--threads 1); the
+// wall-clock median of the whole step is reported too (edge_stereo_wall_ms_median).
 #include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <chrono>

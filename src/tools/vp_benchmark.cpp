@@ -6,18 +6,20 @@
 // three ground-truth directions by the permutation that minimises the sum of the sign-free angles
 // acos(|d_est . d_true|); each of the three matched angles is one sample (3 per image). Median,
 // mean and the fractions under 1, 2, 5, 10 deg are over all samples. An image where no frame is
-// found counts 90 deg for each direction. ms_per_image covers edge detection plus the estimator.
+// found counts 90 deg for each direction. ms_per_image: CPU time of edge detection plus the
+// estimator (single thread).
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
+#include <opencv2/core/utility.hpp>
 #include "edgeloc/core/edges.h"
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/core/vanishing.h"
@@ -25,6 +27,13 @@
 using namespace edgeloc;
 
 namespace {
+
+// CPU time of the calling thread [ms] (the cost on one core, whatever else runs on the machine).
+double cpuMs() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
 
 void usage() {
   std::cout << "usage: vp_benchmark --yud DIR [--json] [--detector fld|lsd|edlines|canny]\n"
@@ -74,6 +83,7 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  cv::setNumThreads(1);
   const std::string gt_path = (std::filesystem::path(dir) / "ground_truth.yaml").string();
   YAML::Node gt;
   Intrinsics K;
@@ -112,11 +122,10 @@ int main(int argc, char** argv) {
     }
     for (int k = 0; k < 3; ++k)
       for (int r = 0; r < 3; ++r) T(r, k) = d[k][r].as<double>();
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpuMs();
     const auto segs = detectSegments(img, eo);
     const ManhattanFrame f = estimateManhattanFrame(segs, K, mo);
-    const auto t1 = std::chrono::steady_clock::now();
-    total_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
+    total_ms += cpuMs() - t0;
     ++n_img;
     std::array<double, 3> e{{kPi / 2, kPi / 2, kPi / 2}};
     if (f.valid) e = manhattanFrameErrors(f.R, T);
