@@ -133,6 +133,22 @@ TEST(Localizer, SymmetricCorridorStaysAmbiguous) {
   EXPECT_FALSE(r.pose_valid);
   EXPECT_EQ(r.state, LocalizerState::GlobalSearch);
   EXPECT_GE(r.hypotheses, 2);
+  // Evidence over further cycles (hypotheses moved with odometry) cannot break the symmetry:
+  // the localizer keeps both and never commits.
+  Pose2 odom;
+  for (int k = 1; k < 4; ++k) {
+    const Pose2 step(0.3, 0.0, 0.0);
+    const Pose2 next = truth * step;
+    if (!map.crossesWall(truth.translation(), next.translation())) {
+      truth = next;
+      odom = odom * step;
+    }
+    const auto rk = loc.update(mature(map, truth, k, rng, false, vo), odom);
+    EXPECT_TRUE(rk.ambiguous) << k;
+    EXPECT_FALSE(rk.pose_valid) << k;
+    EXPECT_EQ(rk.hypotheses, 2) << k;
+  }
+  EXPECT_EQ(loc.diagnostics().global_searches, 1u) << "the held hypotheses were followed";
 }
 
 TEST(Localizer, WaitsWithoutGlobalOnStartAndHonoursRequests) {
