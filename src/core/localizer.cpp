@@ -158,7 +158,7 @@ bool Localizer::runGlobal(const MatureMap& m, const Pose2& odom, LocalizationRes
       return false;
     }
     for (const auto& h : gr.hypotheses)
-      if (h.score >= g.ambiguity_ratio * gr.score) tracks_.push_back({h.pose, odom, h.score});
+      if (h.score >= g.candidate_ratio * gr.score) tracks_.push_back({h.pose, odom, h.score});
   }
   r.hypotheses = static_cast<int>(tracks_.size());
   const bool unique =

@@ -90,6 +90,55 @@ GlobalStats globalRun(const Localizer& loc, const GlobalMap& map, int starts, bo
   s.points = median(npts);
   return s;
 }
+struct MultiStats {
+  double committed_right = 0, committed_wrong = 0, cycles_median = 0;
+  int runs = 0;
+};
+// Global localization over cycles: the robot drives on (0.3 m per cycle, turning away from
+// walls) and the Localizer follows its hypotheses until it commits.
+MultiStats multiCycle(const GlobalMap& map, int starts, int max_cycles, std::mt19937& rng) {
+  synthetic::ViewOptions vo;
+  std::normal_distribution<double> hn(0.0, deg2rad(0.5));
+  MultiStats s;
+  std::vector<double> cyc;
+  int right = 0, wrong = 0;
+  const Localizer proto(map);
+  for (int i = 0; i < starts; ++i) {
+    Pose2 truth;
+    if (!synthetic::randomPose(map, vo, rng, 3, &truth)) break;
+    Localizer loc = proto;
+    Pose2 odom;
+    for (int k = 0; k < max_cycles; ++k) {
+      MatureMap m;
+      m.stamp = k;
+      m.points = synthetic::view(map, truth, vo, rng);
+      m.heading.valid = true;
+      m.heading.heading = wrapToManhattan(truth.theta + hn(rng));
+      const LocalizationResult r = loc.update(m, odom);
+      if (r.pose_valid && r.state == LocalizerState::Tracking) {
+        const bool ok = (r.pose.translation() - truth.translation()).norm() <= 0.2 &&
+                        std::abs(angleDiff(r.pose.theta, truth.theta)) <= deg2rad(3.0);
+        ok ? ++right : ++wrong;
+        cyc.push_back(k + 1);
+        break;
+      }
+      // Drive on: 0.3 m ahead, turning by 90 deg while a wall is within 0.6 m ahead.
+      for (int t = 0; t < 4; ++t) {
+        const Pose2 probe = truth * Pose2(0.6, 0.0, 0.0);
+        if (!segmentCrossesWalls(map.walls, truth.translation(), probe.translation())) break;
+        truth = truth * Pose2(0, 0, kPi / 2);
+        odom = odom * Pose2(0, 0, kPi / 2);
+      }
+      truth = truth * Pose2(0.3, 0.0, 0.0);
+      odom = odom * Pose2(0.3, 0.0, 0.0);
+    }
+    ++s.runs;
+  }
+  s.committed_right = s.runs ? static_cast<double>(right) / s.runs : 0;
+  s.committed_wrong = s.runs ? static_cast<double>(wrong) / s.runs : 0;
+  s.cycles_median = median(cyc);
+  return s;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -191,6 +240,8 @@ int main(int argc, char** argv) {
   // The pan-tilt head scanning -60, 0, +60 deg before a global search: a 180 deg view.
   const GlobalStats gp = globalRun(loc, map, starts, true, rng, deg2rad(180.0));
 
+  const MultiStats mc = multiCycle(map, std::max(1, starts / 2), 8, rng);
+
   // 3. Reference vs fast score.
   const FloatGrid ref_grid = globalScoreGrid(map, loc.options().score);
   std::vector<double> tr, tf;
@@ -260,6 +311,9 @@ int main(int argc, char** argv) {
                 gp.best_right);
     std::printf("  \"global_localization_pan_scan_ambiguous_rate\": %.3f,\n", gp.ambiguous);
     std::printf("  \"global_localization_pan_scan_wrong_rate\": %.3f,\n", gp.wrong);
+    std::printf("  \"global_multi_cycle_committed_right_rate\": %.3f,\n", mc.committed_right);
+    std::printf("  \"global_multi_cycle_committed_wrong_rate\": %.3f,\n", mc.committed_wrong);
+    std::printf("  \"global_multi_cycle_cycles_median\": %.1f,\n", mc.cycles_median);
     std::printf("  \"reference_score_us_median\": %.3f,\n  \"fast_score_us_median\": %.3f,\n",
                 median(tr), median(tf));
     std::printf("  \"scaling\": [");
@@ -306,6 +360,10 @@ int main(int argc, char** argv) {
         : g == &gn ? "without heading:"
                    : "pan scan:",
         100 * g->success, 100 * g->best_right, 100 * g->ambiguous, 100 * g->wrong);
+  std::printf(
+      "global localization over cycles (%d starts, 0.3 m per cycle, at most 8 cycles):\n"
+      "  committed right %.1f %%, committed wrong %.1f %%, cycles to commit median %.0f\n",
+      mc.runs, 100 * mc.committed_right, 100 * mc.committed_wrong, mc.cycles_median);
   std::printf("scaling (synthetic Manhattan floors):\n");
   std::printf(
       "  side [m]  area [m2]  build [ms]  memory [MB]  heading: ms / success  "
