@@ -1,9 +1,10 @@
 # EdgeStereo nodelet (src/nodelets/edge_stereo_nodelet.cpp, core: include/edgeloc/core/edge_stereo.h).
 # Every key is optional; the values here are the defaults. Units: m, rad, s, px.
 
-# Line segment detector: fld (FastLineDetector), lsd, edlines or canny (the thesis' method).
+# Line segment detector: canny (the thesis: smoothing, Canny, orthogonal-regression fits), fld
+# (FastLineDetector), lsd or edlines.
 # docs/perception.md compares them.
-detector: fld
+detector: canny
 min_length_px: 20.0          # shorter segments are dropped [px]
 min_contrast: 6.0            # weaker edges are dropped [grey levels]
 

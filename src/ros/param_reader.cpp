@@ -22,8 +22,8 @@ std::vector<std::string> ParamReader::finish() const {
     for (const auto& kv : yaml_node_) keys.push_back(kv.first.as<std::string>());
   } else {
     std::vector<std::string> names;
-    ros::NodeHandle(pnh_).getParamNames(names);
-    const std::string prefix = pnh_.getNamespace() + "/";
+    pnh_->getParamNames(names);
+    const std::string prefix = pnh_->getNamespace() + "/";
     for (const auto& n : names)
       if (n.compare(0, prefix.size(), prefix) == 0) keys.push_back(n.substr(prefix.size()));
   }

@@ -38,22 +38,28 @@ TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
   unsigned n_truth = 0;
   ros::WallTime last_truth;
   auto s1 = nh.subscribe<geometry_msgs::PoseStamped>(
-      "/ground_truth/pose", 500, [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
-        std::lock_guard<std::mutex> l(g_mutex);
-        truth.addTruth(m->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(m->pose));
-        ++n_truth;
-        last_truth = ros::WallTime::now();
-      });
+      "/ground_truth/pose", 500,
+      boost::function<void(const geometry_msgs::PoseStamped::ConstPtr&)>(
+          [&](const geometry_msgs::PoseStamped::ConstPtr& m) {
+            std::lock_guard<std::mutex> l(g_mutex);
+            truth.addTruth(m->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(m->pose));
+            ++n_truth;
+            last_truth = ros::WallTime::now();
+          }));
   auto s2 = nh.subscribe<edgeloc::HeadingObservation>(
-      "/edgeloc/heading", 500, [&](const edgeloc::HeadingObservation::ConstPtr& m) {
-        std::lock_guard<std::mutex> l(g_mutex);
-        headings.push_back(*m);
-      });
+      "/edgeloc/heading", 500,
+      boost::function<void(const edgeloc::HeadingObservation::ConstPtr&)>(
+          [&](const edgeloc::HeadingObservation::ConstPtr& m) {
+            std::lock_guard<std::mutex> l(g_mutex);
+            headings.push_back(*m);
+          }));
   auto s3 = nh.subscribe<edgeloc::LocalEdgeMap>(
-      "/edgeloc/local_map", 500, [&](const edgeloc::LocalEdgeMap::ConstPtr& m) {
-        std::lock_guard<std::mutex> l(g_mutex);
-        locals.push_back(*m);
-      });
+      "/edgeloc/local_map", 500,
+      boost::function<void(const edgeloc::LocalEdgeMap::ConstPtr&)>(
+          [&](const edgeloc::LocalEdgeMap::ConstPtr& m) {
+            std::lock_guard<std::mutex> l(g_mutex);
+            locals.push_back(*m);
+          }));
   ros::AsyncSpinner spinner(2);
   spinner.start();
   const ros::WallTime start = ros::WallTime::now();
@@ -92,10 +98,11 @@ TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
   }
   const double frac_valid = static_cast<double>(valid) / headings.size();
   const double precision = points ? static_cast<double>(near) / points : 0.0;
-  std::printf("edge stereo check: %zu headings, %.0f %% valid, mean error %.3f deg, max %.3f deg; "
-              "%zu local maps, %u points, %.1f %% within %.0f cm of a map edge\n",
-              headings.size(), 100 * frac_valid, checked ? edgeloc::rad2deg(sum / checked) : 0.0,
-              edgeloc::rad2deg(worst), locals.size(), points, 100 * precision, point_gate * 100);
+  std::printf(
+      "edge stereo check: %zu headings, %.0f %% valid, mean error %.3f deg, max %.3f deg; "
+      "%zu local maps, %u points, %.1f %% within %.0f cm of a map edge\n",
+      headings.size(), 100 * frac_valid, checked ? edgeloc::rad2deg(sum / checked) : 0.0,
+      edgeloc::rad2deg(worst), locals.size(), points, 100 * precision, point_gate * 100);
   EXPECT_GE(frac_valid, min_valid_fraction);
   EXPECT_LE(worst, max_heading_err);
   EXPECT_GT(points, 0u);

@@ -48,32 +48,36 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
   tf2_ros::Buffer tf(ros::Duration(60));
   tf2_ros::TransformListener listener(tf);
   ros::Subscriber truth_sub = nh.subscribe<geometry_msgs::PoseStamped>(
-      "/ground_truth/pose", 200, [](const geometry_msgs::PoseStamped::ConstPtr& m) {
-        std::lock_guard<std::mutex> l(g.m);
-        g.checker->addTruth(m->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(m->pose));
-        ++g.truth;
-        g.last_truth = ros::WallTime::now();
-      });
+      "/ground_truth/pose", 200,
+      boost::function<void(const geometry_msgs::PoseStamped::ConstPtr&)>(
+          [](const geometry_msgs::PoseStamped::ConstPtr& m) {
+            std::lock_guard<std::mutex> l(g.m);
+            g.checker->addTruth(m->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(m->pose));
+            ++g.truth;
+            g.last_truth = ros::WallTime::now();
+          }));
   bool tf_ok = false;
   std::string tf_error = "never looked up";
   ros::Subscriber pose_sub = nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
-      "/edgeloc/pose", 200, [&](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
-        Eigen::Matrix3d cov;
-        const auto& c = m->pose.covariance;  // 6x6 row-major: x y z roll pitch yaw
-        const int idx[3] = {0, 1, 5};
-        for (int r = 0; r < 3; ++r)
-          for (int k = 0; k < 3; ++k) cov(r, k) = c[idx[r] * 6 + idx[k]];
-        std::lock_guard<std::mutex> l(g.m);
-        g.checker->addEstimate(m->header.stamp.toSec(),
-                               edgeloc::ros_conv::pose2FromPose(m->pose.pose), cov);
-        ++g.poses;
-        try {
-          tf.lookupTransform("map", "base_link", ros::Time(0));
-          tf_ok = true;
-        } catch (const tf2::TransformException& e) {
-          tf_error = e.what();
-        }
-      });
+      "/edgeloc/pose", 200,
+      boost::function<void(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr&)>(
+          [&](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
+            Eigen::Matrix3d cov;
+            const auto& c = m->pose.covariance;  // 6x6 row-major: x y z roll pitch yaw
+            const int idx[3] = {0, 1, 5};
+            for (int r = 0; r < 3; ++r)
+              for (int k = 0; k < 3; ++k) cov(r, k) = c[idx[r] * 6 + idx[k]];
+            std::lock_guard<std::mutex> l(g.m);
+            g.checker->addEstimate(m->header.stamp.toSec(),
+                                   edgeloc::ros_conv::pose2FromPose(m->pose.pose), cov);
+            ++g.poses;
+            try {
+              tf.lookupTransform("map", "base_link", ros::Time(0));
+              tf_ok = true;
+            } catch (const tf2::TransformException& e) {
+              tf_error = e.what();
+            }
+          }));
 
   ros::AsyncSpinner spinner(2);
   spinner.start();

@@ -8,6 +8,7 @@
 #include <ros/ros.h>
 #include <yaml-cpp/yaml.h>
 
+#include <memory>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -20,7 +21,9 @@ class ParamReader {
  public:
   /// From the parameter server, under pnh's namespace.
   ParamReader(const ros::NodeHandle& pnh, std::string component)
-      : pnh_(pnh), component_(std::move(component)), where_(pnh.getNamespace()) {}
+      : pnh_(new ros::NodeHandle(pnh)),
+        component_(std::move(component)),
+        where_(pnh.getNamespace()) {}
   /// From a parameter YAML file; throws std::runtime_error naming the file when unreadable.
   ParamReader(const std::string& yaml_file, std::string component);
 
@@ -40,9 +43,9 @@ class ParamReader {
         }
         set = true;
       }
-    } else if (pnh_.hasParam(key)) {
+    } else if (pnh_->hasParam(key)) {
       T v{};
-      if (!pnh_.getParam(key, v)) throw std::invalid_argument(wrongType(key));
+      if (!pnh_->getParam(key, v)) throw std::invalid_argument(wrongType(key));
       value = v;
       set = true;
     }
@@ -91,7 +94,7 @@ class ParamReader {
     effective_.push_back(o.str());
   }
 
-  ros::NodeHandle pnh_;
+  std::shared_ptr<ros::NodeHandle> pnh_;  ///< null when reading a file (no ros::init needed)
   bool yaml_ = false;
   YAML::Node yaml_node_;
   std::string component_, where_;
