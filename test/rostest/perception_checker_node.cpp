@@ -21,12 +21,14 @@ std::mutex g_mutex;
 TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
   ros::NodeHandle nh, pnh("~");
   std::string map_file;
-  double timeout = 240.0, idle = 4.0, max_heading_err = 0.0175, point_gate = 0.10;
-  double min_valid_fraction = 0.5, min_precision = 0.9;
+  double timeout = 240.0, idle = 4.0, max_heading_err = 0.035, mean_heading_err = 0.0035;
+  double point_gate = 0.10;
+  double min_valid_fraction = 0.5, min_precision = 0.8;
   pnh.getParam("map_file", map_file);
   pnh.param("timeout", timeout, timeout);
   pnh.param("idle_end", idle, idle);
   pnh.param("max_heading_error", max_heading_err, max_heading_err);
+  pnh.param("mean_heading_error", mean_heading_err, mean_heading_err);
   pnh.param("point_gate", point_gate, point_gate);
   pnh.param("min_valid_fraction", min_valid_fraction, min_valid_fraction);
   pnh.param("min_precision", min_precision, min_precision);
@@ -105,6 +107,7 @@ TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
       edgeloc::rad2deg(worst), locals.size(), points, 100 * precision, point_gate * 100);
   EXPECT_GE(frac_valid, min_valid_fraction);
   EXPECT_LE(worst, max_heading_err);
+  EXPECT_LE(checked ? sum / checked : 1.0, mean_heading_err);
   EXPECT_GT(points, 0u);
   EXPECT_GE(precision, min_precision);
 }

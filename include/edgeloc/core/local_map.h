@@ -38,7 +38,7 @@ struct HeadingObs {
 };
 
 struct MatureMap {
-  double stamp = 0.0;             ///< stamp of the newest local map [s]
+  double stamp = 0.0;              ///< stamp of the newest local map [s]
   std::vector<FloorPoint> points;  ///< in base_link at `stamp`
   uint32_t maps_merged = 0;
   double distance_travelled = 0.0;  ///< [m]
