@@ -29,5 +29,6 @@
         args="--clock -d 2 -r $(arg rate) -q $(arg bag)"/>
   <node pkg="rosbag" type="record" name="recorder" if="$(eval record != '')"
         args="-O $(arg record) /edgeloc/pose /edgeloc/diagnostics /ground_truth/pose /ground_truth/world /b21/odom /tf /tf_static"/>
+  <node pkg="edgeloc" type="pose_to_path.py" name="ground_truth_path" if="$(arg rviz)"/>
   <include file="$(find edgeloc)/launch/rviz.launch" if="$(arg rviz)"/>
 </launch>

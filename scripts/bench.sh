@@ -1,3 +1,27 @@
 #!/usr/bin/env bash
-echo "make bench: no benchmarks yet." >&2
-exit 1
+# make bench: runs the benchmark programs and prints their figures (docs/benchmarks.md records
+# them with these commands). Benchmarks are programs, not tests: nothing here passes or fails on a
+# time. Usage: scripts/bench.sh [--json]
+set -eo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+BUILD=${BUILD:-build}
+[[ "$BUILD" = /* ]] || BUILD="$ROOT/$BUILD"
+T="$BUILD/devel/lib/edgeloc"
+DATA=${EDGELOC_DATA_DIR:-$ROOT/../shared/data}
+JSON=${1:-}
+cd "$ROOT"
+echo "== vp_benchmark (York Urban, $DATA/yud_train)"
+"$T/vp_benchmark" --yud "$DATA/yud_train" $JSON
+echo "== bench_perception (edge stereo vs StereoSGBM)"
+"$T/bench_perception" $JSON
+echo "== bench_localization (registration, global localization in maps/mmw4f)"
+"$T/bench_localization" --map maps/mmw4f/map.yaml $JSON
+echo "== calib_benchmark (real calibration data)"
+"$T/calib_benchmark" --data "$DATA" $JSON
+echo "== simulate + localize_bag (23 m hallway run, offline runner)"
+mkdir -p "$BUILD/bench"
+"$T/simulate" --world maps/mmw4f/world.yaml --scenario maps/mmw4f/scenarios/hallway_people.yaml \
+  --calib calib/b21 --out "$BUILD/bench/hallway.bag" --quiet
+"$T/localize_bag" --bag "$BUILD/bench/hallway.bag" --out "$BUILD/bench/hallway_result.bag" \
+  --initial 1.0,1.0,0.0 --quiet $JSON
+"$T/evaluate" --bag "$BUILD/bench/hallway_result.bag" $JSON

@@ -33,6 +33,7 @@ mkdir -p "$OUT"
 TOOLS="$BUILD/devel/lib/edgeloc"
 # shellcheck disable=SC1091
 set +u; source "$BUILD/devel/setup.bash"; set -u 2>/dev/null || true
+export PATH=/usr/bin:$PATH
 export ROS_HOSTNAME=localhost
 PORT=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("localhost",0)); print(s.getsockname()[1])')
 export ROS_MASTER_URI=http://localhost:$PORT
@@ -53,9 +54,18 @@ if [ "$RVIZ" = 1 ]; then
 fi
 
 echo "== [2/4] replaying through the nodelet stack (roslaunch edgeloc replay.launch, rate $RATE)"
+# The operator's "2D Pose Estimate": the scenario's start pose, unless the scenario says it is unknown.
+read -r KNOWN SX SY SYAW < <(/usr/bin/python3 -c "
+import math, sys, yaml
+s = yaml.safe_load(open(sys.argv[1]))
+st = s.get('start', {})
+print('true' if s.get('start_known', True) else 'false', st.get('x', 0), st.get('y', 0),
+      math.radians(st.get('theta_deg', 0)))" "$SCEN")
+echo "   initial pose known: $KNOWN ($SX, $SY, $SYAW rad)"
 DURATION=$(/usr/bin/python3 -c "import rosbag,sys; b=rosbag.Bag(sys.argv[1]); print(int(b.get_end_time()-b.get_start_time()))" "$OUT/run.bag")
 roslaunch edgeloc replay.launch bag:="$OUT/run.bag" map:="$MAP" rate:="$RATE" \
   rviz:=$([ "$RVIZ" = 1 ] && echo true || echo false) record:="$OUT/result.bag" \
+  initial_pose_known:="$KNOWN" initial_x:="$SX" initial_y:="$SY" initial_yaw:="$SYAW" \
   >"$OUT/replay.log" 2>&1 &
 LAUNCH=$!
 pids+=($LAUNCH)
@@ -76,9 +86,10 @@ wait $LAUNCH || true
 sleep 1
 
 echo "== [3/4] evaluating against ground truth"
-"$TOOLS/evaluate" --bag "$OUT/result.bag" --csv-out "$OUT/cycles.csv" --map "$MAP" | tee "$OUT/report.txt"
+"$TOOLS/evaluate" --bag "$OUT/result.bag" --csv-out "$OUT/cycles.csv" | tee "$OUT/report.txt"
 "$TOOLS/evaluate" --bag "$OUT/result.bag" --json > "$OUT/report.json"
 
 echo "== [4/4] plots"
-/usr/bin/python3 "$ROOT/scripts/plot_evaluation.py" --csv "$OUT/cycles.csv" --map "$MAP" --out "$OUT"
+/usr/bin/python3 "$ROOT/scripts/plot_evaluation.py" "$OUT/cycles.csv" --map "$MAP" \
+  --title "edgeloc: $SCENARIO in maps/$SITE (nodelet stack, rosbag replay)" --out "$OUT/evaluation.png"
 echo "demo_output/: report.txt report.json $(cd "$OUT" && ls *.png | tr '\n' ' ')"

@@ -4,6 +4,8 @@
 set -eo pipefail
 BUILD=${BUILD:-build}
 JOBS=${JOBS:-$(nproc)}
+# ROS scripts (roslaunch-check, rostest) run with /usr/bin/python3, which has the ROS modules.
+export PATH=/usr/bin:$PATH
 export ROS_HOSTNAME=localhost
 # A free port for the masters that rostest starts, so tests never meet a running master.
 PORT=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("localhost",0)); print(s.getsockname()[1])')
