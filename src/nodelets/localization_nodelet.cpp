@@ -217,8 +217,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
     const int idx[3] = {0, 1, 5};
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) out.pose.covariance[idx[a] * 6 + idx[b]] = r.covariance(a, b);
-    out.pose.covariance[2 * 6 + 2] = out.pose.covariance[3 * 6 + 3] =
-        out.pose.covariance[4 * 6 + 4] = 1e6;  // z, roll, pitch: not estimated
+    // z, roll and pitch are not estimated: left 0, as amcl does (rviz draws no ellipse for them).
     pose_pub_.publish(out);
     geometry_msgs::PoseStamped ps;
     ps.header = out.header;

@@ -29,6 +29,7 @@
 #include "edgeloc/core/head.h"
 #include "edgeloc/core/world.h"
 #include "edgeloc/ros/conversions.h"
+#include "edgeloc/ros/image_input.h"
 #include "edgeloc/sim/scenario.h"
 #include "edgeloc/sim/simulator.h"
 
@@ -60,21 +61,11 @@ void usage(std::ostream& o) {
 
 ros::Time stampOf(double t) { return ros::Time(kEpoch + t); }
 
+// camera_info from the calibration, through the package's one conversion seam.
 sensor_msgs::CameraInfo toMsg(const CameraInfo& c, const std::string& frame, const ros::Time& t) {
-  sensor_msgs::CameraInfo m;
+  sensor_msgs::CameraInfo m = ros_conv::toMsg(c);
   m.header.stamp = t;
   m.header.frame_id = frame;
-  m.width = static_cast<uint32_t>(c.width);
-  m.height = static_cast<uint32_t>(c.height);
-  m.distortion_model = c.distortion_model;
-  m.D = c.D;
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) {
-      m.K[r * 3 + k] = c.K(r, k);
-      m.R[r * 3 + k] = c.R(r, k);
-    }
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 4; ++k) m.P[r * 4 + k] = c.P(r, k);
   return m;
 }
 
