@@ -4,7 +4,9 @@
 // pose at each image stamp comes from the bag's tf and the pan-tilt joint states through the
 // head geometry (as robot_state_publisher builds it from the URDF). The output bag carries the
 // input's ground truth, odometry and tf beside the localizer's poses (/edgeloc/pose), map -> odom
-// on /tf and diagnostics, so `evaluate --bag result.bag` scores it alone.
+// on /tf, diagnostics, and EdgeStereo's heading observations and local edge maps
+// (/edgeloc/heading, /edgeloc/local_map), so `evaluate --bag result.bag` and
+// `scripts/heading_report.py result.bag` score it alone.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <rosbag/bag.h>
@@ -30,6 +32,7 @@
 #include "edgeloc/core/perception_output.h"
 #include "edgeloc/ros/conversions.h"
 #include "edgeloc/ros/image_input.h"
+#include "edgeloc/ros/msg_conversions.h"
 #include "edgeloc/ros/options.h"
 
 using namespace edgeloc;
@@ -266,8 +269,12 @@ int main(int argc, char** argv) {
       }
       ++frames;
       const double ts = stamp.toSec();
-      fuser.addHeading(toHeadingObs(r.heading, ts));
-      fuser.addLocalMap(toLocalMap(r, ts), odom_T_base);
+      const HeadingObs heading = toHeadingObs(r.heading, ts);
+      const LocalMap local = toLocalMap(r, ts);
+      out.write("/edgeloc/heading", stamp, ros_conv::toMsg(heading, p.l->header.frame_id));
+      out.write("/edgeloc/local_map", stamp, ros_conv::toMsg(local, a.base_frame));
+      fuser.addHeading(heading);
+      fuser.addLocalMap(local, odom_T_base);
       if (fuser.mapsHeld() < min_maps) return;
       const MatureMap mature = fuser.mature();
       const auto c2 = std::chrono::steady_clock::now();
