@@ -21,7 +21,7 @@ PKGS=(
   libopencv-dev libeigen3-dev libyaml-cpp-dev
   libmrpt-maps-dev libmrpt-ros1bridge-dev libmrpt-opengl-dev
   libvisp-dev
-  python3-matplotlib python3-numpy python3-yaml
+  python3-matplotlib python3-numpy python3-yaml python3-opencv python3-cv-bridge python3-message-filters
   xvfb x11-apps imagemagick
 )
 
