@@ -21,10 +21,15 @@ endfunction()
 if(TARGET simulate)
   edgeloc_test_bag(mmw4f_short mmw4f short)
   edgeloc_test_bag(mmw4f_unknown_start mmw4f unknown_start)
+  edgeloc_test_bag(mmw4f_rectangle mmw4f rectangle_person)
 
   set(deps edgeloc_nodelets pose_checker_node perception_checker_node)
   add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_short)
+  # The 14.5 m rectangle with a person (thesis Fig. 17), started at its known pose.
+  add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_rectangle.bag
+    label:=rectangle initial_x:=11.1 initial_y:=0.65 max_position_error:=0.15 max_heading_error:=0.07
+    DEPENDENCIES ${deps} edgeloc_bag_mmw4f_rectangle)
   add_rostest(test/rostest/stack_global.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_unknown_start.bag label:=unknown_start
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_unknown_start)
   # The kidnapping (maps/mmw4f/scenarios/kidnap.yaml) is not registered: the localizer does not
