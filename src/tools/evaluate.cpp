@@ -16,12 +16,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/evaluation.h"
 #include "edgeloc/ros/conversions.h"
 
 using edgeloc::EvaluationOptions;
 using edgeloc::Pose2;
 using edgeloc::Trajectory2;
+
+using edgeloc::parseNumber;
 
 namespace {
 
@@ -54,17 +57,6 @@ void usage(std::ostream& os) {
         "  --spacing M            table row spacing [m of travel] (default 2)\n"
         "  --max-gap S            longest truth gap to interpolate over [s] (default 1)\n"
         "  -h, --help             this text\n";
-}
-
-double parseNumber(const std::string& opt, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const double d = std::stod(v, &used);
-    if (used != v.size()) throw std::invalid_argument("");
-    return d;
-  } catch (const std::exception&) {
-    throw std::invalid_argument(opt + " expects a number, got '" + v + "'");
-  }
 }
 
 Trajectory2 readCsv(const std::string& path) {

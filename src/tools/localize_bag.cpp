@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/head.h"
 #include "edgeloc/core/map_source.h"
 #include "edgeloc/core/perception_output.h"
@@ -88,7 +89,7 @@ bool parse(int argc, char** argv, Args* a) {
       next(&a->right);
     else if (k == "--max-frames") {
       next(&v);
-      a->max_frames = std::stol(v);
+      a->max_frames = static_cast<long>(parseNumber(k, v));
     } else if (k == "--json")
       a->json = true;
     else if (k == "--quiet")

@@ -7,8 +7,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/global_map.h"
 #include "edgeloc/core/world.h"
+
+using edgeloc::parseNumber;
 
 namespace {
 
@@ -25,17 +28,6 @@ void usage(std::ostream& os) {
         "  --seed N             random seed of the perturbation (default 1)\n"
         "  --merge-distance D   corners closer than D are one edge [m] (default 0.04)\n"
         "  -h, --help           this text\n";
-}
-
-double parseNumber(const std::string& opt, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const double d = std::stod(v, &used);
-    if (used != v.size()) throw std::invalid_argument("");
-    return d;
-  } catch (const std::exception&) {
-    throw std::invalid_argument(opt + " expects a number, got '" + v + "'");
-  }
 }
 
 }  // namespace
