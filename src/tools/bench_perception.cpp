@@ -66,7 +66,8 @@ void usage() {
          "Times each edge-stereo stage on synthetic 640x480 corridor stereo pairs with known\n"
          "truth (edges on both images, vanishing point, matching + triangulation), checks their\n"
          "accuracy, runs OpenCV StereoSGBM on the same pairs, and times edges and vanishing\n"
-         "points on the York Urban images (default DIR /work/shared/data/yud_train).\n";
+         "points on the York Urban images (default $EDGELOC_DATA_DIR/yud_train, else "
+         "../shared/data/yud_train).\n";
 }
 
 }  // namespace
@@ -74,7 +75,10 @@ void usage() {
 int main(int argc, char** argv) {
   bool json = false, yud = true;
   int pairs = 20, threads = 1, repeats = 3;
-  std::string yud_dir = "/work/shared/data/yud_train";
+  // The real data: $EDGELOC_DATA_DIR/yud_train, by default ../shared/data/yud_train.
+  const char* data_env = std::getenv("EDGELOC_DATA_DIR");
+  std::string yud_dir =
+      std::string(data_env && *data_env ? data_env : "../shared/data") + "/yud_train";
   EdgeStereoOptions opt;
   try {
     for (int i = 1; i < argc; ++i) {

@@ -1,6 +1,6 @@
 // York Urban benchmark of the Manhattan-frame estimator (no orientation prior).
 //
-//   rosrun edgeloc vp_benchmark --yud /work/shared/data/yud_train [--json] [--detector fld]
+//   rosrun edgeloc vp_benchmark --yud ../shared/data/yud_train [--json] [--detector fld]
 //
 // Error definition: for each image, the three estimated vanishing directions are matched to the
 // three ground-truth directions by the permutation that minimises the sum of the sign-free angles

@@ -1,4 +1,4 @@
-// The calibration benchmark on the real public data (see /work/shared/data/README.md) and on a
+// The calibration benchmark on the real public data (see ../shared/data/README.md) and on a
 // simulated B21 pan-tilt calibration. Shared by the calib_benchmark tool and the gtests so that
 // both report the same figures. ROS-free.
 #pragma once
