@@ -19,13 +19,29 @@ min_points: 3                # fewer vertical edges: heading-only correction or 
 # Lost detection and recovery.
 lost_score: 0.3              # cycles scoring below are bad [0..1]
 lost_sharpness: 0.15         # cycles whose score peak is flatter are bad [0..1]
-lost_after: 1                # bad cycles in a row before the robot counts as lost
+lost_after: 3                # bad cycles in a row before the robot counts as lost
 lost_search_radius: 1.0      # widened search when lost [m]
 global_when_lost: true       # then search globally
 
 detect_changes: true         # collect persistent unmapped vertical edges (thesis 5.3)
-odom_noise_xy: 0.05          # pose uncertainty growth while dead reckoning [m per m]
-odom_noise_theta: 0.05       # [rad per rad]
+odom_noise_xy: 0.05          # pose uncertainty growth with odometry [m per m]
+odom_noise_theta: 0.05       # [rad per rad turned]
+odom_noise_theta_per_m: 0.02 # [rad per m travelled]
+
+# Each registration is fused with the odometry prediction (Kalman update on x, y, theta).
+fuse_odometry: true
+measurement_correlation: 3.0 # registration covariance x this: mature maps share points
+innovation_gate: 16.27       # chi2 (3 dof, 99.9 %): a registration farther off is an outlier
+max_outliers_in_row: 5       # outliers in a row before the robot counts as lost
+
+# Kidnap check while tracking: a global search every global_check_period cycles, and at once
+# when the score drops below kidnap_drop_ratio x its running mean; a distinct, clearly better
+# pose is tracked beside the current one for challenge_cycles cycles and wins if it still leads.
+kidnap_check: true
+global_check_period: 10      # [cycles]
+kidnap_drop_ratio: 0.7
+challenge_cycles: 5          # [cycles] the challenger must lead on each
+challenge_min_points: 6      # fewer mature-map edges: no check
 
 # tf.
 transform_tolerance: 0.1     # map -> odom is stamped this far ahead [s] (amcl's convention)

@@ -12,3 +12,5 @@ grid_resolution: 0.02        # cell of the mature_map_grid for rviz [m]
 tf_buffer_duration: 30.0     # [s]
 odom_frame: odom
 base_frame: base_link
+camera_frame: left_camera_optical_frame  # checked by the input watchdog: base_link -> it in tf
+watchdog_period: 5.0         # [s] say which input (odometry tf, pan-tilt tf, local maps) is missing

@@ -30,6 +30,16 @@ void LocalizerOptions::validate() const {
   fin(initial_pose_search_std, "initial_pose_search_std", true);
   fin(odom_noise_xy, "odom_noise_xy", false);
   fin(odom_noise_theta, "odom_noise_theta", false);
+  fin(odom_noise_theta_per_m, "odom_noise_theta_per_m", false);
+  fin(measurement_correlation, "measurement_correlation", true);
+  fin(innovation_gate, "innovation_gate", true);
+  fin(kidnap_drop_ratio, "kidnap_drop_ratio", false);
+  if (global_check_period < 1)
+    throw std::invalid_argument("LocalizerOptions.global_check_period must be >= 1 [cycles]");
+  if (challenge_cycles < 1)
+    throw std::invalid_argument("LocalizerOptions.challenge_cycles must be >= 1 [cycles]");
+  if (max_outliers_in_row < 1)
+    throw std::invalid_argument("LocalizerOptions.max_outliers_in_row must be >= 1");
   fin(change_min_score, "change_min_score", false);
   if (lost_score > 1.0) throw std::invalid_argument("LocalizerOptions.lost_score must be <= 1");
   if (recover_score > 1.0)
@@ -68,7 +78,9 @@ void Localizer::setInitialPose(const Pose2& p, const Eigen::Matrix3d& cov) {
   initial_pending_ = true;
   initial_has_odom_ = false;
   tracks_.clear();
-  bad_in_row_ = 0;
+  has_challenger_ = false;
+  score_mean_ = 0.0;
+  bad_in_row_ = outliers_in_row_ = 0;
   state_ = LocalizerState::Tracking;
 }
 
@@ -82,7 +94,9 @@ void Localizer::requestGlobalLocalization() {
   have_pose_ = false;
   initial_pending_ = false;
   tracks_.clear();
-  bad_in_row_ = 0;
+  has_challenger_ = false;
+  score_mean_ = 0.0;
+  bad_in_row_ = outliers_in_row_ = 0;
   state_ = LocalizerState::GlobalSearch;
 }
 
@@ -114,15 +128,91 @@ void Localizer::accept(LocalizationResult& r, const Pose2& odom) {
   r.map_to_odom = correction_.mapToOdom();
 }
 
-void Localizer::deadReckon(const Pose2& predicted, const Pose2& odom, LocalizationResult& r) {
+bool Localizer::challengeTracking(const MatureMap& m, const Pose2& odom, double score,
+                                  LocalizationResult& r) {
+  if (!opt_.kidnap_check) return false;
+  const GlobalSearchOptions& g = opt_.global;
+  if (has_challenger_) {
+    const Pose2 pred = challenger_.pose * (challenger_.odom.inverse() * odom);
+    double h = 0.0;
+    const bool hok = headingUsable(m.heading, pred.theta, &h);
+    const double hvar = std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
+    const RegistrationResult rr = hok ? registrar_->register2D(m.points, pred, h, hvar)
+                                      : registrar_->register3D(m.points, pred);
+    challenger_.pose = rr.pose;
+    challenger_.odom = odom;
+    challenger_.evidence += rr.score;
+    incumbent_evidence_ += score;
+    // It must lead on every cycle, with enough edges to tell places apart.
+    if (rr.score * g.ambiguity_ratio <= score || m.points.size() < opt_.challenge_min_points) {
+      has_challenger_ = false;
+      return false;
+    }
+    if (++challenge_done_ < opt_.challenge_cycles) return false;
+    has_challenger_ = false;
+    // The challenger kept leading: the robot was carried (or the track had slipped).
+    std::ostringstream os;
+    os << "kidnap detected: a pose " << std::hypot(rr.pose.x - r.pose.x, rr.pose.y - r.pose.y)
+       << " m away led over " << opt_.challenge_cycles << " cycles (score sum "
+       << challenger_.evidence << " vs " << incumbent_evidence_ << "); switched to it";
+    r.pose = rr.pose;
+    r.covariance = rr.covariance;
+    r.score = rr.score;
+    r.peak_sharpness = rr.peak_sharpness;
+    r.heading_used = rr.heading_fixed;
+    r.kidnap_detected = r.recovered = true;
+    r.message = os.str();
+    ++diag_.kidnaps;
+    ++diag_.lost_events;
+    ++diag_.recoveries;
+    score_mean_ = rr.score;
+    since_check_ = 0;
+    return true;
+  }
+  if (m.points.size() < opt_.challenge_min_points) return false;
+  const bool drop = score_mean_ > 0.0 && score < opt_.kidnap_drop_ratio * score_mean_;
+  score_mean_ = score_mean_ > 0.0 ? 0.9 * score_mean_ + 0.1 * score : score;
+  if (!drop && ++since_check_ < opt_.global_check_period) return false;
+  since_check_ = 0;
+  ++diag_.kidnap_checks;
+  const GlobalSearchResult gr = globalLocalize(m.points, m.heading);
+  if (!gr.found) return false;
+  for (const auto& h : gr.hypotheses) {
+    if (h.score * g.ambiguity_ratio <= score) break;  // best first: nothing clearly better
+    const bool distinct =
+        std::hypot(h.pose.x - r.pose.x, h.pose.y - r.pose.y) > g.distinct_distance ||
+        std::abs(angleDiff(h.pose.theta, r.pose.theta)) > g.distinct_angle;
+    if (!distinct) continue;
+    has_challenger_ = true;
+    challenger_ = {h.pose, odom, h.score};
+    incumbent_evidence_ = score;
+    challenge_done_ = 1;
+    ++diag_.challengers;
+    break;
+  }
+  return false;
+}
+
+Eigen::Matrix3d Localizer::predictCovariance(const Pose2& odom) const {
+  // First-order propagation through pose composition p' = p * delta: the Jacobian wrt p moves
+  // the heading uncertainty into x, y by the lever arm of the increment (in the map frame).
   const Pose2 delta = odom_.inverse() * odom;
   const double dist = std::hypot(delta.x, delta.y);
-  Eigen::Matrix3d c = cov_;
-  c(0, 0) += std::pow(opt_.odom_noise_xy * dist, 2);
-  c(1, 1) += std::pow(opt_.odom_noise_xy * dist, 2);
-  c(2, 2) += std::pow(opt_.odom_noise_theta * std::abs(delta.theta), 2);
+  const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
+  const double dx = c * delta.x - s * delta.y, dy = s * delta.x + c * delta.y;
+  Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+  J(0, 2) = -dy;
+  J(1, 2) = dx;
+  Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
+  q(0, 0) = q(1, 1) = std::pow(opt_.odom_noise_xy * dist, 2);
+  q(2, 2) = std::pow(opt_.odom_noise_theta * std::abs(delta.theta), 2) +
+            std::pow(opt_.odom_noise_theta_per_m * dist, 2);
+  return J * cov_ * J.transpose() + q;
+}
+
+void Localizer::deadReckon(const Pose2& predicted, const Pose2& odom, LocalizationResult& r) {
   r.pose = predicted;
-  r.covariance = c;
+  r.covariance = predictCovariance(odom);
   ++diag_.dead_reckoning;
   accept(r, odom);
 }
@@ -213,7 +303,7 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
     }
     if (runGlobal(m, odom, r)) {
       state_ = LocalizerState::Tracking;
-      bad_in_row_ = 0;
+      bad_in_row_ = outliers_in_row_ = 0;
       r.recovered = true;
       ++diag_.recoveries;
       accept(r, odom);
@@ -238,16 +328,34 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
 
   if (!enough) {
     if (heading_ok) {  // thesis Fig. 17: correct the heading alone
+      const double hvar = std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
+      const Eigen::Matrix3d P = predictCovariance(odom);
+      const double nu = angleDiff(heading, predicted.theta);
+      const double s = P(2, 2) + hvar;
+      r.innovation = nu * nu / s;
       Pose2 p = predicted;
-      p.theta = heading;
-      deadReckon(p, odom, r);
-      r.covariance(2, 2) =
-          std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
-      cov_ = r.covariance;
-      r.heading_used = r.heading_only = true;
+      Eigen::Matrix3d c = P;
+      if (!opt_.fuse_odometry) {
+        p.theta = heading;
+        c.row(2).setZero();
+        c.col(2).setZero();
+        c(2, 2) = hvar;
+      } else if (r.innovation <= opt_.innovation_gate) {
+        // Scalar Kalman update of theta (x, y follow through their correlation with theta).
+        const Eigen::Vector3d k = P.col(2) / s;
+        p = Pose2(p.x + k(0) * nu, p.y + k(1) * nu, wrapAngle(p.theta + k(2) * nu));
+        c = P - k * P.row(2);
+      }
+      r.outlier = opt_.fuse_odometry && r.innovation > opt_.innovation_gate;
+      if (r.outlier) ++diag_.outliers;
+      r.pose = p;
+      r.covariance = 0.5 * (c + c.transpose());
+      accept(r, odom);
+      r.heading_used = r.heading_only = !r.outlier;
       ++diag_.heading_only;
-      --diag_.dead_reckoning;
-      r.message = "no usable vertical edges: heading-only correction";
+      r.message = r.outlier
+                      ? "no usable vertical edges; heading disagrees with odometry: odometry only"
+                      : "no usable vertical edges: heading-only correction";
     } else {
       deadReckon(predicted, odom, r);
       r.message = "no usable vertical edges and no heading: odometry only";
@@ -263,10 +371,64 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
                                       : registrar_->register3D(m.points, predicted);
     diag_.wall_rejections += rr.rejected_wall;
     r.iterations = rr.iterations;
-    const bool good = rr.score >= opt_.lost_score && rr.peak_sharpness >= opt_.lost_sharpness &&
-                      !rr.at_window_edge;
+    bool good = rr.score >= opt_.lost_score && rr.peak_sharpness >= opt_.lost_sharpness &&
+                !rr.at_window_edge;
+    if (good && opt_.fuse_odometry) {
+      // Extended Kalman update: the registration is a measurement of the pose, the odometry
+      // prediction the prior; gross outliers (a jump onto another door) are gated out.
+      const Eigen::Matrix3d P = predictCovariance(odom);
+      // Only x, y: the heading comes from one image's vanishing point, independent per cycle.
+      Eigen::Matrix3d R = rr.covariance;
+      R.topLeftCorner<2, 2>() *= opt_.measurement_correlation;
+      const Eigen::Vector3d nu(rr.pose.x - predicted.x, rr.pose.y - predicted.y,
+                               angleDiff(rr.pose.theta, predicted.theta));
+      const Eigen::Matrix3d S = P + R;
+      const Eigen::Matrix3d S_inv = S.inverse();
+      r.innovation = nu.dot(S_inv * nu);
+      if (!std::isfinite(r.innovation) || r.innovation > opt_.innovation_gate) {
+        ++diag_.outliers;
+        r.outlier = true;
+        if (++outliers_in_row_ < opt_.max_outliers_in_row) {
+          deadReckon(predicted, odom, r);
+          r.score = rr.score;
+          r.peak_sharpness = rr.peak_sharpness;
+          r.state = state_;
+          r.message = "registration disagrees with odometry (gated out): odometry only this cycle";
+          return r;
+        }
+        // The prediction itself is no longer believed: lost at once.
+        good = false;
+        bad_in_row_ = std::max(bad_in_row_, opt_.lost_after - 1);
+      } else {
+        outliers_in_row_ = 0;
+        const Eigen::Matrix3d K = P * S_inv;
+        const Eigen::Vector3d dx = K * nu;
+        const Eigen::Matrix3d IK = Eigen::Matrix3d::Identity() - K;
+        bad_in_row_ = outliers_in_row_ = 0;
+        r.pose =
+            Pose2(predicted.x + dx(0), predicted.y + dx(1), wrapAngle(predicted.theta + dx(2)));
+        // Joseph form keeps it symmetric positive definite.
+        r.covariance = IK * P * IK.transpose() + K * R * K.transpose();
+        r.score = rr.score;
+        r.peak_sharpness = rr.peak_sharpness;
+        r.heading_used = rr.heading_fixed;
+        ++diag_.tracked;
+        r.message = "tracking";
+        if (challengeTracking(m, odom, rr.score, r)) {
+          accept(r, odom);
+          r.state = state_;
+          return r;
+        }
+        accept(r, odom);
+        if (opt_.detect_changes && rr.score >= opt_.change_min_score)
+          changes_.update(m.points, rr.pose);
+        r.state = state_;
+        return r;
+      }
+    }
     if (good) {
-      bad_in_row_ = 0;
+      bad_in_row_ = outliers_in_row_ = 0;
+      outliers_in_row_ = 0;
       r.pose = rr.pose;
       r.covariance = rr.covariance;
       r.score = rr.score;
@@ -294,6 +456,7 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
 
   // Lost (or a vague initial pose): widened search around the prediction, then global.
   ++diag_.widened_searches;
+  has_challenger_ = false;
   const double radius = wide_initial ? std::max(opt_.lost_search_radius,
                                                 3.0 * std::sqrt(std::max(cov_(0, 0), cov_(1, 1))))
                                      : opt_.lost_search_radius;
@@ -317,7 +480,7 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
     r.recovered = state_ == LocalizerState::Lost;
     if (r.recovered) ++diag_.recoveries;
     state_ = LocalizerState::Tracking;
-    bad_in_row_ = 0;
+    bad_in_row_ = outliers_in_row_ = 0;
     accept(r, odom);
     r.state = state_;
     r.message = "widened search found the pose";
@@ -328,7 +491,7 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
     tracks_.clear();
     if (runGlobal(m, odom, r)) {
       state_ = LocalizerState::Tracking;
-      bad_in_row_ = 0;
+      bad_in_row_ = outliers_in_row_ = 0;
       r.recovered = true;
       ++diag_.recoveries;
       accept(r, odom);

@@ -14,6 +14,8 @@ void PoseCheckOptions::validate() const {
   if (covariance_floor < 0 || heading_floor < 0)
     throw std::invalid_argument("covariance_floor and heading_floor must be >= 0");
   if (settle_time < 0) throw std::invalid_argument("settle_time must be >= 0");
+  if (excuse_start < 0 || excuse_duration < 0)
+    throw std::invalid_argument("excuse_start and excuse_duration must be >= 0 [s]");
 }
 
 PoseChecker::PoseChecker(const PoseCheckOptions& options) : o_(options) { o_.validate(); }
@@ -60,10 +62,21 @@ PoseCheckResult PoseChecker::check() const {
   auto note = [&](const std::string& s) {
     if (r.messages.size() < 20) r.messages.push_back(s);
   };
+  const double truth0 =
+      truth_.empty()
+          ? 0.0
+          : std::min_element(truth_.begin(), truth_.end(), [](const auto& a, const auto& b) {
+              return a.first < b.first;
+            })->first;
   for (const Est& e : est_) {
     if (e.t - t0 < o_.settle_time) continue;
     Pose2 truth;
     if (!truthAt(e.t, &truth)) continue;
+    const double since_truth = e.t - truth0;
+    if (since_truth >= o_.excuse_start && since_truth < o_.excuse_start + o_.excuse_duration) {
+      ++r.excused;
+      continue;
+    }
     ++r.checked;
     const Eigen::Vector2d d = e.p.translation() - truth.translation();
     const double dth = angleDiff(e.p.theta, truth.theta);

@@ -343,6 +343,9 @@ class LocalizationNodelet : public nodelet::Nodelet {
     kv("lost_events", std::to_string(d.lost_events));
     kv("global_searches", std::to_string(d.global_searches));
     kv("heading_only", std::to_string(d.heading_only));
+    kv("outliers", std::to_string(d.outliers));
+    kv("kidnaps", std::to_string(d.kidnaps));
+    kv("innovation", std::to_string(last_result_.innovation));
     kv("frames_skipped", std::to_string(problems_.total()));
     kv("last_message", last_result_.message);
     diag_cycles_ = cycles_;

@@ -12,7 +12,10 @@
 #include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <cmath>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "edgeloc/core/fusion.h"
 #include "edgeloc/ros/conversions.h"
@@ -44,6 +47,9 @@ class MapFusionNodelet : public nodelet::Nodelet {
     p.get("grid_resolution", grid_opt_.resolution);
     double tf_buffer = 30.0;
     p.get("tf_buffer_duration", tf_buffer);
+    p.get("camera_frame", camera_frame_);
+    p.get("watchdog_period", watchdog_period_);
+    if (!(watchdog_period_ > 0.0)) throw std::invalid_argument("~watchdog_period must be > 0 [s]");
     p.finish();
     fuser_ = std::make_unique<MapFuser>(o);
 
@@ -56,12 +62,37 @@ class MapFusionNodelet : public nodelet::Nodelet {
     filter_ = std::make_unique<tf2_ros::MessageFilter<edgeloc::LocalEdgeMap>>(local_sub_, *tf_,
                                                                               odom_frame_, 20, nh);
     filter_->registerCallback(&MapFusionNodelet::onLocalMap, this);
+    local_sub_.registerCallback(boost::function<void(const edgeloc::LocalEdgeMap::ConstPtr&)>(
+        [this](const edgeloc::LocalEdgeMap::ConstPtr&) { ++local_received_; }));
+    watchdog_ = nh.createWallTimer(ros::WallDuration(watchdog_period_),
+                                   &MapFusionNodelet::onWatchdog, this);
     filter_->registerFailureCallback([this](const edgeloc::LocalEdgeMap::ConstPtr& m,
                                             tf2_ros::filter_failure_reasons::FilterFailureReason) {
       problems_.report("tf", "no tf " + odom_frame_ + " -> " + m->header.frame_id +
                                  " at the local map's stamp: check that the odometry driver "
                                  "publishes tf and that clocks agree (use_sim_time on replay)");
     });
+  }
+
+  // Says which input is missing while the robot (or the bag) is not there: odometry tf, the
+  // pan-tilt chain to the camera, or the local maps (cameras) themselves.
+  void onWatchdog(const ros::WallTimerEvent&) {
+    const unsigned long maps = local_received_ - last_local_received_;
+    last_local_received_ = local_received_;
+    std::string missing;
+    if (!tf_->canTransform(odom_frame_, base_frame_, ros::Time(0)))
+      missing += "\n  - odometry: no tf " + odom_frame_ + " -> " + base_frame_ +
+                 " (on the B21: is the rflex b21 node running and publishing /b21/odom and its "
+                 "tf? elsewhere: the odometry driver's tf)";
+    if (!camera_frame_.empty() && !tf_->canTransform(base_frame_, camera_frame_, ros::Time(0)))
+      missing += "\n  - pan-tilt / camera chain: no tf " + base_frame_ + " -> " + camera_frame_ +
+                 " (robot_state_publisher needs the pan-tilt joint states: is the ptu46 node "
+                 "publishing /ptu/state? is the URDF loaded?)";
+    if (maps == 0)
+      missing += "\n  - local maps: none on " + local_sub_.getTopic() + " for " +
+                 std::to_string(static_cast<int>(std::lround(watchdog_period_))) +
+                 " s (edge_stereo needs both cameras' image_rect and camera_info)";
+    if (!missing.empty()) ROS_WARN_STREAM("map_fusion: waiting for inputs:" << missing);
   }
 
   void onHeading(const edgeloc::HeadingObservation::ConstPtr& m) {
@@ -104,7 +135,11 @@ class MapFusionNodelet : public nodelet::Nodelet {
 
   std::unique_ptr<MapFuser> fuser_;
   ScoreGridOptions grid_opt_;
-  std::string odom_frame_ = "odom", base_frame_ = "base_link";
+  std::string odom_frame_ = "odom", base_frame_ = "base_link",
+              camera_frame_ = "left_camera_optical_frame";
+  double watchdog_period_ = 5.0;
+  unsigned long local_received_ = 0, last_local_received_ = 0;
+  ros::WallTimer watchdog_;
   unsigned min_maps_ = 1;
   double last_stamp_ = 0.0;
   std::unique_ptr<tf2_ros::Buffer> tf_;

@@ -63,6 +63,16 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   p.get("detect_changes", o.detect_changes);
   p.get("odom_noise_xy", o.odom_noise_xy);
   p.get("odom_noise_theta", o.odom_noise_theta);
+  p.get("odom_noise_theta_per_m", o.odom_noise_theta_per_m);
+  p.get("fuse_odometry", o.fuse_odometry);
+  p.get("measurement_correlation", o.measurement_correlation);
+  p.get("innovation_gate", o.innovation_gate);
+  p.get("max_outliers_in_row", o.max_outliers_in_row);
+  p.get("kidnap_check", o.kidnap_check);
+  p.get("global_check_period", o.global_check_period);
+  p.get("kidnap_drop_ratio", o.kidnap_drop_ratio);
+  p.get("challenge_cycles", o.challenge_cycles);
+  p.get("challenge_min_points", o.challenge_min_points);
   p.validate(o);
   return o;
 }
@@ -75,6 +85,7 @@ void allowRosKeys(ParamReader& p) {
                         "approximate_sync_slop",
                         "tf_timeout",
                         "watchdog_period",
+                        "camera_frame",
                         "min_maps_to_publish",
                         "grid_resolution",
                         "tf_buffer_duration",

@@ -294,6 +294,9 @@ int main(int argc, char** argv) {
       kv.key = "message";
       kv.value = res.message;
       s.values.push_back(kv);
+      kv.key = "innovation";
+      kv.value = std::to_string(res.innovation);
+      s.values.push_back(kv);
       d.status.push_back(s);
       out.write("/edgeloc/diagnostics", stamp, d);
       if (!res.pose_valid) return;
@@ -359,10 +362,11 @@ int main(int argc, char** argv) {
           "{\"frames\": %ld, \"skipped\": %ld, \"poses\": %ld, \"bag_duration_s\": %.3f, "
           "\"wall_s\": %.3f, \"realtime_factor\": %.2f, \"perception_ms_median\": %.3f, "
           "\"fusion_ms_median\": %.3f, \"localization_ms_median\": %.3f, \"lost_events\": %llu, "
-          "\"global_searches\": %llu}\n",
+          "\"global_searches\": %llu, \"outliers\": %llu, \"kidnaps\": %llu}\n",
           frames, skipped, poses, duration, wall, duration / std::max(wall, 1e-9), median(t_perc),
           median(t_fuse), median(t_loc), static_cast<unsigned long long>(d.lost_events),
-          static_cast<unsigned long long>(d.global_searches));
+          static_cast<unsigned long long>(d.global_searches),
+          static_cast<unsigned long long>(d.outliers), static_cast<unsigned long long>(d.kidnaps));
     } else {
       std::printf("localize_bag: %ld stereo pairs (%ld skipped), %ld poses written to %s\n", frames,
                   skipped, poses, a.out.c_str());

@@ -1,6 +1,6 @@
 // The Localizer state machine: global localization on start, tracking with drifting odometry and
-// the retroactive correction, heading-only correction, lost detection and recovery within two
-// cycles after a 2 m kidnap, ambiguity in a symmetric corridor, options validation.
+// the retroactive correction, heading-only correction, the Kalman update with outlier gating, lost
+// detection and recovery after a 2 m kidnap, ambiguity in a symmetric corridor, options validation.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -67,7 +67,7 @@ TEST(Localizer, GlobalOnStartThenTracksDriftingOdometry) {
   EXPECT_EQ(loc.diagnostics().global_searches, 1u);
 }
 
-TEST(Localizer, KidnappedRecoveredWithinTwoCycles) {
+TEST(Localizer, KidnappedRecoveredWhenLost) {
   const GlobalMap map = synthetic::corridor(20.0, 2.4, 32);
   Localizer loc(map);
   std::mt19937 rng(2);
@@ -82,8 +82,12 @@ TEST(Localizer, KidnappedRecoveredWithinTwoCycles) {
   }
   // Carried 2 m without odometry.
   truth = Pose2(truth.x + 2.0, truth.y - 0.2, truth.theta);
+  // Bad cycles (the view no longer fits) make it lost after lost_after of them in a row; the
+  // widened or global search of that cycle finds the pose. A marginal cycle in between (the
+  // shifted view happens to score just above lost_score) restarts the count, so allow twice.
   bool recovered = false;
-  for (int k = 3; k < 5 && !recovered; ++k) {
+  const int limit = 3 + 2 * static_cast<int>(loc.options().lost_after);
+  for (int k = 3; k < limit && !recovered; ++k) {
     const auto r = loc.update(mature(map, truth, k, rng, true, vo), odom);
     recovered = r.pose_valid && r.state == LocalizerState::Tracking && err(r.pose, truth) < 0.1;
   }
@@ -104,19 +108,67 @@ TEST(Localizer, HeadingOnlyWithoutEdges) {
   const auto r = loc.update(m, Pose2());
   EXPECT_TRUE(r.heading_only);
   EXPECT_TRUE(r.pose_valid);
-  EXPECT_NEAR(r.pose.theta, deg2rad(1.0), 1e-12);
+  // Kalman update of theta: prior variance 0.01, observation variance 1e-4.
+  const double gain = 0.01 / (0.01 + 1e-4);
+  EXPECT_NEAR(r.pose.theta, deg2rad(4.0) + gain * deg2rad(1.0 - 4.0), 1e-12);
+  EXPECT_NEAR(r.covariance(2, 2), (1.0 - gain) * 0.01, 1e-12);
   EXPECT_NEAR(r.pose.x, 3.0, 1e-12);
   // The 90 deg ambiguity is resolved with the prediction: robot heading ~ 91 deg.
-  Localizer loc2(map);
+  LocalizerOptions raw;
+  raw.fuse_odometry = false;  // the observation taken as it is
+  Localizer loc2(map, raw);
   loc2.setInitialPose(Pose2(3, 1, deg2rad(93)), Eigen::Matrix3d::Identity() * 0.01);
   EXPECT_NEAR(loc2.update(m, Pose2()).pose.theta, deg2rad(91.0), 1e-9);
   // A map axis offset shifts the Manhattan axes.
-  LocalizerOptions o;
+  LocalizerOptions o = raw;
   o.map_axis_offset = deg2rad(10);
   Localizer loc3(map, o);
   loc3.setInitialPose(Pose2(3, 1, deg2rad(8)), Eigen::Matrix3d::Identity() * 0.01);
   EXPECT_NEAR(loc3.update(m, Pose2()).pose.theta, deg2rad(11.0), 1e-9);
   EXPECT_EQ(loc3.diagnostics().heading_only, 1u);
+  // A heading far outside the prediction's uncertainty is gated out: odometry only.
+  Localizer loc4(map);
+  loc4.setInitialPose(Pose2(3, 1, deg2rad(10)), Eigen::Matrix3d::Identity() * 1e-6);
+  const auto r4 = loc4.update(m, Pose2());
+  EXPECT_TRUE(r4.outlier);
+  EXPECT_FALSE(r4.heading_only);
+  EXPECT_NEAR(r4.pose.theta, deg2rad(10.0), 1e-12);
+  EXPECT_EQ(loc4.diagnostics().outliers, 1u);
+}
+
+TEST(Localizer, RegistrationFusedWithOdometryAndOutliersGated) {
+  const GlobalMap map = synthetic::corridor(20.0, 2.4, 34);
+  std::mt19937 rng(6);
+  auto vo = wideView();
+  vo.clutter = 0;
+  vo.dropout = 0.0;
+  const Pose2 truth(6.0, 1.2, 0.0), odom(1.0, 2.0, 0.5);
+  // A confident prior 10 cm off: the fused pose lies between prior and registration.
+  Localizer loc(map);
+  loc.setInitialPose(Pose2(6.1, 1.2, 0.0), Eigen::Matrix3d::Identity() * 1e-4, odom);
+  const auto r = loc.update(mature(map, truth, 1.0, rng, true, vo), odom);
+  ASSERT_TRUE(r.pose_valid) << r.message;
+  EXPECT_FALSE(r.outlier) << r.innovation;
+  EXPECT_LT(r.pose.x, 6.1);
+  EXPECT_GT(r.pose.x, truth.x - 0.01);
+  EXPECT_LT(r.covariance(0, 0), 1e-4);  // the update shrinks the prior
+  // The same view registered 25 cm from a prediction certain to 1 mm is an outlier; after
+  // max_outliers_in_row of them the prediction is no longer believed and the robot is lost,
+  // which searches more widely and finds the truth.
+  LocalizerOptions o;
+  o.max_outliers_in_row = 3;
+  Localizer loc2(map, o);
+  loc2.setInitialPose(Pose2(6.25, 1.2, 0.0), Eigen::Matrix3d::Identity() * 1e-6, odom);
+  int outliers = 0;
+  LocalizationResult last;
+  for (int k = 0; k < 6; ++k) {
+    last = loc2.update(mature(map, truth, 1.0 + k, rng, true, vo), odom);
+    outliers += last.outlier ? 1 : 0;
+    if (err(last.pose, truth) < 0.05) break;
+  }
+  EXPECT_EQ(outliers, 3);
+  EXPECT_LT(err(last.pose, truth), 0.05) << last.message;
+  EXPECT_GE(loc2.diagnostics().lost_events, 1u);
 }
 
 TEST(Localizer, SymmetricCorridorStaysAmbiguous) {

@@ -64,6 +64,22 @@ TEST(PoseCheck, TooFewPosesAndSettleTime) {
   EXPECT_EQ(makeRun(s, 0.5, 0.02).check().position_failures, 0u);
 }
 
+TEST(PoseCheck, ExcusedWindowSkipsOnlyItsPoses) {
+  PoseCheckOptions o;
+  o.excuse_start = 5.0;  // truth starts at 0: the bad pose at 5.05 s lies inside [5, 5.5)
+  o.excuse_duration = 0.5;
+  auto r = makeRun(o, 0.5, 0.02).check();
+  EXPECT_EQ(r.excused, 1u);
+  EXPECT_EQ(r.checked, 8u);
+  EXPECT_TRUE(r.ok(o));
+  o.excuse_start = 5.06;  // just after it: checked and failing
+  r = makeRun(o, 0.5, 0.02).check();
+  EXPECT_EQ(r.excused, 0u);
+  EXPECT_EQ(r.position_failures, 1u);
+  o.excuse_duration = -1.0;
+  EXPECT_THROW(PoseChecker{o}, std::invalid_argument);
+}
+
 TEST(PoseCheck, RejectsBadOptions) {
   PoseCheckOptions o;
   o.sigma_factor = 0;

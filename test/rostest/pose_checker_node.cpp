@@ -38,6 +38,8 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
   pnh.param("sigma_factor", o.sigma_factor, o.sigma_factor);
   pnh.param("covariance_floor", o.covariance_floor, o.covariance_floor);
   pnh.param("settle_time", o.settle_time, o.settle_time);
+  pnh.param("excuse_start", o.excuse_start, o.excuse_start);
+  pnh.param("excuse_duration", o.excuse_duration, o.excuse_duration);
   pnh.param("min_poses", min_poses, min_poses);
   pnh.param("timeout", timeout, timeout);
   pnh.param("idle_end", idle, idle);

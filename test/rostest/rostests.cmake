@@ -22,6 +22,8 @@ if(TARGET simulate)
   edgeloc_test_bag(mmw4f_short mmw4f short)
   edgeloc_test_bag(mmw4f_unknown_start mmw4f unknown_start)
   edgeloc_test_bag(mmw4f_rectangle mmw4f rectangle_person)
+  edgeloc_test_bag(mmw4f_kidnap mmw4f kidnap)
+  edgeloc_test_bag(mmw4f_hallway_people mmw4f hallway_people)
 
   set(deps edgeloc_nodelets pose_checker_node perception_checker_node)
   add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
@@ -32,11 +34,17 @@ if(TARGET simulate)
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_rectangle)
   add_rostest(test/rostest/stack_global.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_unknown_start.bag label:=unknown_start
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_unknown_start)
-  # The kidnapping (maps/mmw4f/scenarios/kidnap.yaml) is not registered: the localizer does not
-  # yet notice a 2 m carry along the corridor and keeps tracking 2.5 m off (see
-  # docs/localization.md). Run it by hand with
-  #   simulate --world maps/mmw4f/world.yaml --scenario maps/mmw4f/scenarios/kidnap.yaml --out kidnap.bag
-  #   rostest edgeloc stack_global.test bag:=$PWD/kidnap.bag settle_time:=3.0 label:=kidnap
+  # The kidnapping (maps/mmw4f/scenarios/kidnap.yaml): carried 2 m along the corridor without
+  # odometry at t = 36 s, from an unknown start. Poses in [36 s, 37 s) are excused; every pose
+  # after that must be right again (the localizer needs 0.5 s, see docs/localization.md).
+  add_rostest(test/rostest/stack_global.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_kidnap.bag
+    label:=kidnap excuse_start:=36.0 excuse_duration:=1.0
+    DEPENDENCIES ${deps} edgeloc_bag_mmw4f_kidnap)
+  # The demo's 23 m hallway out and back with three people, odometry drifting 1.2 m: every pose
+  # within 8 cm and 2 deg (issue targets) and its covariance.
+  add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_hallway_people.bag
+    label:=hallway_people max_position_error:=0.08 check_perception:=false
+    DEPENDENCIES ${deps} edgeloc_bag_mmw4f_hallway_people)
 endif()
 
 # roslaunch's check of every shipped launch file (and the parameter files they load).

@@ -38,7 +38,7 @@ struct LocalizerOptions {
   double min_heading_std = deg2rad(0.5);   ///< floor of the heading observation's std [rad]
   double lost_score = 0.3;                 ///< a cycle scoring below is bad [0..1]
   double lost_sharpness = 0.15;            ///< a cycle whose peak is flatter is bad [0..1]
-  unsigned lost_after = 1;                 ///< bad cycles in a row before the robot is lost
+  unsigned lost_after = 3;                 ///< bad cycles in a row before the robot is lost
   double lost_search_radius = 1.0;         ///< widened search half-width when lost [m]
   double lost_search_angle = deg2rad(15);  ///< widened search half-width in theta [rad]
   double recover_score = 0.5;              ///< a widened-search pose needs at least this
@@ -46,8 +46,28 @@ struct LocalizerOptions {
   double initial_pose_search_std = 0.3;    ///< an initial pose vaguer than this is searched [m]
   double odom_noise_xy = 0.05;             ///< std added per metre when dead reckoning [m/m]
   double odom_noise_theta = 0.05;          ///< std added per radian turned [rad/rad]
-  bool detect_changes = true;              ///< run map-change detection after good cycles
-  double change_min_score = 0.5;           ///< only registrations this good feed map changes
+  double odom_noise_theta_per_m = 0.02;    ///< heading std added per metre travelled [rad/m]
+  /// Fuse each registration with the odometry prediction (an extended Kalman update on x, y,
+  /// theta) instead of taking it as it is; gross outliers are gated out.
+  bool fuse_odometry = true;
+  /// The registration's x, y covariance is inflated by this before the update: consecutive
+  /// mature maps share most of their points, so their errors are far from independent [factor].
+  double measurement_correlation = 3.0;
+  double innovation_gate = 16.27;    ///< squared Mahalanobis innovation (chi2, 3 dof, 99.9 %)
+  unsigned max_outliers_in_row = 5;  ///< gated registrations in a row before the robot is lost
+  /// Kidnap check while tracking: a global search of the mature map every
+  /// `global_check_period` cycles, and at once when the score falls below `kidnap_drop_ratio`
+  /// times its running mean. A distinct pose scoring clearly better (by global.ambiguity_ratio)
+  /// becomes a challenger; it is moved with odometry and registered beside the tracked pose,
+  /// and replaces it (a lost event and a recovery) when it has led by the ambiguity ratio on
+  /// `challenge_cycles` cycles in a row.
+  bool kidnap_check = true;
+  unsigned global_check_period = 10;  ///< [cycles]
+  double kidnap_drop_ratio = 0.7;     ///< [fraction of the running mean score]
+  unsigned challenge_cycles = 5;      ///< [cycles] the challenger must lead on each of them
+  unsigned challenge_min_points = 6;  ///< fewer mature-map edges: no check, a challenge ends
+  bool detect_changes = true;         ///< run map-change detection after good cycles
+  double change_min_score = 0.5;      ///< only registrations this good feed map changes
   /// Throws std::invalid_argument naming the offending field (also of the nested options).
   void validate() const;
 };
@@ -63,12 +83,15 @@ struct LocalizationResult {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  ///< x, y, theta
   double score = 0.0;                                        ///< normalised fast score 0..1
   double peak_sharpness = 0.0;                               ///< 0 flat .. 1 sharp
-  Pose2 map_to_odom;          ///< the retroactive correction (valid with pose_valid)
-  bool ambiguous = false;     ///< symmetric hypotheses: evidence is being gathered
-  int hypotheses = 0;         ///< hypotheses held during a global search
-  int iterations = 0;         ///< hill-climbing moves
-  bool heading_used = false;  ///< the vanishing-point heading fixed theta (2D search)
-  bool heading_only = false;  ///< no usable edges: heading alone corrected (thesis Fig. 17)
+  Pose2 map_to_odom;             ///< the retroactive correction (valid with pose_valid)
+  bool ambiguous = false;        ///< symmetric hypotheses: evidence is being gathered
+  int hypotheses = 0;            ///< hypotheses held during a global search
+  int iterations = 0;            ///< hill-climbing moves
+  bool heading_used = false;     ///< the vanishing-point heading fixed theta (2D search)
+  bool heading_only = false;     ///< no usable edges: heading alone corrected (thesis Fig. 17)
+  bool outlier = false;          ///< the registration was gated out against the prediction
+  bool kidnap_detected = false;  ///< a challenger replaced the tracked pose this cycle
+  double innovation = 0.0;       ///< squared Mahalanobis distance registration vs prediction
   bool global_search_run = false;
   bool recovered = false;  ///< this cycle ended a lost / global-search episode
   std::string message;     ///< what happened, for logs and diagnostics
@@ -77,7 +100,8 @@ struct LocalizationResult {
 struct LocalizerDiagnostics {
   std::uint64_t cycles = 0, tracked = 0, bad_cycles = 0, heading_only = 0, dead_reckoning = 0,
                 global_searches = 0, widened_searches = 0, lost_events = 0, recoveries = 0,
-                ambiguous_cycles = 0, wall_rejections = 0;
+                ambiguous_cycles = 0, wall_rejections = 0, outliers = 0, kidnap_checks = 0,
+                challengers = 0, kidnaps = 0;
 };
 
 class Localizer {
@@ -117,6 +141,12 @@ class Localizer {
   void accept(LocalizationResult& r, const Pose2& odom);
   bool runGlobal(const MatureMap& m, const Pose2& odom, LocalizationResult& r);
   void deadReckon(const Pose2& predicted, const Pose2& odom, LocalizationResult& r);
+  /// Kidnap check after a tracked cycle whose (incumbent) registration scored `score`; true
+  /// when a challenger took over (r then holds its pose and is accepted).
+  bool challengeTracking(const MatureMap& m, const Pose2& odom, double score,
+                         LocalizationResult& r);
+  /// cov_ moved with the odometry increment from odom_ to `odom` (motion noise added).
+  Eigen::Matrix3d predictCovariance(const Pose2& odom) const;
 
   LocalizerOptions opt_;
   std::shared_ptr<const GlobalMap> map_;
@@ -130,8 +160,12 @@ class Localizer {
   bool have_pose_ = false, initial_pending_ = false, initial_has_odom_ = false;
   Pose2 pose_, odom_, initial_odom_;
   Eigen::Matrix3d cov_ = Eigen::Matrix3d::Identity();
-  unsigned bad_in_row_ = 0;
+  unsigned bad_in_row_ = 0, outliers_in_row_ = 0;
   std::vector<Track> tracks_;  ///< hypotheses of an ambiguous global search
+  bool has_challenger_ = false;
+  Track challenger_;
+  double incumbent_evidence_ = 0.0, score_mean_ = 0.0;
+  unsigned challenge_done_ = 0, since_check_ = 0;
 };
 
 // ----------------------------------------------------------------------------------------------

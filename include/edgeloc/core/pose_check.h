@@ -18,12 +18,18 @@ struct PoseCheckOptions {
   double covariance_floor = 0.01;    ///< [m] added (in quadrature) to the position sigma
   double heading_floor = 0.005;      ///< [rad] added (in quadrature) to the heading sigma
   double settle_time = 0.0;          ///< [s] after the first estimate, poses are not checked
-  unsigned min_poses = 3;            ///< fewer checked poses than this is a failure
+  /// An excused window [s after the first ground-truth sample]: poses in
+  /// [excuse_start, excuse_start + excuse_duration) are not checked (the seconds a kidnapped
+  /// robot may need to notice); every pose after it is. 0 duration: no window.
+  double excuse_start = 0.0;
+  double excuse_duration = 0.0;
+  unsigned min_poses = 3;  ///< fewer checked poses than this is a failure
   void validate() const;
 };
 
 struct PoseCheckResult {
   unsigned checked = 0;
+  unsigned excused = 0;  ///< poses inside the excused window
   unsigned position_failures = 0;
   unsigned heading_failures = 0;
   unsigned covariance_failures = 0;
