@@ -239,6 +239,8 @@ int main(int argc, char** argv) {
   const GlobalStats gn = globalRun(loc, map, starts, false, rng);
   // The pan-tilt head scanning -60, 0, +60 deg before a global search: a 180 deg view.
   const GlobalStats gp = globalRun(loc, map, starts, true, rng, deg2rad(180.0));
+  // A full sweep of the B21's pan range (+-159 deg) with the 60 deg camera: all around.
+  const GlobalStats gf = globalRun(loc, map, starts, true, rng, deg2rad(360.0));
 
   const MultiStats mc = multiCycle(map, std::max(1, starts / 2), 8, rng);
 
@@ -310,6 +312,9 @@ int main(int argc, char** argv) {
     std::printf("  \"global_localization_pan_scan_best_hypothesis_right_rate\": %.3f,\n",
                 gp.best_right);
     std::printf("  \"global_localization_pan_scan_ambiguous_rate\": %.3f,\n", gp.ambiguous);
+    std::printf("  \"global_localization_full_sweep_success_rate\": %.3f,\n", gf.success);
+    std::printf("  \"global_localization_full_sweep_wrong_rate\": %.3f,\n", gf.wrong);
+    std::printf("  \"global_localization_full_sweep_ms_median\": %.2f,\n", gf.ms_median);
     std::printf("  \"global_localization_pan_scan_wrong_rate\": %.3f,\n", gp.wrong);
     std::printf("  \"global_multi_cycle_committed_right_rate\": %.3f,\n", mc.committed_right);
     std::printf("  \"global_multi_cycle_committed_wrong_rate\": %.3f,\n", mc.committed_wrong);
@@ -352,13 +357,16 @@ int main(int argc, char** argv) {
       median(tr), median(tf));
   std::printf("  pan scan (180 deg, heading, median %.0f points): median %.2f ms, p95 %.2f\n",
               gp.points, gp.ms_median, gp.ms_p95);
-  for (const auto* g : {&gh, &gn, &gp})
+  std::printf("  full sweep (360 deg, heading, median %.0f points): median %.2f ms, p95 %.2f\n",
+              gf.points, gf.ms_median, gf.ms_p95);
+  for (const auto* g : {&gh, &gn, &gp, &gf})
     std::printf(
         "  %-16s committed right %.1f %%, best hypothesis right %.1f %%, ambiguous %.1f %%, "
         "committed wrong %.1f %%\n",
         g == &gh   ? "with heading:"
         : g == &gn ? "without heading:"
-                   : "pan scan:",
+        : g == &gp ? "pan scan:"
+                   : "full sweep:",
         100 * g->success, 100 * g->best_right, 100 * g->ambiguous, 100 * g->wrong);
   std::printf(
       "global localization over cycles (%d starts, 0.3 m per cycle, at most 8 cycles):\n"
