@@ -34,6 +34,17 @@ measurement_correlation: 3.0 # registration covariance x this: mature maps share
 innovation_gate: 16.27       # chi2 (3 dof, 99.9 %): a registration farther off is an outlier
 max_outliers_in_row: 5       # outliers in a row before the robot counts as lost
 
+# Global search at a standstill: successive mature maps are merged into one view (a head sweep
+# then shows the search all around the robot) while odometry moves less than these.
+sweep_merge: true
+sweep_max_travel: 0.01       # [m]
+sweep_max_turn: 0.0087       # [rad]
+# Global search: hypotheses held while ambiguous are dropped and the map searched afresh when the
+# mature map has grown this many times (a head sweep at a standstill).
+research_growth: 1.5
+global_commit_points: 12     # a fresh search commits only on at least this many edges
+global_confirm_cycles: 3     # and only after the unique pose repeated on this many cycles
+
 # Kidnap check while tracking: a global search every global_check_period cycles, and at once
 # when the score drops below kidnap_drop_ratio x its running mean; a distinct, clearly better
 # pose is tracked beside the current one for challenge_cycles cycles and wins if it still leads.

@@ -1,5 +1,7 @@
 #include "edgeloc/core/localizer.h"
 
+#include "edgeloc/core/fusion.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -34,6 +36,12 @@ void LocalizerOptions::validate() const {
   fin(measurement_correlation, "measurement_correlation", true);
   fin(innovation_gate, "innovation_gate", true);
   fin(kidnap_drop_ratio, "kidnap_drop_ratio", false);
+  fin(sweep_max_travel, "sweep_max_travel", false);
+  fin(sweep_max_turn, "sweep_max_turn", false);
+  if (global_confirm_cycles < 1)
+    throw std::invalid_argument("LocalizerOptions.global_confirm_cycles must be >= 1 [cycles]");
+  if (!(research_growth >= 1.0))
+    throw std::invalid_argument("LocalizerOptions.research_growth must be >= 1");
   if (global_check_period < 1)
     throw std::invalid_argument("LocalizerOptions.global_check_period must be >= 1 [cycles]");
   if (challenge_cycles < 1)
@@ -96,6 +104,8 @@ void Localizer::requestGlobalLocalization() {
   tracks_.clear();
   has_challenger_ = false;
   score_mean_ = 0.0;
+  confirm_count_ = 0;
+  sweep_valid_ = false;
   bad_in_row_ = outliers_in_row_ = 0;
   state_ = LocalizerState::GlobalSearch;
 }
@@ -219,9 +229,31 @@ void Localizer::deadReckon(const Pose2& predicted, const Pose2& odom, Localizati
 
 // Searches the whole map (or continues gathering evidence on held hypotheses). True when a
 // unique pose was committed to.
-bool Localizer::runGlobal(const MatureMap& m, const Pose2& odom, LocalizationResult& r) {
+bool Localizer::runGlobal(const MatureMap& mature, const Pose2& odom, LocalizationResult& r) {
   const GlobalSearchOptions& g = opt_.global;
   r.global_search_run = true;
+  // At a standstill the mature maps of a head sweep are merged into one wide view (the fuser
+  // keeps only the last few local maps); moving on starts the view afresh.
+  const Pose2 since = sweep_odom_.inverse() * odom;
+  const bool standing = sweep_valid_ && std::hypot(since.x, since.y) < opt_.sweep_max_travel &&
+                        std::abs(since.theta) < opt_.sweep_max_turn;
+  if (standing && opt_.sweep_merge)
+    sweep_points_ = fusePointSets({sweep_points_, mature.points}, MapFuserOptions());
+  else
+    sweep_points_ = mature.points;
+  if (!standing) {
+    sweep_odom_ = odom;
+    sweep_valid_ = true;
+  }
+  MatureMap m = mature;
+  m.points = sweep_points_;
+  if (!tracks_.empty() &&
+      static_cast<double>(m.points.size()) >= opt_.research_growth * searched_points_)
+    tracks_.clear();  // a much wider view than the hypotheses came from: search it afresh
+  // Standing still, a new mature map is the old view widened (a head sweep), not an independent
+  // look: summing scores would count the same edges again, and the held hypotheses came from a
+  // narrower view. The current map is searched afresh instead (a few ms).
+  if (!tracks_.empty() && standing) tracks_.clear();
   if (!tracks_.empty()) {
     // Evidence: every hypothesis moves with odometry and is registered locally.
     double best_score = 0.0;
@@ -240,8 +272,10 @@ bool Localizer::runGlobal(const MatureMap& m, const Pose2& odom, LocalizationRes
               [](const Track& a, const Track& b) { return a.evidence > b.evidence; });
     if (best_score < g.min_score) tracks_.clear();  // all hypotheses died: search afresh
   }
-  if (tracks_.empty()) {
+  const bool fresh = tracks_.empty();
+  if (fresh) {
     ++diag_.global_searches;
+    searched_points_ = m.points.size();
     const GlobalSearchResult gr = globalLocalize(m.points, m.heading);
     if (!gr.found) {
       r.message = "global search found no pose scoring above global.min_score";
@@ -251,21 +285,45 @@ bool Localizer::runGlobal(const MatureMap& m, const Pose2& odom, LocalizationRes
       if (h.score >= g.candidate_ratio * gr.score) tracks_.push_back({h.pose, odom, h.score});
   }
   r.hypotheses = static_cast<int>(tracks_.size());
-  const bool unique =
-      tracks_.size() == 1 || tracks_[1].evidence < g.ambiguity_ratio * tracks_[0].evidence;
-  if (!unique) {
+  const bool few = fresh && m.points.size() < opt_.global_commit_points;
+  const bool unique = !few && (tracks_.size() == 1 ||
+                               tracks_[1].evidence < g.ambiguity_ratio * tracks_[0].evidence);
+  // A unique result must repeat at the same place (moved with odometry) on
+  // global_confirm_cycles cycles in a row: one lucky look at a look-alike place does not commit.
+  bool confirmed = false;
+  if (unique) {
+    const Pose2 prev = confirm_pose_ * (confirm_odom_.inverse() * odom);
+    const bool same = confirm_count_ > 0 &&
+                      (prev.translation() - tracks_[0].pose.translation()).norm() <= 0.3 &&
+                      std::abs(angleDiff(prev.theta, tracks_[0].pose.theta)) <= deg2rad(5.0);
+    confirm_count_ = same ? confirm_count_ + 1 : 1;
+    confirm_pose_ = tracks_[0].pose;
+    confirm_odom_ = odom;
+    confirmed = confirm_count_ >= opt_.global_confirm_cycles;
+  } else {
+    confirm_count_ = 0;
+  }
+  if (!confirmed) {
     r.ambiguous = true;
     r.pose = tracks_[0].pose;
     ++diag_.ambiguous_cycles;
     std::ostringstream os;
-    os << tracks_.size() << " hypotheses score alike (best " << tracks_[0].evidence << ", second "
-       << tracks_[1].evidence << "): gathering evidence";
+    if (unique)
+      os << "unique pose, confirming (" << confirm_count_ << " of " << opt_.global_confirm_cycles
+         << " cycles)";
+    else if (few)
+      os << tracks_.size() << " hypotheses from only " << m.points.size()
+         << " edges (global_commit_points " << opt_.global_commit_points << "): gathering evidence";
+    else
+      os << tracks_.size() << " hypotheses score alike (best " << tracks_[0].evidence << ", second "
+         << tracks_[1].evidence << "): gathering evidence";
     r.message = os.str();
     return false;
   }
   // Commit: a final registration of the winner gives score and covariance.
   const Pose2 winner = tracks_[0].pose;
   tracks_.clear();
+  confirm_count_ = 0;
   double h = 0.0;
   const RegistrationResult rr =
       headingUsable(m.heading, winner.theta, &h)
@@ -489,6 +547,8 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
   if (opt_.global_when_lost) {
     state_ = LocalizerState::GlobalSearch;
     tracks_.clear();
+    confirm_count_ = 0;
+    sweep_valid_ = false;
     if (runGlobal(m, odom, r)) {
       state_ = LocalizerState::Tracking;
       bad_in_row_ = outliers_in_row_ = 0;

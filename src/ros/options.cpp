@@ -68,6 +68,12 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   p.get("measurement_correlation", o.measurement_correlation);
   p.get("innovation_gate", o.innovation_gate);
   p.get("max_outliers_in_row", o.max_outliers_in_row);
+  p.get("research_growth", o.research_growth);
+  p.get("sweep_merge", o.sweep_merge);
+  p.get("sweep_max_travel", o.sweep_max_travel);
+  p.get("sweep_max_turn", o.sweep_max_turn);
+  p.get("global_commit_points", o.global_commit_points);
+  p.get("global_confirm_cycles", o.global_confirm_cycles);
   p.get("kidnap_check", o.kidnap_check);
   p.get("global_check_period", o.global_check_period);
   p.get("kidnap_drop_ratio", o.kidnap_drop_ratio);

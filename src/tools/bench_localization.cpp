@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "edgeloc/core/fusion.h"
 #include "edgeloc/core/global_map.h"
 #include "edgeloc/core/localizer.h"
 
@@ -88,6 +89,73 @@ GlobalStats globalRun(const Localizer& loc, const GlobalMap& map, int starts, bo
   s.ambiguous = n ? static_cast<double>(amb) / n : 0;
   s.wrong = n ? static_cast<double>(wrong) / n : 0;
   s.points = median(npts);
+  return s;
+}
+struct SweepStats {
+  double committed_right = 0, committed_wrong = 0, within_1s = 0, sweep_deg_median = 0,
+         total_ms_median = 0, total_ms_max = 0, points_median = 0;
+  int runs = 0;
+};
+// Global localization from a head sweep at a standstill, through the real MapFuser and Localizer:
+// the pan-tilt head turns from -150 to +150 deg in 10 deg steps (one 60 deg local map per step,
+// 10 Hz), the fuser makes mature maps of the last three, the Localizer merges them into one view
+// while the robot stands and searches it.
+// Success within 1 s: committed to the right pose with at most 1 s of localization time in all.
+SweepStats sweepRun(const GlobalMap& map, int starts, std::mt19937& rng) {
+  synthetic::ViewOptions vo;
+  std::normal_distribution<double> hn(0.0, deg2rad(0.5));
+  SweepStats s;
+  std::vector<double> sweep, total, npts;
+  int right = 0, wrong = 0, fast = 0;
+  const Localizer proto(map);
+  for (int i = 0; i < starts; ++i) {
+    Pose2 truth;
+    if (!synthetic::randomPose(map, vo, rng, 3, &truth)) break;
+    Localizer loc = proto;
+    MapFuser fuser;
+    double spent = 0.0;
+    bool done = false;
+    for (int k = 0; k <= 30 && !done; ++k) {
+      const double pan = deg2rad(-150.0 + 10.0 * k);
+      LocalMap lm;
+      lm.stamp = 0.1 * k;
+      const Eigen::Matrix2d R = Pose2(0, 0, pan).rotation();
+      for (FloorPoint p : synthetic::view(map, truth * Pose2(0, 0, pan), vo, rng)) {
+        p.p = R * p.p;  // camera's pan frame -> base_link
+        p.cov = R * p.cov * R.transpose();
+        lm.points.push_back(p);
+      }
+      HeadingObs h;
+      h.stamp = lm.stamp;
+      h.valid = true;
+      h.heading = wrapToManhattan(truth.theta + hn(rng));
+      h.variance = std::pow(deg2rad(0.5), 2);
+      const auto t0 = Clock::now();
+      fuser.addHeading(h);
+      fuser.addLocalMap(lm, Pose2());
+      const MatureMap m = fuser.mature();
+      const LocalizationResult r = loc.update(m, Pose2());
+      spent += ms(t0, Clock::now());
+      if (r.pose_valid && r.state == LocalizerState::Tracking) {
+        const bool ok = (r.pose.translation() - truth.translation()).norm() <= 0.2 &&
+                        std::abs(angleDiff(r.pose.theta, truth.theta)) <= deg2rad(3.0);
+        ok ? ++right : ++wrong;
+        if (ok && spent <= 1000.0) ++fast;
+        sweep.push_back(10.0 * k + 60.0);  // degrees of view covered at the commit
+        npts.push_back(static_cast<double>(m.points.size()));
+        done = true;
+      }
+    }
+    total.push_back(spent);
+    ++s.runs;
+  }
+  s.committed_right = s.runs ? static_cast<double>(right) / s.runs : 0;
+  s.committed_wrong = s.runs ? static_cast<double>(wrong) / s.runs : 0;
+  s.within_1s = s.runs ? static_cast<double>(fast) / s.runs : 0;
+  s.sweep_deg_median = median(sweep);
+  s.total_ms_median = median(total);
+  s.total_ms_max = total.empty() ? 0 : *std::max_element(total.begin(), total.end());
+  s.points_median = median(npts);
   return s;
 }
 struct MultiStats {
@@ -243,6 +311,7 @@ int main(int argc, char** argv) {
   const GlobalStats gf = globalRun(loc, map, starts, true, rng, deg2rad(360.0));
 
   const MultiStats mc = multiCycle(map, std::max(1, starts / 2), 8, rng);
+  const SweepStats sw = sweepRun(map, starts, rng);
 
   // 3. Reference vs fast score.
   const FloatGrid ref_grid = globalScoreGrid(map, loc.options().score);
@@ -316,6 +385,12 @@ int main(int argc, char** argv) {
     std::printf("  \"global_localization_full_sweep_wrong_rate\": %.3f,\n", gf.wrong);
     std::printf("  \"global_localization_full_sweep_ms_median\": %.2f,\n", gf.ms_median);
     std::printf("  \"global_localization_pan_scan_wrong_rate\": %.3f,\n", gp.wrong);
+    std::printf("  \"global_sweep_success_within_1s_rate\": %.3f,\n", sw.within_1s);
+    std::printf("  \"global_sweep_committed_right_rate\": %.3f,\n", sw.committed_right);
+    std::printf("  \"global_sweep_committed_wrong_rate\": %.3f,\n", sw.committed_wrong);
+    std::printf("  \"global_sweep_view_deg_median\": %.1f,\n", sw.sweep_deg_median);
+    std::printf("  \"global_sweep_total_ms_median\": %.2f,\n", sw.total_ms_median);
+    std::printf("  \"global_sweep_total_ms_max\": %.2f,\n", sw.total_ms_max);
     std::printf("  \"global_multi_cycle_committed_right_rate\": %.3f,\n", mc.committed_right);
     std::printf("  \"global_multi_cycle_committed_wrong_rate\": %.3f,\n", mc.committed_wrong);
     std::printf("  \"global_multi_cycle_cycles_median\": %.1f,\n", mc.cycles_median);
@@ -372,6 +447,13 @@ int main(int argc, char** argv) {
       "global localization over cycles (%d starts, 0.3 m per cycle, at most 8 cycles):\n"
       "  committed right %.1f %%, committed wrong %.1f %%, cycles to commit median %.0f\n",
       mc.runs, 100 * mc.committed_right, 100 * mc.committed_wrong, mc.cycles_median);
+  std::printf(
+      "global localization from a head sweep at a standstill (%d starts, -150..150 deg in 10 deg "
+      "steps,\n  MapFuser + Localizer): right within 1 s %.1f %%, committed right %.1f %%, "
+      "committed wrong %.1f %%,\n  view at the commit median %.0f deg (last mature map %.0f edges), "
+      "localization time per sweep median %.1f ms, max %.1f ms\n",
+      sw.runs, 100 * sw.within_1s, 100 * sw.committed_right, 100 * sw.committed_wrong,
+      sw.sweep_deg_median, sw.points_median, sw.total_ms_median, sw.total_ms_max);
   std::printf("scaling (synthetic Manhattan floors):\n");
   std::printf(
       "  side [m]  area [m2]  build [ms]  memory [MB]  heading: ms / success  "

@@ -44,10 +44,12 @@ TEST(Localizer, GlobalOnStartThenTracksDriftingOdometry) {
   for (int k = 0; k < 30; ++k) {
     const MatureMap m = mature(map, truth, k * 1.0, rng, k % 3 != 2, vo);
     const LocalizationResult r = loc.update(m, odom);
-    if (k == 0) {
-      EXPECT_TRUE(r.global_search_run);
-      EXPECT_EQ(r.state, LocalizerState::Tracking) << r.message;
-    }
+    // The unique global result repeats on global_confirm_cycles cycles before it commits (one
+    // more when the first view holds fewer than global_commit_points edges).
+    const int confirm = static_cast<int>(loc.options().global_confirm_cycles);
+    if (k == 0) EXPECT_TRUE(r.global_search_run);
+    if (k < confirm - 1) EXPECT_FALSE(r.pose_valid) << k << " " << r.message;
+    if (k == confirm) EXPECT_EQ(r.state, LocalizerState::Tracking) << r.message;
     if (r.pose_valid && r.state == LocalizerState::Tracking) {
       ++tracked;
       EXPECT_LT(err(r.pose, truth), 0.08) << k << " " << r.message;
@@ -62,14 +64,15 @@ TEST(Localizer, GlobalOnStartThenTracksDriftingOdometry) {
     truth = truth * step;
     odom = odom * Pose2(step.x * 1.03, 0.0, step.theta + deg2rad(0.3));
   }
-  EXPECT_EQ(tracked, 30);
+  EXPECT_GE(tracked, 30 - static_cast<int>(loc.options().global_confirm_cycles));
   EXPECT_EQ(loc.diagnostics().lost_events, 0u);
-  EXPECT_EQ(loc.diagnostics().global_searches, 1u);
 }
 
 TEST(Localizer, KidnappedRecoveredWhenLost) {
   const GlobalMap map = synthetic::corridor(20.0, 2.4, 32);
-  Localizer loc(map);
+  LocalizerOptions o;
+  o.global_commit_points = 5;  // the robot stands and the synthetic view is all it gets
+  Localizer loc(map, o);
   std::mt19937 rng(2);
   const auto vo = wideView();
   Pose2 truth(3.0, 1.2, 0.0);
@@ -86,7 +89,9 @@ TEST(Localizer, KidnappedRecoveredWhenLost) {
   // widened or global search of that cycle finds the pose. A marginal cycle in between (the
   // shifted view happens to score just above lost_score) restarts the count, so allow twice.
   bool recovered = false;
-  const int limit = 3 + 2 * static_cast<int>(loc.options().lost_after);
+  // A global search's result is confirmed over global_confirm_cycles cycles before it commits.
+  const int limit = 3 + 2 * static_cast<int>(loc.options().lost_after) +
+                    static_cast<int>(loc.options().global_confirm_cycles);
   for (int k = 3; k < limit && !recovered; ++k) {
     const auto r = loc.update(mature(map, truth, k, rng, true, vo), odom);
     recovered = r.pose_valid && r.state == LocalizerState::Tracking && err(r.pose, truth) < 0.1;
@@ -207,6 +212,7 @@ TEST(Localizer, WaitsWithoutGlobalOnStartAndHonoursRequests) {
   const GlobalMap map = synthetic::corridor(15.0, 2.4, 34);
   LocalizerOptions o;
   o.global_on_start = false;
+  o.global_commit_points = 5;  // the robot stands and the synthetic view is all it gets
   Localizer loc(map, o);
   std::mt19937 rng(6);
   const auto vo = wideView();
@@ -216,7 +222,8 @@ TEST(Localizer, WaitsWithoutGlobalOnStartAndHonoursRequests) {
   EXPECT_EQ(r.state, LocalizerState::WaitingForInitialPose);
   EXPECT_FALSE(r.pose_valid);
   loc.requestGlobalLocalization();
-  r = loc.update(mature(map, truth, 1.0, rng, true, vo), Pose2());
+  for (unsigned k = 0; k < o.global_confirm_cycles; ++k)
+    r = loc.update(mature(map, truth, 1.0 + k, rng, true, vo), Pose2());
   EXPECT_EQ(r.state, LocalizerState::Tracking) << r.message;
   EXPECT_LT(err(r.pose, truth), 0.1);
 }

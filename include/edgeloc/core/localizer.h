@@ -61,6 +61,20 @@ struct LocalizerOptions {
   /// becomes a challenger; it is moved with odometry and registered beside the tracked pose,
   /// and replaces it (a lost event and a recovery) when it has led by the ambiguity ratio on
   /// `challenge_cycles` cycles in a row.
+  /// While hypotheses are held, a mature map this many times larger (in edges) than the one
+  /// they came from (a head sweep at a standstill widening the view) is searched afresh.
+  double research_growth = 1.5;
+  /// Global search at a standstill (odometry moved less than sweep_max_travel and
+  /// sweep_max_turn): successive mature maps are fused into one view, so a head sweep gives
+  /// the search all around the robot.
+  bool sweep_merge = true;
+  double sweep_max_travel = 0.01;        ///< [m]
+  double sweep_max_turn = deg2rad(0.5);  ///< [rad]
+  /// A fresh global search commits only on a mature map of at least this many edges; from
+  /// fewer (one narrow view), its hypotheses are kept and evidence gathered over cycles.
+  unsigned global_commit_points = 12;
+  /// A unique global result commits after repeating at the same place on this many cycles.
+  unsigned global_confirm_cycles = 3;
   bool kidnap_check = true;
   unsigned global_check_period = 10;  ///< [cycles]
   double kidnap_drop_ratio = 0.7;     ///< [fraction of the running mean score]
@@ -166,6 +180,13 @@ class Localizer {
   Track challenger_;
   double incumbent_evidence_ = 0.0, score_mean_ = 0.0;
   unsigned challenge_done_ = 0, since_check_ = 0;
+  Pose2 confirm_pose_, confirm_odom_;
+  unsigned confirm_count_ = 0;
+  std::size_t searched_points_ = 0;
+  bool sweep_valid_ = false;
+  Pose2 sweep_odom_;
+  std::vector<FloorPoint> sweep_points_;  ///< the merged view of a standstill global search  ///<
+                                          ///< mature-map edges of the search the tracks came from
 };
 
 // ----------------------------------------------------------------------------------------------
