@@ -450,7 +450,8 @@ int main(int argc, char** argv) {
   std::printf(
       "global localization from a head sweep at a standstill (%d starts, -150..150 deg in 10 deg "
       "steps,\n  MapFuser + Localizer): right within 1 s %.1f %%, committed right %.1f %%, "
-      "committed wrong %.1f %%,\n  view at the commit median %.0f deg (last mature map %.0f edges), "
+      "committed wrong %.1f %%,\n  view at the commit median %.0f deg (last mature map %.0f "
+      "edges), "
       "localization time per sweep median %.1f ms, max %.1f ms\n",
       sw.runs, 100 * sw.within_1s, 100 * sw.committed_right, 100 * sw.committed_wrong,
       sw.sweep_deg_median, sw.points_median, sw.total_ms_median, sw.total_ms_max);
