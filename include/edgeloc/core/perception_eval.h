@@ -1,0 +1,134 @@
+// Scores the stereo's local edge maps against the world's true vertical edges (issue 4): which
+// true edges the left camera sees at an image stamp, a one-to-one matching of the local map's
+// points to them within a gate, and precision, recall and position error against range, per frame
+// and accumulated over a run. ROS-free.
+//
+// Visibility of a true edge (a vertical line standing on the floor point e, map frame):
+//  - in front of the left camera and inside its horizontal field of view: the point of the edge at
+//    the optical centre's height projects to a column in [fov_margin_px, width - 1 - fov_margin_px]
+//    of the rectified left image (P of the camera_info);
+//  - not hidden: the floor segment from the optical centre to e, shortened at e by
+//    occlusion_margin (the edge stands on a wall face), crosses no wall of the map;
+//  - range = horizontal distance from the optical centre to e.
+// A point is correct (precision) when it is matched to a visible true edge at any range, or to an
+// optional edge (a "don't care" truth such as an unmapped piece of furniture's corner). Recall
+// counts only the visible true edges with range in [min_range, max_range].
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "edgeloc/core/camera.h"
+#include "edgeloc/core/geometry.h"
+#include "edgeloc/core/global_map.h"
+
+namespace edgeloc {
+
+struct World;
+
+struct PerceptionEvalOptions {
+  double match_gate = 0.10;        ///< a point and a true edge farther apart never match [m], > 0
+  double min_range = 1.0;          ///< recall band, horizontal range from the camera [m], >= 0
+  double max_range = 4.0;          ///< [m], > min_range
+  double fov_margin_px = 2.0;      ///< an edge must project this far inside the image [px], >= 0
+  double occlusion_margin = 0.03;  ///< sight line shortened by this at the edge [m], >= 0
+  /// Range band of the median error the issue asks for ("at 2 m") [m], band_min < band_max.
+  double band_min = 1.75;
+  double band_max = 2.25;
+  /// Throws std::invalid_argument naming the field ("PerceptionEvalOptions.match_gate: ...").
+  void validate() const;
+};
+
+/// The truth a run is scored against, in the map frame.
+struct PerceptionTruth {
+  GlobalMap map;  ///< true vertical edges (precision and recall) and walls (occlusion)
+  /// Edges that make a point correct but are not required for recall (e.g. corners of furniture
+  /// that is in the world but not on the plan; a chair's legs are not its box corners).
+  std::vector<Eigen::Vector2d> optional_edges;
+};
+
+/// The true edges of a world: deriveGlobalMap(world) without any survey perturbation; with
+/// `unmapped_optional`, the footprint corners of the world's unmapped objects become optional
+/// edges (their walls do not occlude: a chair or a low shelf does not hide a door frame).
+PerceptionTruth perceptionTruthFromWorld(const World& world, bool unmapped_optional = true);
+
+/// Where the left camera was at one image stamp.
+struct PerceptionView {
+  double stamp = 0.0;                                                      ///< image time [s]
+  Pose2 map_to_base;                                                       ///< true base pose (map)
+  Eigen::Isometry3d base_to_left_optical = Eigen::Isometry3d::Identity();  ///< maps optical -> base
+  CameraInfo left;  ///< the rectified left camera (P, width)
+};
+
+/// One point matched to one true edge.
+struct PerceptionMatch {
+  int point = -1;      ///< index into the frame's points
+  int edge = -1;       ///< index into PerceptionTruth::map.edges, or -1 - i for optional_edges[i]
+  double error = 0.0;  ///< distance point - edge [m]
+  double range = 0.0;  ///< horizontal range of the edge from the camera [m]
+};
+
+struct PerceptionFrameResult {
+  double stamp = 0.0;
+  int points = 0;           ///< points in the local map
+  int matched_points = 0;   ///< points matched to a visible or optional true edge
+  int visible_edges = 0;    ///< visible true edges in the recall band
+  int matched_visible = 0;  ///< of those, matched to a point
+  std::vector<PerceptionMatch> matches;
+  std::vector<int> false_points;            ///< indices of unmatched points
+  std::vector<int> visible_edge_indices;    ///< the recall band's edges (indices into map.edges)
+  std::vector<double> visible_edge_ranges;  ///< their ranges [m], same order
+  std::vector<int> missed_edges;            ///< visible edges in the band without a point
+  std::vector<Eigen::Vector2d> points_map;  ///< the points moved into the map with the true pose
+  double precision() const { return points ? double(matched_points) / points : 1.0; }
+  double recall() const { return visible_edges ? double(matched_visible) / visible_edges : 1.0; }
+};
+
+/// Visibility of every true edge from a view: for each edge of truth.map.edges its range [m], or a
+/// negative value when it is not visible (outside the field of view, behind the camera, hidden).
+std::vector<double> visibleEdgeRanges(const PerceptionTruth& truth, const PerceptionView& view,
+                                      const PerceptionEvalOptions& options);
+
+/// Scores one local map (points in base_link at view.stamp). One-to-one matching, nearest pairs
+/// first, within match_gate; candidates are the visible true edges (any range) and the optional
+/// edges. Throws std::invalid_argument for bad options or a camera without P / width.
+PerceptionFrameResult evaluatePerceptionFrame(const PerceptionTruth& truth,
+                                              const PerceptionView& view,
+                                              const std::vector<Eigen::Vector2d>& points_base,
+                                              const PerceptionEvalOptions& options);
+
+/// A run's figures, accumulated frame by frame.
+class PerceptionScore {
+ public:
+  explicit PerceptionScore(const PerceptionEvalOptions& options = {});
+  void add(const PerceptionFrameResult& frame);
+
+  int frames() const { return frames_; }
+  long points() const { return points_; }
+  long matchedPoints() const { return matched_points_; }
+  long visibleEdges() const { return visible_; }
+  long matchedVisible() const { return matched_visible_; }
+  double precision() const;  ///< matched points / points (1 when there are no points)
+  double recall() const;     ///< matched visible edges / visible edges (1 when none)
+  /// Median position error of all matches [m] (NaN without matches).
+  double medianError() const;
+  /// Median error of the matches whose edge range lies in [lo, hi] [m] (NaN without matches),
+  /// and how many there were.
+  double medianErrorInRange(double lo, double hi, long* count = nullptr) const;
+  /// In the options' band [band_min, band_max].
+  double medianErrorInBand(long* count = nullptr) const;
+  /// Recall of the visible edges whose range lies in [lo, hi] (NaN when there are none).
+  double recallInRange(double lo, double hi) const;
+  /// (range, error) of every match.
+  const std::vector<std::pair<double, double>>& errors() const { return errors_; }
+
+ private:
+  PerceptionEvalOptions o_;
+  int frames_ = 0;
+  long points_ = 0, matched_points_ = 0, visible_ = 0, matched_visible_ = 0;
+  std::vector<std::pair<double, double>> errors_;        ///< (range, error) per match
+  std::vector<std::pair<double, bool>> visible_ranges_;  ///< (range, matched) per visible edge
+};
+
+}  // namespace edgeloc

@@ -1,0 +1,210 @@
+#include "edgeloc/core/perception_eval.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "edgeloc/core/world.h"
+
+namespace edgeloc {
+
+void PerceptionEvalOptions::validate() const {
+  auto bad = [](const std::string& f, const std::string& why) {
+    throw std::invalid_argument("PerceptionEvalOptions." + f + ": " + why);
+  };
+  if (!(match_gate > 0) || !std::isfinite(match_gate)) bad("match_gate", "must be > 0 [m]");
+  if (!(min_range >= 0) || !std::isfinite(min_range)) bad("min_range", "must be >= 0 [m]");
+  if (!(max_range > min_range) || !std::isfinite(max_range))
+    bad("max_range", "must be > min_range [m]");
+  if (!(fov_margin_px >= 0) || !std::isfinite(fov_margin_px))
+    bad("fov_margin_px", "must be >= 0 [px]");
+  if (!(occlusion_margin >= 0) || !std::isfinite(occlusion_margin))
+    bad("occlusion_margin", "must be >= 0 [m]");
+  if (!(band_min >= 0) || !std::isfinite(band_min)) bad("band_min", "must be >= 0 [m]");
+  if (!(band_max > band_min) || !std::isfinite(band_max)) bad("band_max", "must be > band_min [m]");
+}
+
+PerceptionTruth perceptionTruthFromWorld(const World& world, bool unmapped_optional) {
+  PerceptionTruth t;
+  t.map = deriveGlobalMap(world);
+  if (unmapped_optional)
+    for (const Box& b : world.unmapped)
+      for (const Eigen::Vector2d& c : b.corners()) t.optional_edges.push_back(c);
+  return t;
+}
+
+namespace {
+
+void checkView(const PerceptionView& v) {
+  if (!(v.left.P(0, 0) > 0) || v.left.width <= 0)
+    throw std::invalid_argument(
+        "PerceptionView.left: camera_info needs a projection matrix P and a width");
+  if (!v.base_to_left_optical.matrix().allFinite())
+    throw std::invalid_argument("PerceptionView.base_to_left_optical: not finite");
+}
+
+}  // namespace
+
+std::vector<double> visibleEdgeRanges(const PerceptionTruth& truth, const PerceptionView& view,
+                                      const PerceptionEvalOptions& o) {
+  o.validate();
+  checkView(view);
+  const Eigen::Isometry3d map_to_base = view.map_to_base.toIsometry();
+  const Eigen::Isometry3d map_to_cam = map_to_base * view.base_to_left_optical;
+  const Eigen::Isometry3d cam_from_map = map_to_cam.inverse();
+  const Eigen::Vector3d c = map_to_cam.translation();
+  const Eigen::Vector2d c2 = c.head<2>();
+  const double fx = view.left.P(0, 0), cx = view.left.P(0, 2);
+  const double umin = o.fov_margin_px, umax = view.left.width - 1 - o.fov_margin_px;
+  std::vector<double> out(truth.map.edges.size(), -1.0);
+  for (size_t i = 0; i < truth.map.edges.size(); ++i) {
+    const Eigen::Vector2d e = truth.map.edges[i].p;
+    const Eigen::Vector3d q = cam_from_map * Eigen::Vector3d(e.x(), e.y(), c.z());
+    if (q.z() <= 1e-6) continue;
+    const double u = cx + fx * q.x() / q.z();
+    if (u < umin || u > umax) continue;
+    const Eigen::Vector2d d = e - c2;
+    const double range = d.norm();
+    if (range > o.occlusion_margin) {
+      const Eigen::Vector2d end = e - d / range * o.occlusion_margin;
+      if (truth.map.crossesWall(c2, end)) continue;
+    }
+    out[i] = range;
+  }
+  return out;
+}
+
+PerceptionFrameResult evaluatePerceptionFrame(const PerceptionTruth& truth,
+                                              const PerceptionView& view,
+                                              const std::vector<Eigen::Vector2d>& points_base,
+                                              const PerceptionEvalOptions& o) {
+  const std::vector<double> ranges = visibleEdgeRanges(truth, view, o);
+  PerceptionFrameResult r;
+  r.stamp = view.stamp;
+  r.points = int(points_base.size());
+  r.points_map.reserve(points_base.size());
+  for (const auto& p : points_base) r.points_map.push_back(view.map_to_base * p);
+  const Eigen::Vector2d c2 =
+      (view.map_to_base.toIsometry() * view.base_to_left_optical).translation().head<2>();
+
+  // Candidate pairs within the gate, nearest first; each point and each edge used once.
+  struct Pair {
+    double dist;
+    int point, edge;
+  };
+  std::vector<Pair> pairs;
+  for (int k = 0; k < r.points; ++k) {
+    const Eigen::Vector2d& p = r.points_map[k];
+    for (size_t i = 0; i < ranges.size(); ++i) {
+      if (ranges[i] < 0) continue;
+      const double d = (p - truth.map.edges[i].p).norm();
+      if (d <= o.match_gate) pairs.push_back({d, k, int(i)});
+    }
+    for (size_t i = 0; i < truth.optional_edges.size(); ++i) {
+      const double d = (p - truth.optional_edges[i]).norm();
+      if (d <= o.match_gate) pairs.push_back({d, k, -1 - int(i)});
+    }
+  }
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const Pair& a, const Pair& b) { return a.dist < b.dist; });
+  std::vector<char> point_used(r.points, 0), edge_used(ranges.size(), 0),
+      opt_used(truth.optional_edges.size(), 0);
+  for (const Pair& pr : pairs) {
+    if (point_used[pr.point]) continue;
+    char& used = pr.edge >= 0 ? edge_used[pr.edge] : opt_used[-1 - pr.edge];
+    if (used) continue;
+    used = 1;
+    point_used[pr.point] = 1;
+    PerceptionMatch m;
+    m.point = pr.point;
+    m.edge = pr.edge;
+    m.error = pr.dist;
+    const Eigen::Vector2d e =
+        pr.edge >= 0 ? truth.map.edges[pr.edge].p : truth.optional_edges[-1 - pr.edge];
+    m.range = (e - c2).norm();
+    r.matches.push_back(m);
+  }
+  std::sort(r.matches.begin(), r.matches.end(),
+            [](const PerceptionMatch& a, const PerceptionMatch& b) { return a.point < b.point; });
+  r.matched_points = int(r.matches.size());
+  for (int k = 0; k < r.points; ++k)
+    if (!point_used[k]) r.false_points.push_back(k);
+  for (size_t i = 0; i < ranges.size(); ++i) {
+    if (ranges[i] < o.min_range || ranges[i] > o.max_range) continue;
+    r.visible_edge_indices.push_back(int(i));
+    r.visible_edge_ranges.push_back(ranges[i]);
+    if (edge_used[i])
+      ++r.matched_visible;
+    else
+      r.missed_edges.push_back(int(i));
+  }
+  r.visible_edges = int(r.visible_edge_indices.size());
+  return r;
+}
+
+PerceptionScore::PerceptionScore(const PerceptionEvalOptions& options) : o_(options) {
+  o_.validate();
+}
+
+void PerceptionScore::add(const PerceptionFrameResult& f) {
+  ++frames_;
+  points_ += f.points;
+  matched_points_ += f.matched_points;
+  visible_ += f.visible_edges;
+  matched_visible_ += f.matched_visible;
+  for (const auto& m : f.matches) errors_.emplace_back(m.range, m.error);
+  for (size_t i = 0; i < f.visible_edge_indices.size(); ++i) {
+    const bool missed = std::find(f.missed_edges.begin(), f.missed_edges.end(),
+                                  f.visible_edge_indices[i]) != f.missed_edges.end();
+    visible_ranges_.emplace_back(f.visible_edge_ranges[i], !missed);
+  }
+}
+
+double PerceptionScore::precision() const {
+  return points_ ? double(matched_points_) / points_ : 1.0;
+}
+
+double PerceptionScore::recall() const {
+  return visible_ ? double(matched_visible_) / visible_ : 1.0;
+}
+
+namespace {
+double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const size_t n = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + n, v.end());
+  if (v.size() % 2) return v[n];
+  const double hi = v[n];
+  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + n));
+}
+}  // namespace
+
+double PerceptionScore::medianError() const {
+  return medianErrorInRange(-std::numeric_limits<double>::infinity(),
+                            std::numeric_limits<double>::infinity());
+}
+
+double PerceptionScore::medianErrorInRange(double lo, double hi, long* count) const {
+  std::vector<double> v;
+  for (const auto& e : errors_)
+    if (e.first >= lo && e.first <= hi) v.push_back(e.second);
+  if (count) *count = long(v.size());
+  return median(v);
+}
+
+double PerceptionScore::medianErrorInBand(long* count) const {
+  return medianErrorInRange(o_.band_min, o_.band_max, count);
+}
+
+double PerceptionScore::recallInRange(double lo, double hi) const {
+  long n = 0, m = 0;
+  for (const auto& v : visible_ranges_)
+    if (v.first >= lo && v.first <= hi) {
+      ++n;
+      m += v.second;
+    }
+  return n ? double(m) / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace edgeloc

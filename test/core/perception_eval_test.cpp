@@ -1,0 +1,298 @@
+// Perception evaluation against true edges: visibility (field of view, range, walls), one-to-one
+// matching, precision / recall / error figures, on hand-made maps with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "edgeloc/core/head.h"
+#include "edgeloc/core/perception_eval.h"
+#include "edgeloc/core/world.h"
+
+using namespace edgeloc;
+
+namespace {
+
+CameraInfo leftCamera() {
+  CameraInfo c;
+  c.width = 640;
+  c.height = 480;
+  c.K << 420, 0, 319.5, 0, 420, 239.5, 0, 0, 1;
+  c.P.leftCols<3>() = c.K;
+  return c;
+}
+
+// Robot at the map origin looking along +x; the nominal head (left camera at x 0.05, y 0.1,
+// z 1.25 in base_link) with pan and tilt.
+PerceptionView view(const Pose2& pose = Pose2(), double pan = 0.0, double tilt = 0.0) {
+  PerceptionView v;
+  v.stamp = 1.0;
+  v.map_to_base = pose;
+  v.base_to_left_optical = nominalB21Head().baseToLeftOptical(pan, tilt);
+  v.left = leftCamera();
+  return v;
+}
+
+PerceptionTruth truthOf(const std::vector<Eigen::Vector2d>& edges,
+                        const std::vector<MapWall>& walls = {}) {
+  PerceptionTruth t;
+  for (const auto& e : edges) t.map.edges.push_back(MapEdge{e, "test"});
+  t.map.walls = walls;
+  return t;
+}
+
+const Eigen::Vector2d kCam(0.05, 0.1);  // left optical centre in base_link (and map, at origin)
+
+}  // namespace
+
+TEST(PerceptionEval, OptionsValidateNamesTheField) {
+  PerceptionEvalOptions o;
+  EXPECT_NO_THROW(o.validate());
+  auto expectField = [](const PerceptionEvalOptions& bad, const std::string& field) {
+    try {
+      bad.validate();
+      FAIL() << "no throw for " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("PerceptionEvalOptions." + field), std::string::npos)
+          << e.what();
+    }
+  };
+  o.match_gate = 0;
+  expectField(o, "match_gate");
+  o = {};
+  o.max_range = o.min_range;
+  expectField(o, "max_range");
+  o = {};
+  o.min_range = -1;
+  expectField(o, "min_range");
+  o = {};
+  o.fov_margin_px = -1;
+  expectField(o, "fov_margin_px");
+  o = {};
+  o.occlusion_margin = NAN;
+  expectField(o, "occlusion_margin");
+  o = {};
+  o.band_max = o.band_min;
+  expectField(o, "band_max");
+}
+
+TEST(PerceptionEval, KnownPointsOnKnownEdges) {
+  const PerceptionTruth t = truthOf({{2.05, 0.1}, {3.0, -0.5}, {1.5, 0.8}});
+  // base_link points: 1 cm, 2 cm and 3 cm off their edges.
+  const std::vector<Eigen::Vector2d> pts = {{2.06, 0.1}, {3.0, -0.48}, {1.5, 0.83}};
+  const PerceptionFrameResult r = evaluatePerceptionFrame(t, view(), pts, {});
+  EXPECT_EQ(r.points, 3);
+  EXPECT_EQ(r.matched_points, 3);
+  EXPECT_EQ(r.visible_edges, 3);
+  EXPECT_EQ(r.matched_visible, 3);
+  EXPECT_DOUBLE_EQ(r.precision(), 1.0);
+  EXPECT_DOUBLE_EQ(r.recall(), 1.0);
+  ASSERT_EQ(r.matches.size(), 3u);
+  EXPECT_NEAR(r.matches[0].error, 0.01, 1e-9);
+  EXPECT_NEAR(r.matches[0].range, 2.0, 1e-9);
+  EXPECT_NEAR(r.matches[1].error, 0.02, 1e-9);
+  EXPECT_NEAR(r.matches[2].error, 0.03, 1e-9);
+  EXPECT_TRUE(r.false_points.empty());
+  EXPECT_TRUE(r.missed_edges.empty());
+}
+
+TEST(PerceptionEval, MissedEdgeAndFalsePoint) {
+  const PerceptionTruth t = truthOf({{2.05, 0.1}, {3.0, -0.5}});
+  // One point on the first edge, one 20 cm from the second (beyond the 10 cm gate).
+  const std::vector<Eigen::Vector2d> pts = {{2.05, 0.12}, {3.0, -0.3}};
+  const PerceptionFrameResult r = evaluatePerceptionFrame(t, view(), pts, {});
+  EXPECT_EQ(r.matched_points, 1);
+  EXPECT_DOUBLE_EQ(r.precision(), 0.5);
+  EXPECT_DOUBLE_EQ(r.recall(), 0.5);
+  ASSERT_EQ(r.false_points.size(), 1u);
+  EXPECT_EQ(r.false_points[0], 1);
+  ASSERT_EQ(r.missed_edges.size(), 1u);
+  EXPECT_EQ(r.missed_edges[0], 1);
+  // A wider gate takes it.
+  PerceptionEvalOptions o;
+  o.match_gate = 0.25;
+  EXPECT_EQ(evaluatePerceptionFrame(t, view(), pts, o).matched_points, 2);
+}
+
+TEST(PerceptionEval, RangeBandCountsForRecallOnly) {
+  // Ranges from the camera: 0.6 m (too near), 2 m, 4.95 m (too far).
+  const PerceptionTruth t = truthOf({{0.65, 0.1}, {2.05, 0.1}, {5.0, 0.1}});
+  const std::vector<double> ranges = visibleEdgeRanges(t, view(), {});
+  ASSERT_EQ(ranges.size(), 3u);
+  EXPECT_NEAR(ranges[0], 0.6, 1e-9);
+  EXPECT_NEAR(ranges[1], 2.0, 1e-9);
+  EXPECT_NEAR(ranges[2], 4.95, 1e-9);
+  // Only the 2 m edge is required; a correct point on the far edge is still correct.
+  const std::vector<Eigen::Vector2d> pts = {{5.0, 0.12}};
+  const PerceptionFrameResult r = evaluatePerceptionFrame(t, view(), pts, {});
+  EXPECT_EQ(r.visible_edges, 1);
+  EXPECT_EQ(r.visible_edge_indices[0], 1);
+  EXPECT_EQ(r.matched_visible, 0);
+  EXPECT_EQ(r.matched_points, 1);
+  EXPECT_DOUBLE_EQ(r.precision(), 1.0);
+  EXPECT_DOUBLE_EQ(r.recall(), 0.0);
+  EXPECT_NEAR(r.matches[0].range, 4.95, 1e-9);
+}
+
+TEST(PerceptionEval, FieldOfViewAndBehindTheCamera) {
+  // Horizontal half field of view: atan(319.5 / 420) = 37.3 deg. At 2 m ahead, an edge 1.3 m to
+  // the side (33 deg) is in view, 1.7 m (40 deg) is not; an edge behind is never in view.
+  const PerceptionTruth t =
+      truthOf({kCam + Eigen::Vector2d(2, 1.3), kCam + Eigen::Vector2d(2, 1.7),
+               kCam + Eigen::Vector2d(2, -1.3), kCam + Eigen::Vector2d(-2, 0)});
+  const std::vector<double> r0 = visibleEdgeRanges(t, view(), {});
+  EXPECT_GT(r0[0], 0);
+  EXPECT_LT(r0[1], 0);
+  EXPECT_GT(r0[2], 0);
+  EXPECT_LT(r0[3], 0);
+  // A point on the edge outside the view matches nothing: it is false.
+  const PerceptionFrameResult f =
+      evaluatePerceptionFrame(t, view(), {kCam + Eigen::Vector2d(2, 1.7)}, {});
+  EXPECT_EQ(f.matched_points, 0);
+  EXPECT_EQ(f.visible_edges, 2);
+  // Panned 40 deg left (edge 1 near the image centre), edge 2 is 73 deg off the axis.
+  const double pan = std::atan2(1.7, 2.0);
+  const std::vector<double> r1 = visibleEdgeRanges(t, view(Pose2(), pan), {});
+  EXPECT_GT(r1[1], 0);  // now in view
+  EXPECT_LT(r1[2], 0);  // now out of view (right side, 33 + 40 deg from the axis)
+}
+
+TEST(PerceptionEval, TiltDoesNotChangeHorizontalVisibility) {
+  const PerceptionTruth t = truthOf({kCam + Eigen::Vector2d(2, 1.3), kCam + Eigen::Vector2d(3, 0)});
+  const std::vector<double> r = visibleEdgeRanges(t, view(Pose2(), 0.0, 0.15), {});
+  EXPECT_GT(r[0], 0);
+  EXPECT_GT(r[1], 0);
+}
+
+TEST(PerceptionEval, EdgeBehindAWallIsHidden) {
+  // A wall across the view at x = 2.5 from y = -1 to 1: an edge on its face (facing the robot) is
+  // visible, an edge 1 m behind it is hidden, an edge beside its end is visible.
+  const PerceptionTruth t =
+      truthOf({{2.5, 0.5}, {3.5, 0.1}, {3.5, 1.8}}, {MapWall{{2.5, -1.0}, {2.5, 1.0}}});
+  const std::vector<double> r = visibleEdgeRanges(t, view(), {});
+  EXPECT_GT(r[0], 0);
+  EXPECT_LT(r[1], 0);
+  EXPECT_GT(r[2], 0);
+  // A point on the hidden edge is false; the visible ones are required.
+  const PerceptionFrameResult f = evaluatePerceptionFrame(t, view(), {{3.5, 0.1}}, {});
+  EXPECT_EQ(f.matched_points, 0);
+  EXPECT_EQ(f.visible_edges, 2);
+  EXPECT_EQ(f.matched_visible, 0);
+  // Without the occlusion margin the sight line to the wall-face edge touches the wall.
+  PerceptionEvalOptions o;
+  o.occlusion_margin = 0.0;
+  EXPECT_LT(visibleEdgeRanges(t, view(), o)[0], 0);
+}
+
+TEST(PerceptionEval, OneToOneMatching) {
+  // Two points near one edge: the nearer is matched, the other is false.
+  {
+    const PerceptionTruth t = truthOf({{2.05, 0.1}});
+    const PerceptionFrameResult r =
+        evaluatePerceptionFrame(t, view(), {{2.05, 0.16}, {2.05, 0.12}}, {});
+    EXPECT_EQ(r.matched_points, 1);
+    ASSERT_EQ(r.matches.size(), 1u);
+    EXPECT_EQ(r.matches[0].point, 1);
+    EXPECT_DOUBLE_EQ(r.precision(), 0.5);
+    EXPECT_DOUBLE_EQ(r.recall(), 1.0);
+  }
+  // Two edges 6 cm apart (a door frame trim), one point between: one edge stays missed.
+  {
+    const PerceptionTruth t = truthOf({{2.05, 0.1}, {2.05, 0.16}});
+    const PerceptionFrameResult r = evaluatePerceptionFrame(t, view(), {{2.05, 0.12}}, {});
+    EXPECT_EQ(r.matched_points, 1);
+    EXPECT_EQ(r.matches[0].edge, 0);
+    EXPECT_DOUBLE_EQ(r.recall(), 0.5);
+  }
+  // Nearest pairs first: p0 is 5 cm from e0 and 3 cm from e1; p1 is 2.2 cm from e1 and beyond
+  // the gate from e0. Taking the points in order (p0 -> e1) would leave p1 unmatched.
+  {
+    const PerceptionTruth t = truthOf({{2.05, 0.10}, {2.05, 0.18}});
+    const PerceptionFrameResult r =
+        evaluatePerceptionFrame(t, view(), {{2.05, 0.15}, {2.06, 0.20}}, {});
+    EXPECT_EQ(r.matched_points, 2);
+    EXPECT_DOUBLE_EQ(r.recall(), 1.0);
+    ASSERT_EQ(r.matches.size(), 2u);
+    EXPECT_EQ(r.matches[0].edge, 0);
+    EXPECT_EQ(r.matches[1].edge, 1);
+  }
+}
+
+TEST(PerceptionEval, TruePoseMovesPointsIntoTheMap) {
+  // Robot at (10, 5) facing +y: base_link (2, 0) is map (10, 7).
+  const Pose2 pose(10, 5, M_PI / 2);
+  const Eigen::Vector2d cam_map = pose * kCam;
+  const PerceptionTruth t = truthOf({pose * Eigen::Vector2d(2.05, 0.1), {12.0, 5.0}});
+  const PerceptionFrameResult r = evaluatePerceptionFrame(t, view(pose), {{2.05, 0.11}}, {});
+  EXPECT_EQ(r.matched_points, 1);
+  EXPECT_EQ(r.visible_edges, 1);  // (12, 5) is to the robot's right, 90 deg off the axis
+  EXPECT_NEAR(r.matches[0].error, 0.01, 1e-9);
+  EXPECT_NEAR(r.matches[0].range, (t.map.edges[0].p - cam_map).norm(), 1e-9);
+  EXPECT_NEAR(r.points_map[0].x(), 10 - 0.11, 1e-9);
+  EXPECT_NEAR(r.points_map[0].y(), 5 + 2.05, 1e-9);
+}
+
+TEST(PerceptionEval, OptionalEdgesMakePointsCorrectWithoutRecall) {
+  PerceptionTruth t = truthOf({{2.05, 0.1}});
+  t.optional_edges = {{3.0, -0.5}};
+  const PerceptionFrameResult r =
+      evaluatePerceptionFrame(t, view(), {{2.05, 0.1}, {3.0, -0.52}}, {});
+  EXPECT_EQ(r.matched_points, 2);
+  EXPECT_EQ(r.visible_edges, 1);
+  EXPECT_EQ(r.matches[1].edge, -1);
+}
+
+TEST(PerceptionEval, BadCameraThrows) {
+  PerceptionView v = view();
+  v.left.P.setZero();
+  EXPECT_THROW(visibleEdgeRanges(truthOf({{2, 0}}), v, {}), std::invalid_argument);
+}
+
+TEST(PerceptionEval, ScoreAccumulatesAndMediansByRange) {
+  PerceptionScore s;
+  EXPECT_DOUBLE_EQ(s.precision(), 1.0);
+  EXPECT_TRUE(std::isnan(s.medianError()));
+  const PerceptionTruth t = truthOf({{2.05, 0.1}, {3.05, 0.5}, {1.5, -0.5}});
+  // Frame 1: all three seen with 1, 3, 2 cm error; frame 2: one seen (1 cm) and one false point.
+  s.add(evaluatePerceptionFrame(t, view(), {{2.06, 0.1}, {3.05, 0.53}, {1.5, -0.52}}, {}));
+  s.add(evaluatePerceptionFrame(t, view(), {{2.05, 0.09}, {0.0, 3.0}}, {}));
+  EXPECT_EQ(s.frames(), 2);
+  EXPECT_EQ(s.points(), 5);
+  EXPECT_EQ(s.matchedPoints(), 4);
+  EXPECT_EQ(s.visibleEdges(), 6);
+  EXPECT_EQ(s.matchedVisible(), 4);
+  EXPECT_DOUBLE_EQ(s.precision(), 0.8);
+  EXPECT_NEAR(s.recall(), 4.0 / 6.0, 1e-12);
+  EXPECT_NEAR(s.medianError(), 0.015, 1e-9);  // 1, 1, 2, 3 cm
+  long n = 0;
+  EXPECT_NEAR(s.medianErrorInBand(&n), 0.01, 1e-9);  // the 2 m edge twice
+  EXPECT_EQ(n, 2);
+  EXPECT_NEAR(s.recallInRange(2.5, 3.5), 0.5, 1e-12);
+}
+
+TEST(PerceptionEval, TruthFromWorldUsesUnperturbedEdgesAndUnmappedAsOptional) {
+  World w;
+  w.name = "t";
+  Wall a;
+  a.from = {0, 0};
+  a.to = {4, 0};
+  a.visible = WallSide::kLeft;
+  WallOpening o;
+  o.at = 1.0;
+  o.width = 1.0;
+  o.door = false;
+  a.openings.push_back(o);
+  w.walls = {a};
+  Box chair;
+  chair.kind = BoxKind::kChair;
+  chair.center = {1, 2};
+  chair.size = {0.4, 0.4};
+  w.unmapped.push_back(chair);
+  w.validate();
+  const GlobalMap derived = deriveGlobalMap(w);
+  const PerceptionTruth t = perceptionTruthFromWorld(w);
+  ASSERT_EQ(t.map.edges.size(), derived.edges.size());
+  for (size_t i = 0; i < derived.edges.size(); ++i)
+    EXPECT_EQ((t.map.edges[i].p - derived.edges[i].p).norm(), 0.0);
+  EXPECT_EQ(t.optional_edges.size(), 4u);
+  EXPECT_TRUE(perceptionTruthFromWorld(w, false).optional_edges.empty());
+}
