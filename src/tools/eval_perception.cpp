@@ -1,0 +1,287 @@
+// eval_perception: scores the stereo's local edge maps of a result bag (localize_bag's output, or
+// a recording of the nodelet stack on a simulated bag) against the world's true vertical edges
+// (include/edgeloc/core/perception_eval.h): precision, recall of the visible edges at 1 m to 4 m,
+// and the position error against range. Reads /edgeloc/local_map, /ground_truth/pose and
+// /ptu/state; the camera's pose at each image stamp comes from the head geometry (head.yaml) and
+// the interpolated pan-tilt joint states, its field of view from left.yaml.
+#include <edgeloc/LocalEdgeMap.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/String.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "edgeloc/core/camera.h"
+#include "edgeloc/core/cli_args.h"
+#include "edgeloc/core/head.h"
+#include "edgeloc/core/perception_eval.h"
+#include "edgeloc/core/pose_check.h"
+#include "edgeloc/core/world.h"
+#include "edgeloc/ros/conversions.h"
+#include "edgeloc/ros/msg_conversions.h"
+
+using namespace edgeloc;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Args {
+  std::string bag, world, calib, csv;
+  std::string local_map_topic = "/edgeloc/local_map";
+  bool json = false, unmapped_optional = true;
+  PerceptionEvalOptions o;
+};
+
+void usage() {
+  std::puts(
+      "usage: eval_perception --bag RESULT.bag --world maps/<site>/world.yaml [options]\n"
+      "Scores the local edge maps of a result bag (localize_bag --out) against the world's true\n"
+      "vertical edges: precision, recall of the visible edges, median position error.\n"
+      "  --calib DIR       head.yaml and left.yaml [<repo>/calib/b21, found from the world path]\n"
+      "  --topic T         local edge maps [/edgeloc/local_map]\n"
+      "  --gate M          point-to-edge matching gate [0.10 m]\n"
+      "  --min-range M --max-range M   recall band, horizontal range from the camera [1 4 m]\n"
+      "  --no-unmapped     unmapped furniture corners do not count as correct points\n"
+      "  --csv FILE        one row per matched point, false point and missed edge\n"
+      "  --json            print the figures as one JSON object");
+}
+
+bool parse(int argc, char** argv, Args* a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) throw std::invalid_argument(k + " needs a value");
+      return argv[++i];
+    };
+    if (k == "--help" || k == "-h") return false;
+    if (k == "--bag")
+      a->bag = next();
+    else if (k == "--world")
+      a->world = next();
+    else if (k == "--calib")
+      a->calib = next();
+    else if (k == "--topic")
+      a->local_map_topic = next();
+    else if (k == "--csv")
+      a->csv = next();
+    else if (k == "--gate")
+      a->o.match_gate = parseNumber(k, next());
+    else if (k == "--min-range")
+      a->o.min_range = parseNumber(k, next());
+    else if (k == "--max-range")
+      a->o.max_range = parseNumber(k, next());
+    else if (k == "--no-unmapped")
+      a->unmapped_optional = false;
+    else if (k == "--json")
+      a->json = true;
+    else
+      throw std::invalid_argument("unknown option '" + k + "' (see --help)");
+  }
+  if (a->bag.empty() || a->world.empty())
+    throw std::invalid_argument("--bag and --world are required (see --help)");
+  if (a->calib.empty())  // <repo>/maps/<site>/world.yaml -> <repo>/calib/b21, as simulate does
+    a->calib = (fs::absolute(a->world).parent_path().parent_path().parent_path() / "calib" / "b21")
+                   .string();
+  a->o.validate();
+  return true;
+}
+
+// Linear interpolation of the pan and tilt joints.
+struct JointTrack {
+  std::vector<double> t, pan, tilt;
+  bool at(double s, double* p, double* q) const {
+    if (t.empty() || s < t.front() - 1e-6 || s > t.back() + 1e-6) return false;
+    const size_t k = std::lower_bound(t.begin(), t.end(), s) - t.begin();
+    if (k == 0 || t[k] == s) {
+      *p = pan[k];
+      *q = tilt[k];
+      return true;
+    }
+    if (t[k] - t[k - 1] > 0.5) return false;
+    const double w = (s - t[k - 1]) / (t[k] - t[k - 1]);
+    *p = pan[k - 1] + w * (pan[k] - pan[k - 1]);
+    *q = tilt[k - 1] + w * (tilt[k] - tilt[k - 1]);
+    return true;
+  }
+};
+
+std::string jnum(double v, int prec = 4) {
+  if (!std::isfinite(v)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  try {
+    if (!parse(argc, argv, &a)) {
+      usage();
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "eval_perception: %s\n", e.what());
+    return 2;
+  }
+  try {
+    World world;
+    try {
+      world = loadWorldYaml(a.world);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string("cannot read the world: ") + e.what());
+    }
+    const PerceptionTruth truth = perceptionTruthFromWorld(world, a.unmapped_optional);
+    const HeadGeometry head = loadHeadYaml(a.calib + "/head.yaml");
+    const CameraInfo left = loadCameraInfoYaml(a.calib + "/left.yaml");
+
+    rosbag::Bag bag;
+    try {
+      bag.open(a.bag, rosbag::bagmode::Read);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("cannot read the bag " + a.bag + ": " + e.what());
+    }
+    PoseChecker truth_poses(PoseCheckOptions{});
+    JointTrack joints;
+    std::vector<edgeloc::LocalEdgeMap::ConstPtr> maps;
+    long n_truth = 0, n_joint = 0;
+    std::string bag_world;
+    for (const rosbag::MessageInstance& m :
+         rosbag::View(bag, rosbag::TopicQuery({"/ground_truth/pose", "/ptu/state",
+                                               "/ground_truth/world", a.local_map_topic}))) {
+      if (m.getTopic() == "/ground_truth/pose") {
+        auto p = m.instantiate<geometry_msgs::PoseStamped>();
+        if (!p) continue;
+        truth_poses.addTruth(p->header.stamp.toSec(), ros_conv::pose2FromPose(p->pose));
+        ++n_truth;
+      } else if (m.getTopic() == "/ptu/state") {
+        auto js = m.instantiate<sensor_msgs::JointState>();
+        if (!js) continue;
+        double pan = 0, tilt = 0;
+        for (size_t i = 0; i < js->name.size() && i < js->position.size(); ++i) {
+          if (js->name[i] == "ptu_pan") pan = js->position[i];
+          if (js->name[i] == "ptu_tilt") tilt = js->position[i];
+        }
+        const double t = js->header.stamp.toSec();
+        if (!joints.t.empty() && t <= joints.t.back()) continue;  // duplicate or out of order
+        joints.t.push_back(t);
+        joints.pan.push_back(pan);
+        joints.tilt.push_back(tilt);
+        ++n_joint;
+      } else if (m.getTopic() == "/ground_truth/world") {
+        if (auto s = m.instantiate<std_msgs::String>()) bag_world = s->data;
+      } else if (auto lm = m.instantiate<edgeloc::LocalEdgeMap>()) {
+        maps.push_back(lm);
+      }
+    }
+    std::string missing;
+    if (maps.empty()) missing += " " + a.local_map_topic;
+    if (n_truth == 0) missing += " /ground_truth/pose";
+    if (n_joint == 0) missing += " /ptu/state";
+    if (!missing.empty())
+      throw std::runtime_error(a.bag + " has no messages on" + missing +
+                               " (expected a result bag of localize_bag run on a simulated bag)");
+    if (!bag_world.empty()) {
+      const std::string site = bag_world.substr(0, bag_world.find(' '));
+      if (site != world.name)
+        throw std::runtime_error("the bag was simulated in world '" + site + "', --world is '" +
+                                 world.name + "'");
+    }
+
+    std::ofstream csv;
+    if (!a.csv.empty()) {
+      csv.open(a.csv);
+      if (!csv) throw std::runtime_error("cannot write " + a.csv);
+      csv << "stamp,kind,x,y,range,error,edge,height_span,length_px,contrast,score\n";
+    }
+    PerceptionScore score(a.o);
+    long skipped = 0;
+    for (const auto& lm : maps) {
+      const double t = lm->header.stamp.toSec();
+      PerceptionView v;
+      v.stamp = t;
+      v.left = left;
+      double pan = 0, tilt = 0;
+      if (!truth_poses.truthAt(t, &v.map_to_base) || !joints.at(t, &pan, &tilt)) {
+        ++skipped;
+        continue;
+      }
+      v.base_to_left_optical = head.baseToLeftOptical(pan, tilt);
+      std::vector<Eigen::Vector2d> pts;
+      for (const auto& p : lm->points) pts.emplace_back(p.x, p.y);
+      const PerceptionFrameResult f = evaluatePerceptionFrame(truth, v, pts, a.o);
+      score.add(f);
+      if (csv.is_open()) {
+        auto row = [&](const char* kind, const Eigen::Vector2d& q, double range, double err,
+                       int edge, const edgeloc::EdgePoint* p) {
+          csv << jnum(t, 3) << ',' << kind << ',' << jnum(q.x()) << ',' << jnum(q.y()) << ','
+              << jnum(range) << ',' << jnum(err) << ',' << edge << ','
+              << (p ? jnum(p->height_span, 3) : "") << ',' << (p ? jnum(p->length_px, 1) : "")
+              << ',' << (p ? jnum(p->contrast, 1) : "") << ',' << (p ? jnum(p->score, 2) : "")
+              << '\n';
+        };
+        const Eigen::Vector2d cam =
+            (v.map_to_base.toIsometry() * v.base_to_left_optical).translation().head<2>();
+        for (const auto& m : f.matches)
+          row("match", f.points_map[m.point], m.range, m.error, m.edge, &lm->points[m.point]);
+        for (int k : f.false_points)
+          row("false", f.points_map[k], (f.points_map[k] - cam).norm(), NAN, -1, &lm->points[k]);
+        for (size_t i = 0; i < f.visible_edge_indices.size(); ++i)
+          if (std::find(f.missed_edges.begin(), f.missed_edges.end(), f.visible_edge_indices[i]) !=
+              f.missed_edges.end())
+            row("missed", truth.map.edges[f.visible_edge_indices[i]].p, f.visible_edge_ranges[i],
+                NAN, f.visible_edge_indices[i], nullptr);
+      }
+    }
+    if (score.frames() == 0)
+      throw std::runtime_error("no local map has ground truth and a joint state at its stamp");
+    long n_band = 0;
+    const double med = score.medianError(), med_band = score.medianErrorInBand(&n_band);
+    const double r12 = score.recallInRange(1, 2), r23 = score.recallInRange(2, 3),
+                 r34 = score.recallInRange(3, 4);
+    if (a.json) {
+      std::printf(
+          "{\"bag\": \"%s\", \"world\": \"%s\", \"frames\": %d, \"skipped\": %ld, \"points\": %ld, "
+          "\"matched_points\": %ld, \"visible_edges\": %ld, \"matched_visible_edges\": %ld, "
+          "\"precision\": %s, \"recall\": %s, \"recall_1_2m\": %s, \"recall_2_3m\": %s, "
+          "\"recall_3_4m\": %s, \"median_error_m\": %s, \"median_error_2m_m\": %s, "
+          "\"matches_2m\": %ld, \"gate_m\": %s, \"min_range_m\": %s, \"max_range_m\": %s, "
+          "\"unmapped_optional\": %s}\n",
+          a.bag.c_str(), world.name.c_str(), score.frames(), skipped, score.points(),
+          score.matchedPoints(), score.visibleEdges(), score.matchedVisible(),
+          jnum(score.precision()).c_str(), jnum(score.recall()).c_str(), jnum(r12).c_str(),
+          jnum(r23).c_str(), jnum(r34).c_str(), jnum(med, 5).c_str(), jnum(med_band, 5).c_str(),
+          n_band, jnum(a.o.match_gate, 3).c_str(), jnum(a.o.min_range, 2).c_str(),
+          jnum(a.o.max_range, 2).c_str(), a.unmapped_optional ? "true" : "false");
+    } else {
+      std::printf("eval_perception: %s against the true vertical edges of %s\n", a.bag.c_str(),
+                  world.name.c_str());
+      std::printf(
+          "  frames %d (%ld without ground truth or joint state), points %ld (%.2f/frame)\n",
+          score.frames(), skipped, score.points(), double(score.points()) / score.frames());
+      std::printf("  precision %.1f %% (%ld of %ld points within %.0f cm of a visible true edge)\n",
+                  100 * score.precision(), score.matchedPoints(), score.points(),
+                  100 * a.o.match_gate);
+      std::printf(
+          "  recall    %.1f %% (%ld of %ld visible true edges at %.1f-%.1f m; 1-2 m %.1f %%, 2-3 m "
+          "%.1f %%, 3-4 m %.1f %%)\n",
+          100 * score.recall(), score.matchedVisible(), score.visibleEdges(), a.o.min_range,
+          a.o.max_range, 100 * r12, 100 * r23, 100 * r34);
+      std::printf("  median error %.2f cm overall, %.2f cm at %.2f-%.2f m (%ld matches)\n",
+                  100 * med, 100 * med_band, a.o.band_min, a.o.band_max, n_band);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "eval_perception: %s\n", e.what());
+    return 1;
+  }
+}
