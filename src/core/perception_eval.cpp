@@ -40,6 +40,8 @@ void checkView(const PerceptionView& v) {
   if (!(v.left.P(0, 0) > 0) || v.left.width <= 0)
     throw std::invalid_argument(
         "PerceptionView.left: camera_info needs a projection matrix P and a width");
+  if (!(v.baseline >= 0) || !std::isfinite(v.baseline))
+    throw std::invalid_argument("PerceptionView.baseline: must be >= 0 [m]");
   if (!v.base_to_left_optical.matrix().allFinite())
     throw std::invalid_argument("PerceptionView.base_to_left_optical: not finite");
 }
@@ -64,6 +66,8 @@ std::vector<double> visibleEdgeRanges(const PerceptionTruth& truth, const Percep
     if (q.z() <= 1e-6) continue;
     const double u = cx + fx * q.x() / q.z();
     if (u < umin || u > umax) continue;
+    const double u_right = u - fx * view.baseline / q.z();
+    if (u_right < umin || u_right > umax) continue;
     const Eigen::Vector2d d = e - c2;
     const double range = d.norm();
     if (range > o.occlusion_margin) {

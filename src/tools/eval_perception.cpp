@@ -3,7 +3,8 @@
 // (include/edgeloc/core/perception_eval.h): precision, recall of the visible edges at 1 m to 4 m,
 // and the position error against range. Reads /edgeloc/local_map, /ground_truth/pose and
 // /ptu/state; the camera's pose at each image stamp comes from the head geometry (head.yaml) and
-// the interpolated pan-tilt joint states, its field of view from left.yaml.
+// the interpolated pan-tilt joint states, the stereo field of view from left.yaml and the
+// baseline.
 #include <edgeloc/LocalEdgeMap.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <rosbag/bag.h>
@@ -201,7 +202,7 @@ int main(int argc, char** argv) {
     if (!a.csv.empty()) {
       csv.open(a.csv);
       if (!csv) throw std::runtime_error("cannot write " + a.csv);
-      csv << "stamp,kind,x,y,range,error,edge,height_span,length_px,contrast,score\n";
+      csv << "stamp,kind,x,y,range,error,edge,source,u,depth,height_span,length_px,contrast,score\n";
     }
     PerceptionScore score(a.o);
     long skipped = 0;
@@ -216,18 +217,25 @@ int main(int argc, char** argv) {
         continue;
       }
       v.base_to_left_optical = head.baseToLeftOptical(pan, tilt);
+      v.baseline = head.baseline;
       std::vector<Eigen::Vector2d> pts;
       for (const auto& p : lm->points) pts.emplace_back(p.x, p.y);
       const PerceptionFrameResult f = evaluatePerceptionFrame(truth, v, pts, a.o);
       score.add(f);
       if (csv.is_open()) {
+        const Eigen::Isometry3d map_to_cam = v.map_to_base.toIsometry() * v.base_to_left_optical;
+        const Eigen::Isometry3d cam_from_map = map_to_cam.inverse();
         auto row = [&](const char* kind, const Eigen::Vector2d& q, double range, double err,
                        int edge, const edgeloc::EdgePoint* p) {
+          const Eigen::Vector3d c =
+              cam_from_map * Eigen::Vector3d(q.x(), q.y(), map_to_cam.translation().z());
+          const std::string src = edge >= 0 ? truth.map.edges[edge].source : "";
           csv << jnum(t, 3) << ',' << kind << ',' << jnum(q.x()) << ',' << jnum(q.y()) << ','
-              << jnum(range) << ',' << jnum(err) << ',' << edge << ','
-              << (p ? jnum(p->height_span, 3) : "") << ',' << (p ? jnum(p->length_px, 1) : "")
-              << ',' << (p ? jnum(p->contrast, 1) : "") << ',' << (p ? jnum(p->score, 2) : "")
-              << '\n';
+              << jnum(range) << ',' << jnum(err) << ',' << edge << ',' << src << ','
+              << jnum(left.P(0, 2) + left.P(0, 0) * c.x() / c.z(), 1) << ',' << jnum(c.z(), 3)
+              << ',' << (p ? jnum(p->height_span, 3) : "") << ','
+              << (p ? jnum(p->length_px, 1) : "") << ',' << (p ? jnum(p->contrast, 1) : "") << ','
+              << (p ? jnum(p->score, 2) : "") << '\n';
         };
         const Eigen::Vector2d cam =
             (v.map_to_base.toIsometry() * v.base_to_left_optical).translation().head<2>();

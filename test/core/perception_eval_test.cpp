@@ -156,6 +156,18 @@ TEST(PerceptionEval, FieldOfViewAndBehindTheCamera) {
   EXPECT_LT(r1[2], 0);  // now out of view (right side, 33 + 40 deg from the axis)
 }
 
+TEST(PerceptionEval, StereoFieldOfViewNeedsBothCameras) {
+  // 1.5 m ahead, 1.1 m to the left: u_left = 319.5 - 420 * 1.1 / 1.5 = 11.5 px, in the left view;
+  // the right camera (0.2 m to the right) sees it at u_left - 420 * 0.2 / 1.5 = -44.5 px.
+  const PerceptionTruth t = truthOf({kCam + Eigen::Vector2d(1.5, 1.1)});
+  PerceptionView v = view();
+  EXPECT_GT(visibleEdgeRanges(t, v, {})[0], 0);
+  v.baseline = 0.2;
+  EXPECT_LT(visibleEdgeRanges(t, v, {})[0], 0);
+  v.baseline = -0.2;
+  EXPECT_THROW(visibleEdgeRanges(t, v, {}), std::invalid_argument);
+}
+
 TEST(PerceptionEval, TiltDoesNotChangeHorizontalVisibility) {
   const PerceptionTruth t = truthOf({kCam + Eigen::Vector2d(2, 1.3), kCam + Eigen::Vector2d(3, 0)});
   const std::vector<double> r = visibleEdgeRanges(t, view(Pose2(), 0.0, 0.15), {});

@@ -4,9 +4,11 @@
 // and accumulated over a run. ROS-free.
 //
 // Visibility of a true edge (a vertical line standing on the floor point e, map frame):
-//  - in front of the left camera and inside its horizontal field of view: the point of the edge at
-//    the optical centre's height projects to a column in [fov_margin_px, width - 1 - fov_margin_px]
-//    of the rectified left image (P of the camera_info);
+//  - in front of the cameras and inside the stereo pair's horizontal field of view: the point of
+//    the edge at the left optical centre's height projects to a column in
+//    [fov_margin_px, width - 1 - fov_margin_px] of the rectified left image (P of the camera_info)
+//    and, with a baseline > 0, of the right image too (u_right = u_left - fx baseline / depth):
+//    an edge only one camera sees cannot be triangulated;
 //  - not hidden: the floor segment from the optical centre to e, shortened at e by
 //    occlusion_margin (the edge stands on a wall face), crosses no wall of the map;
 //  - range = horizontal distance from the optical centre to e.
@@ -59,6 +61,8 @@ struct PerceptionView {
   Pose2 map_to_base;                                                       ///< true base pose (map)
   Eigen::Isometry3d base_to_left_optical = Eigen::Isometry3d::Identity();  ///< maps optical -> base
   CameraInfo left;  ///< the rectified left camera (P, width)
+  /// Stereo baseline [m] (the right camera at +x of the left optical frame); 0: left view only.
+  double baseline = 0.0;
 };
 
 /// One point matched to one true edge.
