@@ -14,6 +14,9 @@ max_depth: 4.0               # farthest matched edge [m] (thesis: 4 m)
 max_angle_diff: 0.035        # orientation difference of a left/right pair [rad]
 max_contrast_diff: 0.4       # relative contrast difference of a pair [0..1]
 ambiguity_margin: 0.3        # cost gap to the second-best candidate; closer ones are dropped
+merge_sigma: 3.0             # floor points of one pair within this many sigma of each other and
+                             # disjoint in height are one edge (split by a door handle or a
+                             # person's leg); 0 disables merging
 pixel_noise_px: 0.3          # std of an edge's column, gives each point's covariance [px]
 
 # Heading from the vanishing point.

@@ -140,6 +140,7 @@ EdgeStereoResult EdgeStereoProcessor::process(const cv::Mat& left, const cv::Mat
   }
   r.matches = matchVerticalSegments(r.left_vertical, r.right_vertical, m, options_.stereo);
   r.floor_points = floorPoints(r.matches, r.left_vertical, T, options_.stereo);
+  mergeEdgePieces(&r.matches, &r.floor_points, options_.stereo);
   const double t4 = cpu_ms();
   r.times.edges_left = t1 - t0;
   r.times.edges_right = t2 - t1;

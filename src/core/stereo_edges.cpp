@@ -23,6 +23,7 @@ void StereoMatchOptions::validate() const {
   if (!(max_end_row_diff_px >= 0)) bad("max_end_row_diff_px", "must be >= 0 [px]");
   if (!(min_height_span >= 0)) bad("min_height_span", "must be >= 0 [m]");
   if (!(ambiguity_margin >= 0)) bad("ambiguity_margin", "must be >= 0");
+  if (!(merge_sigma >= 0) || !std::isfinite(merge_sigma)) bad("merge_sigma", "must be >= 0");
   if (!(pixel_noise_px > 0)) bad("pixel_noise_px", "must be > 0 [px]");
   if (!(score_full_height > 0)) bad("score_full_height", "must be > 0 [m]");
   if (!(score_height_sigma > 0)) bad("score_height_sigma", "must be > 0 [m]");
@@ -154,6 +155,82 @@ std::vector<VerticalEdgePoint> floorPoints(const std::vector<StereoMatch>& match
     out.push_back(f);
   }
   return out;
+}
+
+namespace {
+// Pieces of one edge may overlap by this much in height [m] (segment ends are fitted).
+constexpr double kPieceOverlapTolerance = 0.05;
+}  // namespace
+
+void mergeEdgePieces(std::vector<StereoMatch>* matches, std::vector<VerticalEdgePoint>* points,
+                     const StereoMatchOptions& o) {
+  o.validate();
+  if (matches->size() != points->size())
+    throw std::invalid_argument("mergeEdgePieces: matches and points must be parallel");
+  const size_t n = points->size();
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return (*points)[a].height_span > (*points)[b].height_span;
+  });
+  std::vector<int> kept;  // indices of representatives, in processing order
+  std::vector<char> keep(n, 0);
+  auto pieces = [&](const VerticalEdgePoint& a, const VerticalEdgePoint& b) {
+    const Eigen::Vector2d d = a.xy - b.xy;
+    if (o.merge_sigma <= 0) return false;
+    // Pieces split by an occluder are disjoint in height; two edges seen at once along nearly
+    // the same ray (a door frame and the recessed door panel beside it) overlap.
+    const double overlap = std::min(a.z_top, b.z_top) - std::max(a.z_bottom, b.z_bottom);
+    if (overlap > kPieceOverlapTolerance) return false;
+    const Eigen::Matrix2d S = a.covariance + b.covariance;
+    if (!(S.determinant() > 0)) return false;
+    return d.dot(S.ldlt().solve(d)) <= o.merge_sigma * o.merge_sigma;
+  };
+  for (size_t idx : order) {
+    VerticalEdgePoint& p = (*points)[idx];
+    int into = -1;
+    for (int k : kept)
+      if (pieces((*points)[k], p)) {
+        into = k;
+        break;
+      }
+    if (into < 0) {
+      kept.push_back(int(idx));
+      keep[idx] = 1;
+      continue;
+    }
+    VerticalEdgePoint& q = (*points)[into];
+    const Eigen::Matrix2d Ia = q.covariance.inverse(), Ib = p.covariance.inverse();
+    if (Ia.allFinite() && Ib.allFinite() && (Ia + Ib).determinant() > 0) {
+      const Eigen::Matrix2d C = (Ia + Ib).inverse();
+      q.xy = C * (Ia * q.xy + Ib * p.xy);
+      q.covariance = C;
+    }
+    q.z_top = std::max(q.z_top, p.z_top);
+    q.z_bottom = std::min(q.z_bottom, p.z_bottom);
+    q.height_span = q.z_top - q.z_bottom;
+    const double missing = std::max(0.0, o.score_full_height - q.height_span);
+    q.score = 10.0 * std::exp(-0.5 * std::pow(missing / o.score_height_sigma, 2));
+    StereoMatch& mq = (*matches)[into];
+    const StereoMatch& mp = (*matches)[idx];
+    if (mp.v_top < mq.v_top) {
+      mq.v_top = mp.v_top;
+      mq.top = mp.top;
+    }
+    if (mp.v_bottom > mq.v_bottom) {
+      mq.v_bottom = mp.v_bottom;
+      mq.bottom = mp.bottom;
+    }
+  }
+  std::vector<StereoMatch> m2;
+  std::vector<VerticalEdgePoint> p2;
+  for (size_t i = 0; i < n; ++i)
+    if (keep[i]) {
+      m2.push_back((*matches)[i]);
+      p2.push_back((*points)[i]);
+    }
+  *matches = std::move(m2);
+  *points = std::move(p2);
 }
 
 }  // namespace edgeloc

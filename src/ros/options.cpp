@@ -19,6 +19,7 @@ EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p) {
   p.get("max_angle_diff", o.stereo.max_angle_diff);
   p.get("max_contrast_diff", o.stereo.max_contrast_diff);
   p.get("ambiguity_margin", o.stereo.ambiguity_margin);
+  p.get("merge_sigma", o.stereo.merge_sigma);
   p.get("pixel_noise_px", o.stereo.pixel_noise_px);
   p.get("vertical_tolerance", o.heading.vertical_tolerance);
   p.get("min_supporting_lines", o.heading.min_supporting_lines);

@@ -149,3 +149,63 @@ TEST(StereoEdges, FloorPointsInBaseLinkWithScore) {
   EXPECT_TRUE(matchVerticalSegments({tiny.first}, {tiny.second}, m, o).empty());
   EXPECT_GT(g.score, 0.0);
 }
+
+TEST(StereoEdges, PiecesOfOneEdgeAreMergedIntoOnePoint) {
+  const StereoModel m = model();
+  Eigen::Matrix3d R_base_opt;
+  R_base_opt << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R_base_opt;
+  T.translation() = Eigen::Vector3d(0.05, 0.1, 1.2);
+  // A door edge at optical (0.5, 2.5) split at its handle: z 0.2..1.0 and 1.1..2.0 m above the
+  // floor (optical y 0.2..1.0 and -0.8..0.1), with 0.3 px of disparity between the pieces; a
+  // second edge 0.3 m to the side stays apart.
+  auto lower = edgePair(m, 0.5, 2.5, 0.2, 1.0, 60, -1);
+  auto upper = edgePair(m, 0.5, 2.5, -0.8, 0.1, 60, -1);
+  upper.second.p1.x() += 0.3;
+  upper.second.p2.x() += 0.3;
+  auto other = edgePair(m, 0.2, 2.5, -0.8, 1.0, 60, 1);
+  const std::vector<Segment> L = {lower.first, upper.first, other.first},
+                             R = {lower.second, upper.second, other.second};
+  StereoMatchOptions o;
+  std::vector<StereoMatch> matches = matchVerticalSegments(L, R, m, o);
+  ASSERT_EQ(matches.size(), 3u);
+  std::vector<VerticalEdgePoint> fp = floorPoints(matches, L, T, o);
+  const double sep = (fp[0].xy - fp[1].xy).norm();
+  EXPECT_GT(sep, 0.01);  // along the viewing ray, within the range uncertainty
+  mergeEdgePieces(&matches, &fp, o);
+  ASSERT_EQ(matches.size(), 2u);
+  ASSERT_EQ(fp.size(), 2u);
+  const VerticalEdgePoint& door = fp[0].contrast_sign < 0 ? fp[0] : fp[1];
+  const StereoMatch& dm = fp[0].contrast_sign < 0 ? matches[0] : matches[1];
+  EXPECT_NEAR(door.z_bottom, 0.2, 1e-6);
+  EXPECT_NEAR(door.z_top, 2.0, 0.01);  // the upper piece is 0.3 px of disparity off
+  EXPECT_NEAR(door.height_span, 1.8, 0.01);
+  EXPECT_NEAR(door.score, 10.0, 1e-9);
+  EXPECT_NEAR(door.xy.y(), -0.4, 5e-3);
+  EXPECT_LT(std::abs(door.xy.x() - 2.55), sep);
+  EXPECT_NEAR(dm.v_bottom - dm.v_top, L[0].p2.y() - L[1].p1.y(), 1e-9);
+  // Overlapping in height (two edges seen at once along one ray): kept apart.
+  {
+    std::vector<StereoMatch> m3 = matches;
+    std::vector<VerticalEdgePoint> f3 = fp;
+    f3[1] = f3[0];
+    f3[1].xy.x() += 0.02;
+    m3[1] = m3[0];
+    mergeEdgePieces(&m3, &f3, o);
+    EXPECT_EQ(f3.size(), 2u);
+  }
+  // Merging off: nothing is merged; a bad option names its field.
+  o.merge_sigma = 0;
+  std::vector<StereoMatch> m2 = matchVerticalSegments(L, R, m, o);
+  std::vector<VerticalEdgePoint> f2 = floorPoints(m2, L, T, o);
+  mergeEdgePieces(&m2, &f2, o);
+  EXPECT_EQ(f2.size(), 3u);
+  o.merge_sigma = -1;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("merge_sigma"), std::string::npos);
+  }
+}

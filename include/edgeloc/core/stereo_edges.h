@@ -42,7 +42,11 @@ struct StereoMatchOptions {
   /// corners are tall; short matched pieces are mostly far repetitive texture matched wrongly.
   double min_height_span = 0.3;
   double ambiguity_margin = 0.3;  ///< cost gap to the second candidate, >= 0
-  double pixel_noise_px = 0.3;    ///< std of a fitted edge's column [px], > 0
+  /// Floor points of one stereo pair that are disjoint in height (pieces of an edge split by an
+  /// occluder) and whose difference is within this many sigma of their summed covariances are
+  /// one edge (mergeEdgePieces), >= 0; 0 = no merging.
+  double merge_sigma = 3.0;
+  double pixel_noise_px = 0.3;  ///< std of a fitted edge's column [px], > 0
   /// Floor-point score, a Gaussian in the missing height support:
   /// score = 10 exp(-0.5 (max(0, score_full_height - height_span) / score_height_sigma)^2).
   double score_full_height = 1.0;   ///< height span that scores 10 [m], > 0
@@ -87,5 +91,15 @@ std::vector<VerticalEdgePoint> floorPoints(const std::vector<StereoMatch>& match
                                            const std::vector<Segment>& left,
                                            const Eigen::Isometry3d& base_to_left_optical,
                                            const StereoMatchOptions& options);
+
+/// One point per vertical edge: an edge broken into pieces (a door edge split at its handle, an
+/// edge partly hidden by a person's leg) gives one match per piece, all at the same place. Points
+/// disjoint in height (overlap at most 5 cm) and within merge_sigma of their summed covariances
+/// (squared Mahalanobis distance <= merge_sigma^2) are merged, longest height span first:
+/// position and covariance information-weighted, z range the union, score recomputed from the
+/// merged height span. The kept match takes the union of the rows and 3D ends; `matches` and
+/// `points` stay parallel (merged-away entries leave both).
+void mergeEdgePieces(std::vector<StereoMatch>* matches, std::vector<VerticalEdgePoint>* points,
+                     const StereoMatchOptions& options);
 
 }  // namespace edgeloc
