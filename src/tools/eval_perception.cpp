@@ -202,7 +202,8 @@ int main(int argc, char** argv) {
     if (!a.csv.empty()) {
       csv.open(a.csv);
       if (!csv) throw std::runtime_error("cannot write " + a.csv);
-      csv << "stamp,kind,x,y,range,error,edge,source,u,depth,height_span,length_px,contrast,score\n";
+      csv << "stamp,kind,x,y,range,error,edge,source,u,depth,height_span,length_px,contrast,"
+             "score\n";
     }
     PerceptionScore score(a.o);
     long skipped = 0;
