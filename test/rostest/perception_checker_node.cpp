@@ -1,17 +1,27 @@
 // rostest node: while a simulated bag replays through EdgeStereo, checks the heading
 // observations against the true heading (modulo the Manhattan axes) and the local edge maps
 // against the global map's vertical edges (each point moved into the map with the true pose
-// must lie near a map edge: precision of the stereo vertical edges).
+// must lie near a map edge: precision of the stereo vertical edges) and, when the bag carries
+// /ground_truth/world, against the world's true vertical edges in view (perception_eval.h:
+// precision and recall; camera pose from head.yaml and /ptu/state).
 #include <edgeloc/HeadingObservation.h>
 #include <edgeloc/LocalEdgeMap.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <sensor_msgs/JointState.h>
+#include <std_msgs/String.h>
 
+#include <algorithm>
+#include <array>
+#include <filesystem>
 #include <mutex>
 
+#include "edgeloc/core/head.h"
 #include "edgeloc/core/map_source.h"
+#include "edgeloc/core/perception_eval.h"
 #include "edgeloc/core/pose_check.h"
+#include "edgeloc/core/world.h"
 #include "edgeloc/ros/conversions.h"
 
 namespace {
@@ -24,6 +34,10 @@ TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
   double timeout = 240.0, idle = 4.0, max_heading_err = 0.035, mean_heading_err = 0.0035;
   double point_gate = 0.10;
   double min_valid_fraction = 0.5, min_precision = 0.8;
+  // Against the world's true edges (0 disables): precision of the local-map points and recall of
+  // the visible edges at 1 m to 4 m.
+  double min_true_precision = 0.85, min_true_recall = 0.3;
+  std::string calib_dir;  // default: <repo>/calib/b21 next to the bag's maps/<site>/world.yaml
   pnh.getParam("map_file", map_file);
   pnh.param("timeout", timeout, timeout);
   pnh.param("idle_end", idle, idle);
@@ -32,6 +46,9 @@ TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
   pnh.param("point_gate", point_gate, point_gate);
   pnh.param("min_valid_fraction", min_valid_fraction, min_valid_fraction);
   pnh.param("min_precision", min_precision, min_precision);
+  pnh.param("min_true_precision", min_true_precision, min_true_precision);
+  pnh.param("min_true_recall", min_true_recall, min_true_recall);
+  pnh.param("calib_dir", calib_dir, calib_dir);
   ASSERT_FALSE(map_file.empty()) << "~map_file not set";
   const edgeloc::GlobalMap map = edgeloc::loadMapSource(map_file);
   edgeloc::PoseChecker truth(edgeloc::PoseCheckOptions{});
@@ -61,6 +78,26 @@ TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
           [&](const edgeloc::LocalEdgeMap::ConstPtr& m) {
             std::lock_guard<std::mutex> l(g_mutex);
             locals.push_back(*m);
+          }));
+  std::string world_msg;
+  std::vector<std::array<double, 3>> joints;  // stamp, pan, tilt
+  auto s4 = nh.subscribe<std_msgs::String>("/ground_truth/world", 1,
+                                           boost::function<void(const std_msgs::String::ConstPtr&)>(
+                                               [&](const std_msgs::String::ConstPtr& m) {
+                                                 std::lock_guard<std::mutex> l(g_mutex);
+                                                 world_msg = m->data;
+                                               }));
+  auto s5 = nh.subscribe<sensor_msgs::JointState>(
+      "/ptu/state", 500,
+      boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
+          [&](const sensor_msgs::JointState::ConstPtr& m) {
+            std::lock_guard<std::mutex> l(g_mutex);
+            double pan = 0, tilt = 0;
+            for (size_t i = 0; i < m->name.size() && i < m->position.size(); ++i) {
+              if (m->name[i] == "ptu_pan") pan = m->position[i];
+              if (m->name[i] == "ptu_tilt") tilt = m->position[i];
+            }
+            joints.push_back({m->header.stamp.toSec(), pan, tilt});
           }));
   ros::AsyncSpinner spinner(2);
   spinner.start();
@@ -110,6 +147,49 @@ TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
   EXPECT_LE(checked ? sum / checked : 1.0, mean_heading_err);
   EXPECT_GT(points, 0u);
   EXPECT_GE(precision, min_precision);
+
+  // Against the world's true vertical edges ("<site> <world path>" on /ground_truth/world).
+  if (min_true_precision <= 0 && min_true_recall <= 0) return;
+  ASSERT_FALSE(world_msg.empty()) << "no /ground_truth/world: not a simulated bag?";
+  ASSERT_FALSE(joints.empty()) << "no /ptu/state";
+  const std::string world_path = world_msg.substr(world_msg.find(' ') + 1);
+  const edgeloc::PerceptionTruth world_truth =
+      edgeloc::perceptionTruthFromWorld(edgeloc::loadWorldYaml(world_path));
+  if (calib_dir.empty())
+    calib_dir = (std::filesystem::path(world_path).parent_path().parent_path().parent_path() /
+                 "calib" / "b21")
+                    .string();
+  const edgeloc::HeadGeometry head = edgeloc::loadHeadYaml(calib_dir + "/head.yaml");
+  const edgeloc::CameraInfo left = edgeloc::loadCameraInfoYaml(calib_dir + "/left.yaml");
+  std::sort(joints.begin(), joints.end());
+  edgeloc::PerceptionEvalOptions eo;
+  eo.match_gate = point_gate;
+  edgeloc::PerceptionScore score(eo);
+  for (const auto& m : locals) {
+    const double t = m.header.stamp.toSec();
+    edgeloc::PerceptionView v;
+    v.stamp = t;
+    v.left = left;
+    v.baseline = head.baseline;
+    auto it = std::lower_bound(joints.begin(), joints.end(), std::array<double, 3>{t, -1e9, -1e9});
+    if (!truth.truthAt(t, &v.map_to_base) || it == joints.end() || it == joints.begin()) continue;
+    const auto& a = *(it - 1);
+    const auto& b = *it;
+    const double w = b[0] > a[0] ? (t - a[0]) / (b[0] - a[0]) : 0.0;
+    v.base_to_left_optical =
+        head.baseToLeftOptical(a[1] + w * (b[1] - a[1]), a[2] + w * (b[2] - a[2]));
+    std::vector<Eigen::Vector2d> pts;
+    for (const auto& p : m.points) pts.emplace_back(p.x, p.y);
+    score.add(edgeloc::evaluatePerceptionFrame(world_truth, v, pts, eo));
+  }
+  std::printf(
+      "edge stereo against the world's true edges: %d frames, %ld points, precision %.1f %%, "
+      "recall %.1f %% of %ld visible edges at 1-4 m, median error %.2f cm\n",
+      score.frames(), score.points(), 100 * score.precision(), 100 * score.recall(),
+      score.visibleEdges(), 100 * score.medianError());
+  EXPECT_GT(score.frames(), 0);
+  EXPECT_GE(score.precision(), min_true_precision);
+  EXPECT_GE(score.recall(), min_true_recall);
 }
 
 int main(int argc, char** argv) {
