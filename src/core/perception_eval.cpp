@@ -127,6 +127,7 @@ PerceptionFrameResult evaluatePerceptionFrame(const PerceptionTruth& truth,
     const Eigen::Vector2d e =
         pr.edge >= 0 ? truth.map.edges[pr.edge].p : truth.optional_edges[-1 - pr.edge];
     m.range = (e - c2).norm();
+    m.range_error = (r.points_map[pr.point] - c2).norm() - m.range;
     r.matches.push_back(m);
   }
   std::sort(r.matches.begin(), r.matches.end(),
@@ -157,7 +158,10 @@ void PerceptionScore::add(const PerceptionFrameResult& f) {
   matched_points_ += f.matched_points;
   visible_ += f.visible_edges;
   matched_visible_ += f.matched_visible;
-  for (const auto& m : f.matches) errors_.emplace_back(m.range, m.error);
+  for (const auto& m : f.matches) {
+    errors_.emplace_back(m.range, m.error);
+    range_errors_.emplace_back(m.range, m.range_error);
+  }
   for (size_t i = 0; i < f.visible_edge_indices.size(); ++i) {
     const bool missed = std::find(f.missed_edges.begin(), f.missed_edges.end(),
                                   f.visible_edge_indices[i]) != f.missed_edges.end();
@@ -199,6 +203,13 @@ double PerceptionScore::medianErrorInRange(double lo, double hi, long* count) co
 
 double PerceptionScore::medianErrorInBand(long* count) const {
   return medianErrorInRange(o_.band_min, o_.band_max, count);
+}
+
+double PerceptionScore::medianRangeErrorInRange(double lo, double hi) const {
+  std::vector<double> v;
+  for (const auto& e : range_errors_)
+    if (e.first >= lo && e.first <= hi) v.push_back(e.second);
+  return median(v);
 }
 
 double PerceptionScore::recallInRange(double lo, double hi) const {

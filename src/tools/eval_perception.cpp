@@ -255,6 +255,7 @@ int main(int argc, char** argv) {
       throw std::runtime_error("no local map has ground truth and a joint state at its stamp");
     long n_band = 0;
     const double med = score.medianError(), med_band = score.medianErrorInBand(&n_band);
+    const double bias_band = score.medianRangeErrorInRange(a.o.band_min, a.o.band_max);
     const double r12 = score.recallInRange(1, 2), r23 = score.recallInRange(2, 3),
                  r34 = score.recallInRange(3, 4);
     if (a.json) {
@@ -263,14 +264,16 @@ int main(int argc, char** argv) {
           "\"matched_points\": %ld, \"visible_edges\": %ld, \"matched_visible_edges\": %ld, "
           "\"precision\": %s, \"recall\": %s, \"recall_1_2m\": %s, \"recall_2_3m\": %s, "
           "\"recall_3_4m\": %s, \"median_error_m\": %s, \"median_error_2m_m\": %s, "
-          "\"matches_2m\": %ld, \"gate_m\": %s, \"min_range_m\": %s, \"max_range_m\": %s, "
+          "\"matches_2m\": %ld, \"median_range_error_2m_m\": %s, \"gate_m\": %s, \"min_range_m\": "
+          "%s, \"max_range_m\": %s, "
           "\"unmapped_optional\": %s}\n",
           a.bag.c_str(), world.name.c_str(), score.frames(), skipped, score.points(),
           score.matchedPoints(), score.visibleEdges(), score.matchedVisible(),
           jnum(score.precision()).c_str(), jnum(score.recall()).c_str(), jnum(r12).c_str(),
           jnum(r23).c_str(), jnum(r34).c_str(), jnum(med, 5).c_str(), jnum(med_band, 5).c_str(),
-          n_band, jnum(a.o.match_gate, 3).c_str(), jnum(a.o.min_range, 2).c_str(),
-          jnum(a.o.max_range, 2).c_str(), a.unmapped_optional ? "true" : "false");
+          n_band, jnum(bias_band, 5).c_str(), jnum(a.o.match_gate, 3).c_str(),
+          jnum(a.o.min_range, 2).c_str(), jnum(a.o.max_range, 2).c_str(),
+          a.unmapped_optional ? "true" : "false");
     } else {
       std::printf("eval_perception: %s against the true vertical edges of %s\n", a.bag.c_str(),
                   world.name.c_str());
@@ -285,8 +288,10 @@ int main(int argc, char** argv) {
           "%.1f %%, 3-4 m %.1f %%)\n",
           100 * score.recall(), score.matchedVisible(), score.visibleEdges(), a.o.min_range,
           a.o.max_range, 100 * r12, 100 * r23, 100 * r34);
-      std::printf("  median error %.2f cm overall, %.2f cm at %.2f-%.2f m (%ld matches)\n",
-                  100 * med, 100 * med_band, a.o.band_min, a.o.band_max, n_band);
+      std::printf(
+          "  median error %.2f cm overall, %.2f cm at %.2f-%.2f m (%ld matches; signed range "
+          "error there %+.2f cm)\n",
+          100 * med, 100 * med_band, a.o.band_min, a.o.band_max, n_band, 100 * bias_band);
     }
     return 0;
   } catch (const std::exception& e) {

@@ -89,6 +89,7 @@ TEST(PerceptionEval, KnownPointsOnKnownEdges) {
   ASSERT_EQ(r.matches.size(), 3u);
   EXPECT_NEAR(r.matches[0].error, 0.01, 1e-9);
   EXPECT_NEAR(r.matches[0].range, 2.0, 1e-9);
+  EXPECT_NEAR(r.matches[0].range_error, 0.01, 1e-9);  // straight ahead: all of it is range
   EXPECT_NEAR(r.matches[1].error, 0.02, 1e-9);
   EXPECT_NEAR(r.matches[2].error, 0.03, 1e-9);
   EXPECT_TRUE(r.false_points.empty());
@@ -279,6 +280,8 @@ TEST(PerceptionEval, ScoreAccumulatesAndMediansByRange) {
   EXPECT_NEAR(s.medianErrorInBand(&n), 0.01, 1e-9);  // the 2 m edge twice
   EXPECT_EQ(n, 2);
   EXPECT_NEAR(s.recallInRange(2.5, 3.5), 0.5, 1e-12);
+  // +1 cm (frame 1, along the sight line) and about 0 (frame 2, across it).
+  EXPECT_NEAR(s.medianRangeErrorInRange(1.75, 2.25), 0.005, 1e-4);
 }
 
 TEST(PerceptionEval, TruthFromWorldUsesUnperturbedEdgesAndUnmappedAsOptional) {

@@ -71,6 +71,9 @@ struct PerceptionMatch {
   int edge = -1;       ///< index into PerceptionTruth::map.edges, or -1 - i for optional_edges[i]
   double error = 0.0;  ///< distance point - edge [m]
   double range = 0.0;  ///< horizontal range of the edge from the camera [m]
+  /// Signed error along the sight line: range of the point - range of the edge [m] (> 0: the
+  /// point is too far; a disparity bias shows here).
+  double range_error = 0.0;
 };
 
 struct PerceptionFrameResult {
@@ -122,6 +125,9 @@ class PerceptionScore {
   double medianErrorInRange(double lo, double hi, long* count = nullptr) const;
   /// In the options' band [band_min, band_max].
   double medianErrorInBand(long* count = nullptr) const;
+  /// Median signed range error (PerceptionMatch::range_error) of the matches whose edge range
+  /// lies in [lo, hi] [m] (NaN without matches).
+  double medianRangeErrorInRange(double lo, double hi) const;
   /// Recall of the visible edges whose range lies in [lo, hi] (NaN when there are none).
   double recallInRange(double lo, double hi) const;
   /// (range, error) of every match.
@@ -132,6 +138,7 @@ class PerceptionScore {
   int frames_ = 0;
   long points_ = 0, matched_points_ = 0, visible_ = 0, matched_visible_ = 0;
   std::vector<std::pair<double, double>> errors_;        ///< (range, error) per match
+  std::vector<std::pair<double, double>> range_errors_;  ///< (range, range_error) per match
   std::vector<std::pair<double, bool>> visible_ranges_;  ///< (range, matched) per visible edge
 };
 
