@@ -14,10 +14,13 @@ EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p) {
   }
   p.get("min_length_px", o.edges.min_length_px);
   p.get("min_contrast", o.edges.min_contrast);
+  p.get("canny_low", o.edges.canny_low);
+  p.get("canny_high", o.edges.canny_high);
   p.get("min_depth", o.stereo.min_depth);
   p.get("max_depth", o.stereo.max_depth);
   p.get("max_angle_diff", o.stereo.max_angle_diff);
   p.get("max_contrast_diff", o.stereo.max_contrast_diff);
+  p.get("max_end_row_diff_px", o.stereo.max_end_row_diff_px);
   p.get("ambiguity_margin", o.stereo.ambiguity_margin);
   p.get("merge_sigma", o.stereo.merge_sigma);
   p.get("pixel_noise_px", o.stereo.pixel_noise_px);
