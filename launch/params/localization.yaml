@@ -52,7 +52,7 @@ kidnap_check: true
 global_check_period: 10      # [cycles]
 kidnap_drop_ratio: 0.7
 challenge_cycles: 5          # [cycles] the challenger must lead on each
-challenge_min_points: 6      # fewer mature-map edges: no check
+challenge_min_points: 5      # fewer mature-map edges: no check
 
 # tf.
 transform_tolerance: 0.1     # map -> odom is stamped this far ahead [s] (amcl's convention)

@@ -151,10 +151,12 @@ bool Localizer::challengeTracking(const MatureMap& m, const Pose2& odom, double 
                                       : registrar_->register3D(m.points, pred);
     challenger_.pose = rr.pose;
     challenger_.odom = odom;
+    // A cycle with too few edges to tell places apart counts for neither; otherwise the
+    // challenger must lead on every cycle.
+    if (m.points.size() < opt_.challenge_min_points) return false;
     challenger_.evidence += rr.score;
     incumbent_evidence_ += score;
-    // It must lead on every cycle, with enough edges to tell places apart.
-    if (rr.score * g.ambiguity_ratio <= score || m.points.size() < opt_.challenge_min_points) {
+    if (rr.score * g.ambiguity_ratio <= score) {
       has_challenger_ = false;
       return false;
     }
@@ -181,7 +183,8 @@ bool Localizer::challengeTracking(const MatureMap& m, const Pose2& odom, double 
   }
   if (m.points.size() < opt_.challenge_min_points) return false;
   const bool drop = score_mean_ > 0.0 && score < opt_.kidnap_drop_ratio * score_mean_;
-  score_mean_ = score_mean_ > 0.0 ? 0.9 * score_mean_ + 0.1 * score : score;
+  // The running mean follows normal cycles only, so a lasting drop keeps triggering checks.
+  if (!drop) score_mean_ = score_mean_ > 0.0 ? 0.9 * score_mean_ + 0.1 * score : score;
   if (!drop && ++since_check_ < opt_.global_check_period) return false;
   since_check_ = 0;
   ++diag_.kidnap_checks;
@@ -452,6 +455,10 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
           r.peak_sharpness = rr.peak_sharpness;
           r.state = state_;
           r.message = "registration disagrees with odometry (gated out): odometry only this cycle";
+          if (challengeTracking(m, odom, rr.score, r)) {
+            bad_in_row_ = outliers_in_row_ = 0;
+            accept(r, odom);
+          }
           return r;
         }
         // The prediction itself is no longer believed: lost at once.
@@ -506,6 +513,10 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
       r.score = rr.score;
       r.state = state_;
       r.message = "registration rejected (score or peak shape): odometry only this cycle";
+      if (challengeTracking(m, odom, rr.score, r)) {  // a bad cycle is a reason to look around
+        bad_in_row_ = outliers_in_row_ = 0;
+        accept(r, odom);
+      }
       return r;
     }
     state_ = LocalizerState::Lost;

@@ -79,7 +79,7 @@ struct LocalizerOptions {
   unsigned global_check_period = 10;  ///< [cycles]
   double kidnap_drop_ratio = 0.7;     ///< [fraction of the running mean score]
   unsigned challenge_cycles = 5;      ///< [cycles] the challenger must lead on each of them
-  unsigned challenge_min_points = 6;  ///< fewer mature-map edges: no check, a challenge ends
+  unsigned challenge_min_points = 5;  ///< fewer mature-map edges: no check, the cycle not counted
   bool detect_changes = true;         ///< run map-change detection after good cycles
   double change_min_score = 0.5;      ///< only registrations this good feed map changes
   /// Throws std::invalid_argument naming the offending field (also of the nested options).
