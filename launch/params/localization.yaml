@@ -31,6 +31,7 @@ odom_noise_theta_per_m: 0.02 # [rad per m travelled]
 # Each registration is fused with the odometry prediction (Kalman update on x, y, theta).
 fuse_odometry: true
 measurement_correlation: 3.0 # registration covariance x this: mature maps share points
+covariance_floor_xy: 0.025   # [m] systematic error added to the published x, y covariance
 innovation_gate: 16.27       # chi2 (3 dof, 99.9 %): a registration farther off is an outlier
 max_outliers_in_row: 5       # outliers in a row before the robot counts as lost
 

@@ -34,6 +34,7 @@ void LocalizerOptions::validate() const {
   fin(odom_noise_theta, "odom_noise_theta", false);
   fin(odom_noise_theta_per_m, "odom_noise_theta_per_m", false);
   fin(measurement_correlation, "measurement_correlation", true);
+  fin(covariance_floor_xy, "covariance_floor_xy", false);
   fin(innovation_gate, "innovation_gate", true);
   fin(kidnap_drop_ratio, "kidnap_drop_ratio", false);
   fin(sweep_max_travel, "sweep_max_travel", false);
@@ -132,6 +133,10 @@ void Localizer::accept(LocalizationResult& r, const Pose2& odom) {
   pose_ = r.pose;
   odom_ = odom;
   cov_ = r.covariance;
+  // The published covariance adds the systematic error no filtering removes (the same edges
+  // seen with the same range bias cycle after cycle); the filter keeps its own.
+  r.covariance(0, 0) += opt_.covariance_floor_xy * opt_.covariance_floor_xy;
+  r.covariance(1, 1) += opt_.covariance_floor_xy * opt_.covariance_floor_xy;
   have_pose_ = true;
   r.pose_valid = true;
   correction_.update(r.stamp, r.pose, odom);

@@ -70,6 +70,7 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   p.get("odom_noise_theta_per_m", o.odom_noise_theta_per_m);
   p.get("fuse_odometry", o.fuse_odometry);
   p.get("measurement_correlation", o.measurement_correlation);
+  p.get("covariance_floor_xy", o.covariance_floor_xy);
   p.get("innovation_gate", o.innovation_gate);
   p.get("max_outliers_in_row", o.max_outliers_in_row);
   p.get("research_growth", o.research_growth);

@@ -156,7 +156,10 @@ TEST(Localizer, RegistrationFusedWithOdometryAndOutliersGated) {
   EXPECT_FALSE(r.outlier) << r.innovation;
   EXPECT_LT(r.pose.x, 6.1);
   EXPECT_GT(r.pose.x, truth.x - 0.01);
-  EXPECT_LT(r.covariance(0, 0), 1e-4);  // the update shrinks the prior
+  // The update shrinks the prior; the published covariance adds the systematic floor on top.
+  const double floor2 = std::pow(loc.options().covariance_floor_xy, 2);
+  EXPECT_LT(r.covariance(0, 0) - floor2, 1e-4);
+  EXPECT_GE(r.covariance(0, 0), floor2);
   // The same view registered 25 cm from a prediction certain to 1 mm is an outlier; after
   // max_outliers_in_row of them the prediction is no longer believed and the robot is lost,
   // which searches more widely and finds the truth.

@@ -23,6 +23,7 @@ if(TARGET simulate)
   edgeloc_test_bag(mmw4f_unknown_start mmw4f unknown_start)
   edgeloc_test_bag(mmw4f_rectangle mmw4f rectangle_person)
   edgeloc_test_bag(mmw4f_kidnap mmw4f kidnap)
+  edgeloc_test_bag(mmw4f_unknown_start_sweep mmw4f unknown_start_sweep)
   edgeloc_test_bag(mmw4f_hallway_people mmw4f hallway_people)
 
   set(deps edgeloc_nodelets pose_checker_node perception_checker_node)
@@ -34,6 +35,11 @@ if(TARGET simulate)
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_rectangle)
   add_rostest(test/rostest/stack_global.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_unknown_start.bag label:=unknown_start
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_unknown_start)
+  # Unknown start mid-corridor with a full head sweep at a standstill: the first committed pose
+  # (3.4 s into the sweep offline) and every one after it must be right.
+  add_rostest(test/rostest/stack_global.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_unknown_start_sweep.bag
+    label:=unknown_start_sweep settle_time:=0.0
+    DEPENDENCIES ${deps} edgeloc_bag_mmw4f_unknown_start_sweep)
   # The kidnapping (maps/mmw4f/scenarios/kidnap.yaml): carried 2 m along the corridor without
   # odometry at t = 36 s, from an unknown start. Poses in [36 s, 37 s) are excused; every pose
   # after that must be right again (the localizer needs 0.5 s, see docs/localization.md).

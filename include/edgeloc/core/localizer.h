@@ -53,6 +53,11 @@ struct LocalizerOptions {
   /// The registration's x, y covariance is inflated by this before the update: consecutive
   /// mature maps share most of their points, so their errors are far from independent [factor].
   double measurement_correlation = 3.0;
+  /// Std [m] added in quadrature to x and y of the published covariance: the systematic part of
+  /// the error (stereo range bias of about 2 cm at 2 m, the same edges every cycle) that the
+  /// filter cannot average away. Chosen so that every pose of the simulated runs lies within
+  /// 3 sigma (docs/benchmarks.md); not used inside the filter.
+  double covariance_floor_xy = 0.025;
   double innovation_gate = 16.27;    ///< squared Mahalanobis innovation (chi2, 3 dof, 99.9 %)
   unsigned max_outliers_in_row = 5;  ///< gated registrations in a row before the robot is lost
   /// Kidnap check while tracking: a global search of the mature map every
