@@ -213,11 +213,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
     geometry_msgs::PoseWithCovarianceStamped out;
     out.header.stamp = m->header.stamp;
     out.header.frame_id = map_frame_;
-    out.pose.pose = ros_conv::toPose(r.pose);
-    const int idx[3] = {0, 1, 5};
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) out.pose.covariance[idx[a] * 6 + idx[b]] = r.covariance(a, b);
-    // z, roll and pitch are not estimated: left 0, as amcl does (rviz draws no ellipse for them).
+    out.pose = ros_conv::toPoseWithCovariance(r.pose, r.covariance);
     pose_pub_.publish(out);
     geometry_msgs::PoseStamped ps;
     ps.header = out.header;
@@ -252,10 +248,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
       return;
     }
     const Pose2 pose = ros_conv::pose2FromPose(m->pose.pose);
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    const int idx[3] = {0, 1, 5};
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) cov(a, b) = m->pose.covariance[idx[a] * 6 + idx[b]];
+    Eigen::Matrix3d cov = ros_conv::planarCovariance(m->pose);
     if (cov.isZero()) cov.diagonal() << 0.25 * 0.25, 0.25 * 0.25, 0.1 * 0.1;
     try {
       const Pose2 odom = ros_conv::pose2FromTransform(

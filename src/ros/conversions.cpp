@@ -30,5 +30,24 @@ Pose2 pose2FromTransform(const geometry_msgs::Transform& t) {
   return Pose2::fromIsometry(fromTransform(t));
 }
 
+namespace {
+constexpr int kPlanar[3] = {0, 1, 5};  // x, y, yaw in the 6x6 (x y z roll pitch yaw)
+}
+
+geometry_msgs::PoseWithCovariance toPoseWithCovariance(const Pose2& p, const Eigen::Matrix3d& cov) {
+  geometry_msgs::PoseWithCovariance out;
+  out.pose = toPose(p);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) out.covariance[kPlanar[a] * 6 + kPlanar[b]] = cov(a, b);
+  return out;
+}
+
+Eigen::Matrix3d planarCovariance(const geometry_msgs::PoseWithCovariance& p) {
+  Eigen::Matrix3d cov;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) cov(a, b) = p.covariance[kPlanar[a] * 6 + kPlanar[b]];
+  return cov;
+}
+
 }  // namespace ros_conv
 }  // namespace edgeloc

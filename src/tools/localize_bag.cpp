@@ -303,10 +303,7 @@ int main(int argc, char** argv) {
       geometry_msgs::PoseWithCovarianceStamped pm;
       pm.header.stamp = stamp;
       pm.header.frame_id = "map";
-      pm.pose.pose = ros_conv::toPose(res.pose);
-      const int idx[3] = {0, 1, 5};
-      for (int i = 0; i < 3; ++i)
-        for (int k = 0; k < 3; ++k) pm.pose.covariance[idx[i] * 6 + idx[k]] = res.covariance(i, k);
+      pm.pose = ros_conv::toPoseWithCovariance(res.pose, res.covariance);
       out.write("/edgeloc/pose", stamp, pm);
       tf2_msgs::TFMessage tm;
       tm.transforms.push_back(stamped(res.map_to_odom.toIsometry(), "map", a.odom_frame, stamp));

@@ -25,6 +25,22 @@ TEST(Conversions, IsometryRoundTrips) {
   }
 }
 
+TEST(Conversions, PlanarCovarianceRoundTrips) {
+  Eigen::Matrix3d c;
+  c << 0.04, 0.01, 0.002, 0.01, 0.09, -0.003, 0.002, -0.003, 0.0025;
+  const Pose2 p(1.5, -2.0, 0.7);
+  const geometry_msgs::PoseWithCovariance m = ros_conv::toPoseWithCovariance(p, c);
+  EXPECT_DOUBLE_EQ(m.covariance[0], 0.04);       // x, x
+  EXPECT_DOUBLE_EQ(m.covariance[5], 0.002);      // x, yaw
+  EXPECT_DOUBLE_EQ(m.covariance[6 + 1], 0.09);   // y, y
+  EXPECT_DOUBLE_EQ(m.covariance[35], 0.0025);    // yaw, yaw
+  EXPECT_DOUBLE_EQ(m.covariance[2 * 6 + 2], 0);  // z not estimated
+  EXPECT_TRUE(ros_conv::planarCovariance(m).isApprox(c, 0));
+  const Pose2 back = ros_conv::pose2FromPose(m.pose);
+  EXPECT_NEAR(back.theta, 0.7, 1e-12);
+  EXPECT_NEAR(back.x, 1.5, 1e-12);
+}
+
 TEST(Conversions, QuaternionMatchesYaw) {
   const geometry_msgs::Pose p = ros_conv::toPose(Pose2(1, 2, kPi / 2));
   EXPECT_NEAR(p.orientation.z, std::sqrt(0.5), 1e-12);

@@ -64,11 +64,7 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
       "/edgeloc/pose", 200,
       boost::function<void(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr&)>(
           [&](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
-            Eigen::Matrix3d cov;
-            const auto& c = m->pose.covariance;  // 6x6 row-major: x y z roll pitch yaw
-            const int idx[3] = {0, 1, 5};
-            for (int r = 0; r < 3; ++r)
-              for (int k = 0; k < 3; ++k) cov(r, k) = c[idx[r] * 6 + idx[k]];
+            const Eigen::Matrix3d cov = edgeloc::ros_conv::planarCovariance(m->pose);
             std::lock_guard<std::mutex> l(g.m);
             g.checker->addEstimate(m->header.stamp.toSec(),
                                    edgeloc::ros_conv::pose2FromPose(m->pose.pose), cov);

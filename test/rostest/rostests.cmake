@@ -51,6 +51,26 @@ if(TARGET simulate)
   add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_hallway_people.bag
     label:=hallway_people max_position_error:=0.08 check_perception:=false
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_hallway_people)
+
+  # The offline runner (localize_bag, the nodelets' core objects) on the same bags, checked by
+  # check_poses: the same PoseChecker as the rostests.
+  set(EDGELOC_BIN ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
+  set(src ${CMAKE_CURRENT_SOURCE_DIR})
+  set(loc_args --map ${src}/maps/mmw4f/map.yaml --calib ${src}/calib/b21 --params ${src}/launch/params)
+  # edgeloc_offline_test(<name> <bag> [localize_bag args] -- [check_poses args])
+  function(edgeloc_offline_test name bag)
+    set(xml offline-${name}.xml)
+    # run_tests.py runs each COMMAND word through the shell: one string.
+    string(REPLACE ";" " " args "${loc_args};${ARGN}")
+    catkin_run_tests_target(offline ${name} ${xml}
+      COMMAND "${src}/scripts/offline_check.sh ${EDGELOC_BIN} ${EDGELOC_TEST_BAGS}/${bag}.bag ${EDGELOC_TEST_BAGS}/${bag}_offline_result.bag ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/${xml} offline_${name} ${args}"
+      DEPENDENCIES localize_bag check_poses edgeloc_bag_${bag})
+  endfunction()
+  edgeloc_offline_test(short mmw4f_short --initial 1.0,1.0,0 -- --min-poses 20)
+  edgeloc_offline_test(hallway_people mmw4f_hallway_people --initial 1.0,1.0,0 --
+    --max-position-error 0.08 --min-poses 20)
+  edgeloc_offline_test(kidnap mmw4f_kidnap -- --settle-time 8 --excuse-start 36 --excuse-duration 1
+    --max-position-error 0.15 --max-heading-error 0.05 --min-poses 10)
 endif()
 
 # roslaunch's check of every shipped launch file (and the parameter files they load).

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <geometry_msgs/Pose.h>
+#include <geometry_msgs/PoseWithCovariance.h>
 #include <geometry_msgs/Transform.h>
 #include <ros/time.h>
 
@@ -19,6 +20,11 @@ geometry_msgs::Pose toPose(const Pose2& p);
 Pose2 pose2FromPose(const geometry_msgs::Pose& p);
 geometry_msgs::Transform toTransform(const Pose2& p);
 Pose2 pose2FromTransform(const geometry_msgs::Transform& t);
+
+/// A planar pose with its x, y, theta covariance [m^2, rad^2] as PoseWithCovariance (rows and
+/// columns 0, 1, 5 of the 6x6; z, roll, pitch left 0 as amcl does) and back.
+geometry_msgs::PoseWithCovariance toPoseWithCovariance(const Pose2& p, const Eigen::Matrix3d& cov);
+Eigen::Matrix3d planarCovariance(const geometry_msgs::PoseWithCovariance& p);
 
 /// Seconds since the epoch as used in the core (double) and back.
 inline double toSec(const ros::Time& t) { return t.toSec(); }

@@ -1,0 +1,166 @@
+// check_poses: every estimated pose of a result bag against ground truth and against its own
+// covariance, with the same core PoseChecker the rostests' pose_checker_node uses (one checker
+// for the nodelet stack and the offline runner).
+//
+//   rosrun edgeloc check_poses --bag result.bag [--max-position-error 0.10]
+//       [--max-heading-error 0.035] [--sigma-factor 3] [--settle-time S] [--excuse-start S
+//       --excuse-duration S] [--min-poses N] [--xml FILE]
+//
+// Exit 0 when every checked pose passes, 1 when one fails or the bag lacks the topics, 2 on bad
+// arguments. --xml writes a JUnit result (for catkin's run_tests).
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "edgeloc/core/cli_args.h"
+#include "edgeloc/core/pose_check.h"
+#include "edgeloc/ros/conversions.h"
+
+namespace {
+
+void usage() {
+  std::fprintf(stderr,
+               "usage: check_poses --bag RESULT.bag [--truth-topic T] [--estimate-topic T]\n"
+               "       [--max-position-error M] [--max-heading-error RAD] [--sigma-factor K]\n"
+               "       [--settle-time S] [--excuse-start S --excuse-duration S] [--min-poses N]\n"
+               "       [--name NAME] [--xml FILE]\n"
+               "Checks every geometry_msgs/PoseWithCovarianceStamped on the estimate topic\n"
+               "(default /edgeloc/pose) against the PoseStamped ground truth (default\n"
+               "/ground_truth/pose): position and heading error bounds and K sigma of its own\n"
+               "covariance. Excused: [excuse_start, +duration) s after the first truth sample.\n");
+}
+
+std::string xmlEscape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else if (c == '"')
+      o += "&quot;";
+    else
+      o += c;
+  }
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using edgeloc::parseNumber;
+  std::string bag_path, xml, name = "check_poses";
+  std::string truth_topic = "/ground_truth/pose", est_topic = "/edgeloc/pose";
+  edgeloc::PoseCheckOptions o;
+  try {
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      auto next = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
+      if (a == "--help" || a == "-h") {
+        usage();
+        return 0;
+      } else if (a == "--bag") {
+        bag_path = next();
+      } else if (a == "--truth-topic") {
+        truth_topic = next();
+      } else if (a == "--estimate-topic") {
+        est_topic = next();
+      } else if (a == "--max-position-error") {
+        o.max_position_error = parseNumber(a, next());
+      } else if (a == "--max-heading-error") {
+        o.max_heading_error = parseNumber(a, next());
+      } else if (a == "--sigma-factor") {
+        o.sigma_factor = parseNumber(a, next());
+      } else if (a == "--settle-time") {
+        o.settle_time = parseNumber(a, next());
+      } else if (a == "--excuse-start") {
+        o.excuse_start = parseNumber(a, next());
+      } else if (a == "--excuse-duration") {
+        o.excuse_duration = parseNumber(a, next());
+      } else if (a == "--min-poses") {
+        o.min_poses = static_cast<unsigned>(parseNumber(a, next()));
+      } else if (a == "--name") {
+        name = next();
+      } else if (a == "--xml") {
+        xml = next();
+      } else {
+        throw std::invalid_argument("unknown argument '" + a + "'");
+      }
+    }
+    if (bag_path.empty()) throw std::invalid_argument("--bag is required");
+    o.validate();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "check_poses: %s\n", e.what());
+    usage();
+    return 2;
+  }
+
+  edgeloc::PoseChecker checker(o);
+  unsigned truths = 0, poses = 0;
+  try {
+    rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
+    for (const rosbag::MessageInstance& m :
+         rosbag::View(bag, rosbag::TopicQuery({truth_topic, est_topic}))) {
+      if (m.getTopic() == truth_topic) {
+        if (auto p = m.instantiate<geometry_msgs::PoseStamped>()) {
+          checker.addTruth(p->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(p->pose));
+          ++truths;
+        }
+      } else if (auto p = m.instantiate<geometry_msgs::PoseWithCovarianceStamped>()) {
+        checker.addEstimate(p->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(p->pose.pose),
+                            edgeloc::ros_conv::planarCovariance(p->pose));
+        ++poses;
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "check_poses: cannot read %s: %s\n", bag_path.c_str(), e.what());
+    return 1;
+  }
+  std::string failure;
+  edgeloc::PoseCheckResult r;
+  if (truths == 0) {
+    failure = "no geometry_msgs/PoseStamped on " + truth_topic + " in " + bag_path;
+  } else if (poses == 0) {
+    failure = "no geometry_msgs/PoseWithCovarianceStamped on " + est_topic + " in " + bag_path;
+  } else {
+    r = checker.check();
+    std::printf(
+        "check_poses: %u truth, %u poses, %u checked, %u excused, mean %.3f m, max %.3f m, max "
+        "heading %.2f deg, failures: position %u heading %u covariance %u\n",
+        truths, poses, r.checked, r.excused, r.mean_position_error, r.max_position_error,
+        edgeloc::rad2deg(r.max_heading_error), r.position_failures, r.heading_failures,
+        r.covariance_failures);
+    if (!r.ok(o)) {
+      failure = r.checked < o.min_poses ? "only " + std::to_string(r.checked) +
+                                              " poses checked, need " + std::to_string(o.min_poses)
+                                        : "";
+      for (const auto& s : r.messages) failure += (failure.empty() ? "" : "\n") + s;
+    }
+  }
+  if (!failure.empty()) std::fprintf(stderr, "check_poses: FAILED\n%s\n", failure.c_str());
+  if (!xml.empty()) {
+    std::ofstream f(xml);
+    f << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<testsuite name=\"" << xmlEscape(name) << "\" tests=\"1\" failures=\""
+      << (failure.empty() ? 0 : 1) << "\" errors=\"0\">\n"
+      << "  <testcase classname=\"check_poses\" name=\"" << xmlEscape(name) << "\">\n";
+    if (!failure.empty()) f << "    <failure message=\"" << xmlEscape(failure) << "\"/>\n";
+    f << "  </testcase>\n</testsuite>\n";
+    if (!f) {
+      std::fprintf(stderr, "check_poses: cannot write %s\n", xml.c_str());
+      return 1;
+    }
+  }
+  return failure.empty() ? 0 : 1;
+}
