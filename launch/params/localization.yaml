@@ -32,6 +32,7 @@ odom_noise_theta_per_m: 0.02 # [rad per m travelled]
 fuse_odometry: true
 measurement_correlation: 3.0 # registration covariance x this: mature maps share points
 covariance_floor_xy: 0.025   # [m] systematic error added to the published x, y covariance
+covariance_floor_theta: 0.0087 # [rad] (0.5 deg) the same for the heading
 innovation_gate: 16.27       # chi2 (3 dof, 99.9 %): a registration farther off is an outlier
 max_outliers_in_row: 5       # outliers in a row before the robot counts as lost
 

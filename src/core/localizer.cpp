@@ -35,6 +35,7 @@ void LocalizerOptions::validate() const {
   fin(odom_noise_theta_per_m, "odom_noise_theta_per_m", false);
   fin(measurement_correlation, "measurement_correlation", true);
   fin(covariance_floor_xy, "covariance_floor_xy", false);
+  fin(covariance_floor_theta, "covariance_floor_theta", false);
   fin(innovation_gate, "innovation_gate", true);
   fin(kidnap_drop_ratio, "kidnap_drop_ratio", false);
   fin(sweep_max_travel, "sweep_max_travel", false);
@@ -137,6 +138,7 @@ void Localizer::accept(LocalizationResult& r, const Pose2& odom) {
   // seen with the same range bias cycle after cycle); the filter keeps its own.
   r.covariance(0, 0) += opt_.covariance_floor_xy * opt_.covariance_floor_xy;
   r.covariance(1, 1) += opt_.covariance_floor_xy * opt_.covariance_floor_xy;
+  r.covariance(2, 2) += opt_.covariance_floor_theta * opt_.covariance_floor_theta;
   have_pose_ = true;
   r.pose_valid = true;
   correction_.update(r.stamp, r.pose, odom);

@@ -71,6 +71,7 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   p.get("fuse_odometry", o.fuse_odometry);
   p.get("measurement_correlation", o.measurement_correlation);
   p.get("covariance_floor_xy", o.covariance_floor_xy);
+  p.get("covariance_floor_theta", o.covariance_floor_theta);
   p.get("innovation_gate", o.innovation_gate);
   p.get("max_outliers_in_row", o.max_outliers_in_row);
   p.get("research_growth", o.research_growth);

@@ -116,7 +116,9 @@ TEST(Localizer, HeadingOnlyWithoutEdges) {
   // Kalman update of theta: prior variance 0.01, observation variance 1e-4.
   const double gain = 0.01 / (0.01 + 1e-4);
   EXPECT_NEAR(r.pose.theta, deg2rad(4.0) + gain * deg2rad(1.0 - 4.0), 1e-12);
-  EXPECT_NEAR(r.covariance(2, 2), (1.0 - gain) * 0.01, 1e-12);
+  // Published: the updated variance plus the systematic heading floor.
+  EXPECT_NEAR(r.covariance(2, 2),
+              (1.0 - gain) * 0.01 + std::pow(loc.options().covariance_floor_theta, 2), 1e-12);
   EXPECT_NEAR(r.pose.x, 3.0, 1e-12);
   // The 90 deg ambiguity is resolved with the prediction: robot heading ~ 91 deg.
   LocalizerOptions raw;

@@ -58,6 +58,9 @@ struct LocalizerOptions {
   /// filter cannot average away. Chosen so that every pose of the simulated runs lies within
   /// 3 sigma (docs/benchmarks.md); not used inside the filter.
   double covariance_floor_xy = 0.025;
+  /// The same for the heading [rad]: the vanishing point's bias (a slightly tilted head, edges
+  /// of one door frame) persists over cycles while its noise averages out.
+  double covariance_floor_theta = deg2rad(0.5);
   double innovation_gate = 16.27;    ///< squared Mahalanobis innovation (chi2, 3 dof, 99.9 %)
   unsigned max_outliers_in_row = 5;  ///< gated registrations in a row before the robot is lost
   /// Kidnap check while tracking: a global search of the mature map every
