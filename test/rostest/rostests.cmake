@@ -24,6 +24,7 @@ if(TARGET simulate)
   edgeloc_test_bag(mmw4f_rectangle mmw4f rectangle_person)
   edgeloc_test_bag(mmw4f_kidnap mmw4f kidnap)
   edgeloc_test_bag(mmw4f_unknown_start_sweep mmw4f unknown_start_sweep)
+  edgeloc_test_bag(office_l_short office_l short)
   edgeloc_test_bag(mmw4f_hallway_people mmw4f hallway_people)
 
   set(deps edgeloc_nodelets pose_checker_node perception_checker_node)
@@ -69,6 +70,9 @@ if(TARGET simulate)
   edgeloc_offline_test(short mmw4f_short --initial 1.0,1.0,0 -- --min-poses 20)
   edgeloc_offline_test(hallway_people mmw4f_hallway_people --initial 1.0,1.0,0 --
     --max-position-error 0.08 --min-poses 20)
+  # The second site (L-shaped office corridor with a person), known start.
+  edgeloc_offline_test(office_short office_l_short --map ${src}/maps/office_l/map.yaml
+    --initial 1.0,0.9,0 -- --min-poses 20)
   edgeloc_offline_test(kidnap mmw4f_kidnap -- --settle-time 8 --excuse-start 36 --excuse-duration 1
     --max-position-error 0.15 --max-heading-error 0.05 --min-poses 10)
 endif()
