@@ -120,6 +120,14 @@ bool Localizer::headingUsable(const HeadingObs& h, double predicted, double* res
   return true;
 }
 
+RegistrationResult Localizer::registerNear(const MatureMap& m, const Pose2& predicted) const {
+  double h = 0.0;
+  if (!headingUsable(m.heading, predicted.theta, &h))
+    return registrar_->register3D(m.points, predicted);
+  const double hvar = std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
+  return registrar_->register2D(m.points, predicted, h, hvar);
+}
+
 GlobalSearchResult Localizer::globalLocalize(const std::vector<FloorPoint>& points,
                                              const HeadingObs& heading) const {
   const SearchRegion region =
@@ -151,11 +159,7 @@ bool Localizer::challengeTracking(const MatureMap& m, const Pose2& odom, double 
   const GlobalSearchOptions& g = opt_.global;
   if (has_challenger_) {
     const Pose2 pred = challenger_.pose * (challenger_.odom.inverse() * odom);
-    double h = 0.0;
-    const bool hok = headingUsable(m.heading, pred.theta, &h);
-    const double hvar = std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
-    const RegistrationResult rr = hok ? registrar_->register2D(m.points, pred, h, hvar)
-                                      : registrar_->register3D(m.points, pred);
+    const RegistrationResult rr = registerNear(m, pred);
     challenger_.pose = rr.pose;
     challenger_.odom = odom;
     // A cycle with too few edges to tell places apart counts for neither; otherwise the
@@ -269,10 +273,7 @@ bool Localizer::runGlobal(const MatureMap& mature, const Pose2& odom, Localizati
     double best_score = 0.0;
     for (auto& t : tracks_) {
       const Pose2 pred = t.pose * (t.odom.inverse() * odom);
-      double h = 0.0;
-      RegistrationResult rr = headingUsable(m.heading, pred.theta, &h)
-                                  ? registrar_->register2D(m.points, pred, h, 0.0)
-                                  : registrar_->register3D(m.points, pred);
+      const RegistrationResult rr = registerNear(m, pred);
       t.pose = rr.pose;
       t.odom = odom;
       t.evidence += rr.score;
@@ -334,11 +335,7 @@ bool Localizer::runGlobal(const MatureMap& mature, const Pose2& odom, Localizati
   const Pose2 winner = tracks_[0].pose;
   tracks_.clear();
   confirm_count_ = 0;
-  double h = 0.0;
-  const RegistrationResult rr =
-      headingUsable(m.heading, winner.theta, &h)
-          ? registrar_->register2D(m.points, winner, h, m.heading.variance)
-          : registrar_->register3D(m.points, winner);
+  const RegistrationResult rr = registerNear(m, winner);
   r.pose = rr.pose;
   r.score = rr.score;
   r.covariance = rr.covariance;
@@ -433,14 +430,26 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
   }
 
   if (state_ == LocalizerState::Tracking && !wide_initial) {
-    const double hvar = std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
-    const RegistrationResult rr = heading_ok
-                                      ? registrar_->register2D(m.points, predicted, heading, hvar)
-                                      : registrar_->register3D(m.points, predicted);
+    const RegistrationResult rr = registerNear(m, predicted);
     diag_.wall_rejections += rr.rejected_wall;
     r.iterations = rr.iterations;
     bool good = rr.score >= opt_.lost_score && rr.peak_sharpness >= opt_.lost_sharpness &&
                 !rr.at_window_edge;
+    // This cycle on odometry alone; the kidnap check may still replace the pose.
+    auto odometryOnly = [&](const char* why) {
+      deadReckon(predicted, odom, r);
+      r.score = rr.score;
+      r.peak_sharpness = rr.peak_sharpness;
+      r.state = state_;
+      r.message = why;
+      if (challengeTracking(m, odom, rr.score, r)) {
+        bad_in_row_ = outliers_in_row_ = 0;
+        accept(r, odom);
+      }
+      return r;
+    };
+    Pose2 pose = rr.pose;
+    Eigen::Matrix3d cov = rr.covariance;
     if (good && opt_.fuse_odometry) {
       // Extended Kalman update: the registration is a measurement of the pose, the odometry
       // prediction the prior; gross outliers (a jump onto another door) are gated out.
@@ -450,82 +459,44 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
       R.topLeftCorner<2, 2>() *= opt_.measurement_correlation;
       const Eigen::Vector3d nu(rr.pose.x - predicted.x, rr.pose.y - predicted.y,
                                angleDiff(rr.pose.theta, predicted.theta));
-      const Eigen::Matrix3d S = P + R;
-      const Eigen::Matrix3d S_inv = S.inverse();
+      const Eigen::Matrix3d S_inv = (P + R).inverse();
       r.innovation = nu.dot(S_inv * nu);
       if (!std::isfinite(r.innovation) || r.innovation > opt_.innovation_gate) {
         ++diag_.outliers;
         r.outlier = true;
-        if (++outliers_in_row_ < opt_.max_outliers_in_row) {
-          deadReckon(predicted, odom, r);
-          r.score = rr.score;
-          r.peak_sharpness = rr.peak_sharpness;
-          r.state = state_;
-          r.message = "registration disagrees with odometry (gated out): odometry only this cycle";
-          if (challengeTracking(m, odom, rr.score, r)) {
-            bad_in_row_ = outliers_in_row_ = 0;
-            accept(r, odom);
-          }
-          return r;
-        }
+        if (++outliers_in_row_ < opt_.max_outliers_in_row)
+          return odometryOnly(
+              "registration disagrees with odometry (gated out): odometry only this cycle");
         // The prediction itself is no longer believed: lost at once.
         good = false;
         bad_in_row_ = std::max(bad_in_row_, opt_.lost_after - 1);
       } else {
-        outliers_in_row_ = 0;
         const Eigen::Matrix3d K = P * S_inv;
         const Eigen::Vector3d dx = K * nu;
         const Eigen::Matrix3d IK = Eigen::Matrix3d::Identity() - K;
-        bad_in_row_ = outliers_in_row_ = 0;
-        r.pose =
-            Pose2(predicted.x + dx(0), predicted.y + dx(1), wrapAngle(predicted.theta + dx(2)));
-        // Joseph form keeps it symmetric positive definite.
-        r.covariance = IK * P * IK.transpose() + K * R * K.transpose();
-        r.score = rr.score;
-        r.peak_sharpness = rr.peak_sharpness;
-        r.heading_used = rr.heading_fixed;
-        ++diag_.tracked;
-        r.message = "tracking";
-        if (challengeTracking(m, odom, rr.score, r)) {
-          accept(r, odom);
-          r.state = state_;
-          return r;
-        }
-        accept(r, odom);
-        if (opt_.detect_changes && rr.score >= opt_.change_min_score)
-          changes_.update(m.points, rr.pose);
-        r.state = state_;
-        return r;
+        pose = Pose2(predicted.x + dx(0), predicted.y + dx(1), wrapAngle(predicted.theta + dx(2)));
+        cov = IK * P * IK.transpose() + K * R * K.transpose();  // Joseph form: stays SPD
       }
     }
     if (good) {
       bad_in_row_ = outliers_in_row_ = 0;
-      outliers_in_row_ = 0;
-      r.pose = rr.pose;
-      r.covariance = rr.covariance;
+      r.pose = pose;
+      r.covariance = cov;
       r.score = rr.score;
       r.peak_sharpness = rr.peak_sharpness;
       r.heading_used = rr.heading_fixed;
+      r.message = "tracking";
       ++diag_.tracked;
+      const bool switched = challengeTracking(m, odom, rr.score, r);
       accept(r, odom);
-      if (opt_.detect_changes && rr.score >= opt_.change_min_score)
+      if (!switched && opt_.detect_changes && rr.score >= opt_.change_min_score)
         changes_.update(m.points, rr.pose);
       r.state = state_;
-      r.message = "tracking";
       return r;
     }
     ++diag_.bad_cycles;
-    if (++bad_in_row_ < opt_.lost_after) {
-      deadReckon(predicted, odom, r);
-      r.score = rr.score;
-      r.state = state_;
-      r.message = "registration rejected (score or peak shape): odometry only this cycle";
-      if (challengeTracking(m, odom, rr.score, r)) {  // a bad cycle is a reason to look around
-        bad_in_row_ = outliers_in_row_ = 0;
-        accept(r, odom);
-      }
-      return r;
-    }
+    if (++bad_in_row_ < opt_.lost_after)
+      return odometryOnly("registration rejected (score or peak shape): odometry only this cycle");
     state_ = LocalizerState::Lost;
     ++diag_.lost_events;
   }
@@ -542,11 +513,7 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
                                   : SearchRegion::around(predicted, radius, opt_.lost_search_angle);
   const GlobalSearchResult wr = global_->search(m.points, region);
   if (wr.found && !wr.ambiguous && wr.score >= opt_.recover_score) {
-    const RegistrationResult rr =
-        heading_ok ? registrar_->register2D(
-                         m.points, wr.pose, heading,
-                         std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std))
-                   : registrar_->register3D(m.points, wr.pose);
+    const RegistrationResult rr = registerNear(m, wr.pose);
     r.pose = rr.pose;
     r.covariance = rr.covariance;
     r.score = rr.score;

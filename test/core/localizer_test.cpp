@@ -47,9 +47,15 @@ TEST(Localizer, GlobalOnStartThenTracksDriftingOdometry) {
     // The unique global result repeats on global_confirm_cycles cycles before it commits (one
     // more when the first view holds fewer than global_commit_points edges).
     const int confirm = static_cast<int>(loc.options().global_confirm_cycles);
-    if (k == 0) EXPECT_TRUE(r.global_search_run);
-    if (k < confirm - 1) EXPECT_FALSE(r.pose_valid) << k << " " << r.message;
-    if (k == confirm) EXPECT_EQ(r.state, LocalizerState::Tracking) << r.message;
+    if (k == 0) {
+      EXPECT_TRUE(r.global_search_run);
+    }
+    if (k < confirm - 1) {
+      EXPECT_FALSE(r.pose_valid) << k << " " << r.message;
+    }
+    if (k == confirm) {
+      EXPECT_EQ(r.state, LocalizerState::Tracking) << r.message;
+    }
     if (r.pose_valid && r.state == LocalizerState::Tracking) {
       ++tracked;
       EXPECT_LT(err(r.pose, truth), 0.08) << k << " " << r.message;

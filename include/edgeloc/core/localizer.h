@@ -160,6 +160,9 @@ class Localizer {
     double evidence = 0.0;
   };
   bool headingUsable(const HeadingObs& h, double predicted, double* resolved) const;
+  /// Local registration around `predicted`: 2D with the vanishing-point heading when it is
+  /// usable there (variance floored by min_heading_std), else 3D.
+  RegistrationResult registerNear(const MatureMap& m, const Pose2& predicted) const;
   void accept(LocalizationResult& r, const Pose2& odom);
   bool runGlobal(const MatureMap& m, const Pose2& odom, LocalizationResult& r);
   void deadReckon(const Pose2& predicted, const Pose2& odom, LocalizationResult& r);
