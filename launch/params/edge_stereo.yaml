@@ -9,6 +9,7 @@ min_length_px: 20.0          # shorter segments are dropped [px]
 min_contrast: 6.0            # weaker edges are dropped [grey levels]
 canny_low: 50.0              # Canny hysteresis thresholds (canny, fld) [gradient, grey levels]
 canny_high: 100.0
+subpixel: true               # canny: move each segment to the sub-pixel gradient peak across it
 
 # Stereo matching of vertical segments on the rectified pair.
 min_depth: 1.0               # nearest matched edge [m] (thesis: 1 m)

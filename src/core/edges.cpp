@@ -2,6 +2,7 @@
 
 #include "edgeloc/core/geometry.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
@@ -177,6 +178,84 @@ void splitChain(const std::vector<cv::Point>& c, int a, int b, double tol, doubl
   if (fitTls(c, a, b, l)) out.push_back(l);
 }
 
+// Bilinear grey level of a mono8 image; false outside the image.
+bool sampleBilinear(const cv::Mat& img, double x, double y, double& g) {
+  const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= img.cols || y0 + 1 >= img.rows) return false;
+  const double ax = x - x0, ay = y - y0;
+  const uchar* r0 = img.ptr<uchar>(y0);
+  const uchar* r1 = img.ptr<uchar>(y0 + 1);
+  g = (1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x0 + 1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x0 + 1]);
+  return true;
+}
+
+// Moves segment l to the sub-pixel gradient peak across it: for each slice (every pixel along
+// the segment) the grey profile along the normal at -3..3 px, its differences, the largest one
+// of the segment's sign and the vertex of the parabola through it and its neighbours. The
+// slices' peaks are refitted by orthogonal regression; the end points are those of the old
+// extent projected on the new line. Leaves l as it is when fewer than half the slices peak.
+void refineSubpixel(const cv::Mat& smooth, cv::Vec4f& l) {
+  const Eigen::Vector2d a(l[0], l[1]), b(l[2], l[3]);
+  const double len = (b - a).norm();
+  if (len < 4) return;
+  const Eigen::Vector2d d = (b - a) / len, n(-d.y(), d.x());
+  constexpr int kHalf = 3;  // profile half-width [px]
+  std::vector<Eigen::Vector2d> pts;
+  int sign_sum = 0;
+  struct Slice {
+    Eigen::Vector2d q;
+    double diff[2 * kHalf];
+    bool ok;
+  };
+  std::vector<Slice> slices;
+  for (double t = 1.0; t <= len - 1.0; t += 1.0) {
+    Slice sl;
+    sl.q = a + t * d;
+    sl.ok = true;
+    double prev = 0;
+    for (int k = -kHalf; k <= kHalf && sl.ok; ++k) {
+      double g = 0;
+      if (!sampleBilinear(smooth, sl.q.x() + k * n.x(), sl.q.y() + k * n.y(), g)) sl.ok = false;
+      if (k > -kHalf) sl.diff[k + kHalf - 1] = g - prev;
+      prev = g;
+    }
+    if (!sl.ok) continue;
+    double m = 0;
+    for (double v : sl.diff) m += v;
+    sign_sum += m >= 0 ? 1 : -1;
+    slices.push_back(sl);
+  }
+  const double sgn = sign_sum >= 0 ? 1.0 : -1.0;
+  for (const Slice& sl : slices) {
+    int best = -1;
+    double bv = 0;
+    for (int j = 1; j + 1 < 2 * kHalf; ++j) {
+      const double v = sgn * sl.diff[j];
+      if (v > bv && v >= sgn * sl.diff[j - 1] && v >= sgn * sl.diff[j + 1]) bv = v, best = j;
+    }
+    if (best < 0) continue;
+    const double dm = sgn * sl.diff[best - 1], d0 = bv, dp = sgn * sl.diff[best + 1];
+    const double den = dm - 2 * d0 + dp;
+    const double delta = den < 0 ? 0.5 * (dm - dp) / den : 0.0;
+    // diff[j] is the step between offsets j - kHalf and j - kHalf + 1: centred at j - kHalf + 0.5.
+    const double off = best - kHalf + 0.5 + delta;
+    if (std::abs(off) > 1.5) continue;
+    pts.push_back(sl.q + off * n);
+  }
+  if (pts.size() < 4 || 2 * pts.size() < slices.size()) return;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& p : pts) mean += p;
+  mean /= double(pts.size());
+  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+  for (const auto& p : pts) C += (p - mean) * (p - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(C);
+  Eigen::Vector2d dir = es.eigenvectors().col(1);
+  if (dir.dot(d) < 0) dir = -dir;
+  const Eigen::Vector2d na = mean + (a - mean).dot(dir) * dir,
+                        nb = mean + (b - mean).dot(dir) * dir;
+  l = cv::Vec4f(float(na.x()), float(na.y()), float(nb.x()), float(nb.y()));
+}
+
 std::vector<cv::Vec4f> detectCanny(const cv::Mat& img, const EdgeOptions& o) {
   cv::Mat smooth;
   if (o.smoothing_sigma > 0)
@@ -188,6 +267,8 @@ std::vector<cv::Vec4f> detectCanny(const cv::Mat& img, const EdgeOptions& o) {
   std::vector<cv::Vec4f> lines;
   for (const auto& c : traceChains(edges))
     splitChain(c, 0, int(c.size()) - 1, o.fit_tolerance_px, o.min_length_px, lines);
+  if (o.subpixel)
+    for (auto& l : lines) refineSubpixel(smooth, l);
   return lines;
 }
 

@@ -54,6 +54,10 @@ void RenderOptions::validate() const {
     throw std::invalid_argument("render: height must be in [16, 8192]");
   if (!(clip_near > 0.0) || !(clip_far > clip_near))
     throw std::invalid_argument("render: need 0 < clip_near < clip_far");
+  if (supersample < 1 || supersample > 4)
+    throw std::invalid_argument("render: supersample must be in [1, 4] samples per pixel axis");
+  if (width * supersample > 8192 || height * supersample > 8192)
+    throw std::invalid_argument("render: width and height times supersample must be <= 8192");
 }
 
 void SensorOptions::validate() const {
@@ -99,6 +103,7 @@ struct Renderer::Impl {
   std::vector<Part> dynamic_spec;
   mrpt::img::CImage rgb;
   mrpt::math::CMatrixFloat depth;
+  cv::Mat gray_hi;  ///< grey render at the supersampled size
 };
 
 Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOptions& opt)
@@ -106,7 +111,8 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   opt.validate();
   camera.validate();
   impl_->opt = opt;
-  const CameraInfo cam = scaleCameraInfo(camera, opt.width, opt.height);
+  const int rw = opt.width * opt.supersample, rh = opt.height * opt.supersample;
+  const CameraInfo cam = scaleCameraInfo(camera, rw, rh);
   auto vp = impl_->scene.getViewport();
   vp->setViewportClipDistances(static_cast<float>(opt.clip_near), static_cast<float>(opt.clip_far));
   const float bg = static_cast<float>(scene.background);
@@ -173,13 +179,12 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   for (const Part& p : scene.parts) impl_->scene.insert(makePart(p));
 
   mrpt::img::TCamera tc;
-  tc.ncols = static_cast<uint32_t>(opt.width);
-  tc.nrows = static_cast<uint32_t>(opt.height);
+  tc.ncols = static_cast<uint32_t>(rw);
+  tc.nrows = static_cast<uint32_t>(rh);
   tc.setIntrinsicParamsFromValues(cam.P(0, 0), cam.P(1, 1), cam.P(0, 2), cam.P(1, 2));
   impl_->camera.setProjectiveFromPinhole(tc);
   impl_->camera.set6DOFMode(true);
-  mrpt::opengl::CFBORender::Parameters fp(static_cast<unsigned>(opt.width),
-                                          static_cast<unsigned>(opt.height));
+  mrpt::opengl::CFBORender::Parameters fp(static_cast<unsigned>(rw), static_cast<unsigned>(rh));
   impl_->fbo = std::make_unique<mrpt::opengl::CFBORender>(fp);
 }
 
@@ -227,16 +232,22 @@ cv::Mat Renderer::render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth)
     I.fbo->render_RGBD(I.scene, I.rgb, I.depth);
   else
     I.fbo->render_RGB(I.scene, I.rgb);
-  cv::Mat gray;
+  const int s = I.opt.supersample;
   const cv::Mat& m = I.rgb.asCvMatRef();
   if (m.channels() == 3)
-    cv::cvtColor(m, gray, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(m, I.gray_hi, cv::COLOR_BGR2GRAY);
   else
-    gray = m.clone();
+    m.copyTo(I.gray_hi);
+  cv::Mat gray;
+  if (s == 1)
+    gray = I.gray_hi.clone();
+  else  // integer factor: the mean of each s x s block
+    cv::resize(I.gray_hi, gray, cv::Size(I.opt.width, I.opt.height), 0, 0, cv::INTER_AREA);
   if (depth) {
-    depth->create(static_cast<int>(I.depth.rows()), static_cast<int>(I.depth.cols()), CV_32F);
+    depth->create(I.opt.height, I.opt.width, CV_32F);
+    const int o = s / 2;  // the sample at (or next to) the pixel centre
     for (int r = 0; r < depth->rows; ++r)
-      for (int c = 0; c < depth->cols; ++c) depth->at<float>(r, c) = I.depth(r, c);
+      for (int c = 0; c < depth->cols; ++c) depth->at<float>(r, c) = I.depth(r * s + o, c * s + o);
   }
   return gray;
 }

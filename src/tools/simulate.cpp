@@ -56,7 +56,9 @@ void usage(std::ostream& o) {
        "  --width/--height image size [px] (default: the calibration's, 640x480); the\n"
        "                  calibration is scaled and the scaled camera_info is recorded\n"
        "  --max-frames N  stop after N stereo frames (default: the whole scenario)\n"
-       "  --seed S        override the scenario's seed\n";
+       "  --seed S        override the scenario's seed\n"
+       "  --supersample N samples per pixel axis, box-filtered like a sensor's pixel area\n"
+       "                  (default 2; 1 puts every edge on a pixel boundary)\n";
 }
 
 ros::Time stampOf(double t) { return ros::Time(kEpoch + t); }
@@ -177,7 +179,7 @@ class BagWriter {
 
 int main(int argc, char** argv) {
   std::string world_path, scenario_path, out_path, calib_dir;
-  int width = 0, height = 0;
+  int width = 0, height = 0, supersample = sim::RenderOptions().supersample;
   long max_frames = -1;
   long seed = -1;
   bool quiet = false;
@@ -207,6 +209,8 @@ int main(int argc, char** argv) {
         width = std::stoi(val("--width"));
       else if (a == "--height")
         height = std::stoi(val("--height"));
+      else if (a == "--supersample")
+        supersample = std::stoi(val("--supersample"));
       else if (a == "--max-frames")
         max_frames = std::stol(val("--max-frames"));
       else if (a == "--seed")
@@ -243,6 +247,7 @@ int main(int argc, char** argv) {
     sim::SimulatorOptions so;
     so.render.width = width > 0 ? width : left.width;
     so.render.height = height > 0 ? height : left.height;
+    so.render.supersample = supersample;
     so.scene.seed = sc.seed;
     const auto t_build = std::chrono::steady_clock::now();
     sim::Simulator simr(world, sc, left, right, head, so);

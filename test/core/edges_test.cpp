@@ -140,3 +140,67 @@ TEST(Edges, CorridorGroupsWithTiltedPannedCamera) {
   }
   EXPECT_GT(max_dx - min_dx, 0.05);
 }
+
+namespace {
+
+// A dark/bright step along the line u = u0 + slope (v - 240), box-filtered over each pixel's
+// area (16 x 16 samples), as a camera integrates light; then 0.6 px of blur and 2 grey levels
+// of noise, like the simulator's sensor model.
+cv::Mat stepImage(double u0, double slope, uint64_t seed) {
+  constexpr int kS = 16;
+  cv::Mat hi(480 * kS, 640 * kS, CV_8UC1);
+  for (int r = 0; r < hi.rows; ++r) {
+    const double v = (r + 0.5) / kS - 0.5;
+    const double ue = u0 + slope * (v - 240.0);
+    uint8_t* row = hi.ptr<uint8_t>(r);
+    for (int c = 0; c < hi.cols; ++c) row[c] = ((c + 0.5) / kS - 0.5) < ue ? 60 : 160;
+  }
+  cv::Mat img;
+  cv::resize(hi, img, cv::Size(640, 480), 0, 0, cv::INTER_AREA);
+  cv::Mat f;
+  img.convertTo(f, CV_32F);
+  cv::GaussianBlur(f, f, cv::Size(0, 0), 0.6);
+  cv::Mat noise(f.size(), CV_32F);
+  cv::RNG rng(seed);
+  rng.fill(noise, cv::RNG::NORMAL, 0.0, 2.0);
+  f += noise;
+  f.convertTo(img, CV_8U);
+  return img;
+}
+
+// Largest distance [px] of the end points of the segments found near the step from its line.
+double stepLineError(const cv::Mat& img, double u0, double slope, const EdgeOptions& o) {
+  double worst = -1.0;
+  const double nrm = std::hypot(1.0, slope);
+  for (const Segment& s : detectSegments(img, o)) {
+    if (s.length < 100) continue;
+    for (const Eigen::Vector2d& p : {s.p1, s.p2}) {
+      const double d = std::abs(p.x() - (u0 + slope * (p.y() - 240.0))) / nrm;
+      if (d < 3.0) worst = std::max(worst, d);
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
+TEST(Edges, SubpixelRefinementFindsStepsBetweenPixels) {
+  EdgeOptions on, off;
+  off.subpixel = false;
+  double worst_on = 0.0, worst_off = 0.0;
+  uint64_t seed = 1;
+  for (double frac : {0.0, 0.25, 0.5, 0.75}) {
+    for (double slope : {0.0, 0.03}) {
+      const double u0 = 300.0 + frac;
+      const cv::Mat img = stepImage(u0, slope, seed++);
+      const double e_on = stepLineError(img, u0, slope, on);
+      const double e_off = stepLineError(img, u0, slope, off);
+      ASSERT_GE(e_on, 0.0) << "no segment on the step at u0 " << u0 << ", slope " << slope;
+      ASSERT_GE(e_off, 0.0);
+      worst_on = std::max(worst_on, e_on);
+      worst_off = std::max(worst_off, e_off);
+    }
+  }
+  EXPECT_LT(worst_on, 0.1) << "without refinement: " << worst_off;  // [px]
+  EXPECT_GT(worst_off, 0.2) << "refined: " << worst_on;  // Canny's pixels: rounded to the grid
+}

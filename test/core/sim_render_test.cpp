@@ -66,6 +66,17 @@ double edgeColumn(const cv::Mat& img, int r) {
   return best - 0.5;  // the boundary between pixels best-1 and best
 }
 
+// Column of the dark->bright step along row r from the pixels' coverage: each pixel covers
+// [c - 0.5, c + 0.5], so the summed dark fraction over a window across the step is the edge's
+// distance from the window's left border.
+double coverageEdgeColumn(const cv::Mat& img, int r, int u0) {
+  const double A = 0.5 * (img.at<uint8_t>(r, u0 - 7) + img.at<uint8_t>(r, u0 - 6));
+  const double B = 0.5 * (img.at<uint8_t>(r, u0 + 6) + img.at<uint8_t>(r, u0 + 7));
+  double dark = 0.0;
+  for (int c = u0 - 5; c <= u0 + 5; ++c) dark += (B - img.at<uint8_t>(r, c)) / (B - A);
+  return u0 - 5 - 0.5 + dark;
+}
+
 }  // namespace
 
 TEST(SimRender, VerticalCornerAtProjectedColumnAndDepth) {
@@ -139,11 +150,15 @@ TEST(SimRender, StereoDisparityMatchesBaseline) {
   const Eigen::Isometry3d left = opticalPose(0, 0.1, 1.2, 0.0);
   const Eigen::Isometry3d right = left * Eigen::Translation3d(b, 0, 0);
   const cv::Mat L = r.render(left), R = r.render(right);
-  const double d = edgeColumn(L, 120) - edgeColumn(R, 120);
   StereoModel sm;
   sm.fx = cam.K(0, 0);
   sm.baseline = b;
-  EXPECT_NEAR(d, sm.disparityAt(2.5), 1.0);
+  // The corner (y = 0.4) seen 0.3 m and 0.5 m left of the cameras at 2.5 m depth.
+  const double uL = cam.K(0, 2) - cam.K(0, 0) * 0.3 / 2.5,
+               uR = cam.K(0, 2) - cam.K(0, 0) * 0.5 / 2.5;
+  const double d = coverageEdgeColumn(L, 120, static_cast<int>(std::lround(uL))) -
+                   coverageEdgeColumn(R, 120, static_cast<int>(std::lround(uR)));
+  EXPECT_NEAR(d, sm.disparityAt(2.5), 0.3);
   EXPECT_GT(d, 10.0);
 }
 
@@ -194,4 +209,42 @@ TEST(SimRender, ScaleCameraInfoKeepsFieldOfView) {
   EXPECT_DOUBLE_EQ(half.K(0, 0), 210.0);
   EXPECT_DOUBLE_EQ(half.K(0, 2), 159.5);
   EXPECT_DOUBLE_EQ(half.P(1, 2), 119.5);
+}
+
+TEST(SimRender, SupersamplingPutsEdgesAtSubPixelColumns) {
+  // The corner at several sub-pixel offsets: with 4 x 4 samples per pixel the box-filtered
+  // step sits within 0.2 px of the projection (quantised to 1/4 px, grey levels to 8 bits);
+  // with one sample the column is rounded to the pixel grid (errors up to 0.5 px).
+  const CameraInfo cam = testCamera();
+  double worst[2] = {0.0, 0.0};
+  for (int ss : {1, 4}) {
+    RenderOptions ro;
+    ro.width = cam.width;
+    ro.height = cam.height;
+    ro.supersample = ss;
+    for (double y_edge : {0.400, 0.403, 0.406, 0.409}) {
+      Renderer r(cornerScene(y_edge), cam, ro);
+      const cv::Mat img = r.render(opticalPose(0, 0, 1.2, 0.0));
+      ASSERT_EQ(img.cols, cam.width);
+      ASSERT_EQ(img.rows, cam.height);
+      const double u = cam.K(0, 2) + cam.K(0, 0) * (-y_edge) / 2.5;
+      const int u0 = static_cast<int>(std::lround(u));
+      for (int row : {80, 120}) {
+        const double e = std::abs(coverageEdgeColumn(img, row, u0) - u);
+        worst[ss == 4] = std::max(worst[ss == 4], e);
+      }
+    }
+  }
+  EXPECT_LT(worst[1], 0.2) << "1 sample: " << worst[0];
+  EXPECT_GT(worst[0], 0.3) << "4 x 4 samples: " << worst[1];  // one sample: on the pixel grid
+}
+
+TEST(SimRender, SupersampleIsValidated) {
+  RenderOptions ro;
+  ro.supersample = 0;
+  EXPECT_THROW(ro.validate(), std::invalid_argument);
+  ro.supersample = 5;
+  EXPECT_THROW(ro.validate(), std::invalid_argument);
+  ro.supersample = 2;
+  EXPECT_NO_THROW(ro.validate());
 }

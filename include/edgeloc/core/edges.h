@@ -66,6 +66,10 @@ struct EdgeOptions {
   double fit_tolerance_px = 1.2;    ///< max point-to-line distance when splitting chains [px], > 0
   double contrast_offset_px = 2.0;  ///< distance of the contrast samples from the edge [px], > 0
   int contrast_samples = 10;        ///< samples along each segment for the contrast, >= 2
+  /// canny: moves each fitted segment to the sub-pixel peak of the gradient across it (parabola
+  /// through the directional derivative, one slice per pixel along the segment, refitted by
+  /// orthogonal regression). Canny's edge pixels are on the integer grid (up to 0.5 px off).
+  bool subpixel = true;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };

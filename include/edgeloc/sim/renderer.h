@@ -20,6 +20,11 @@ struct RenderOptions {
   int width = 640, height = 480;  ///< [px]; the calibration is scaled when it differs
   double clip_near = 0.05;        ///< [m]
   double clip_far = 60.0;         ///< [m]
+  /// Samples per pixel along each axis: the scene is rendered at supersample x the size and
+  /// box-filtered down (INTER_AREA), as a real sensor integrates light over each pixel's area.
+  /// An edge's column is then quantised to 1/supersample px (std 0.29 px / supersample; at 1,
+  /// 1.95 cm of stereo range std at 2 m on the B21 head). Render time grows with its square.
+  int supersample = 2;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -47,7 +52,8 @@ class Renderer {
   /// Replaces the dynamic primitives (people). Parts are matched by index; the count may change.
   void setDynamicParts(const std::vector<Part>& parts);
   /// Renders the clean image (CV_8UC1) from map_T_optical; when depth is given it receives the
-  /// z-depth [m] per pixel (CV_32FC1, 0 where nothing was hit).
+  /// z-depth [m] per pixel (CV_32FC1, 0 where nothing was hit; with supersampling the sample
+  /// nearest the pixel centre).
   cv::Mat render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth = nullptr);
   int width() const;
   int height() const;
