@@ -17,6 +17,7 @@ max_depth: 4.0               # farthest matched edge [m] (thesis: 4 m)
 max_angle_diff: 0.035        # orientation difference of a left/right pair [rad]
 max_contrast_diff: 0.4       # relative contrast difference of a pair [0..1]
 max_end_row_diff_px: 6.0     # one end of a left/right pair on the same row within this [px]
+match_min_contrast: 0.0      # weaker left vertical segments are not matched [grey levels]
 ambiguity_margin: 0.3        # cost gap to the second-best candidate; closer ones are dropped
 merge_sigma: 3.0             # floor points of one pair within this many sigma of each other and
                              # disjoint in height are one edge (split by a door handle or a

@@ -34,6 +34,8 @@ measurement_correlation: 3.0 # registration covariance x this: mature maps share
 covariance_floor_xy: 0.025   # [m] systematic error added to the published x, y covariance
 covariance_floor_theta: 0.0087 # [rad] (0.5 deg) the same for the heading
 innovation_gate: 16.27       # chi2 (3 dof, 99.9 %): a registration farther off is an outlier
+heading_gate: 10.83          # chi2 (1 dof, 99.9 %): while tracking, a vanishing-point heading
+                             # farther from the odometry prediction is not used
 max_outliers_in_row: 5       # outliers in a row before the robot counts as lost
 
 # Global search at a standstill: successive mature maps are merged into one view (a head sweep

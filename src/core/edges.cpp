@@ -2,8 +2,8 @@
 
 #include "edgeloc/core/geometry.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc/edge_drawing.hpp>
@@ -178,78 +178,83 @@ void splitChain(const std::vector<cv::Point>& c, int a, int b, double tol, doubl
   if (fitTls(c, a, b, l)) out.push_back(l);
 }
 
-// Bilinear grey level of a mono8 image; false outside the image.
-bool sampleBilinear(const cv::Mat& img, double x, double y, double& g) {
-  const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
-  if (x0 < 0 || y0 < 0 || x0 + 1 >= img.cols || y0 + 1 >= img.rows) return false;
-  const double ax = x - x0, ay = y - y0;
-  const uchar* r0 = img.ptr<uchar>(y0);
-  const uchar* r1 = img.ptr<uchar>(y0 + 1);
-  g = (1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x0 + 1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x0 + 1]);
-  return true;
-}
-
-// Moves segment l to the sub-pixel gradient peak across it: for each slice (every pixel along
-// the segment) the grey profile along the normal at -3..3 px, its differences, the largest one
-// of the segment's sign and the vertex of the parabola through it and its neighbours. The
-// slices' peaks are refitted by orthogonal regression; the end points are those of the old
-// extent projected on the new line. Leaves l as it is when fewer than half the slices peak.
+// Moves segment l to the sub-pixel gradient peak across it. A mostly vertical segment is
+// sampled along each image row it crosses (a mostly horizontal one along each column): the grey
+// levels at the 7 whole pixels around the line, their 6 differences, the largest one of the
+// segment's sign and the vertex of the parabola through it and its neighbours. The peaks are
+// refitted by orthogonal regression; the end points are those of the old extent projected on
+// the new line. Whole-pixel samples need no interpolation. Leaves l as it is when fewer than
+// half the rows (columns) give a peak.
 void refineSubpixel(const cv::Mat& smooth, cv::Vec4f& l) {
   const Eigen::Vector2d a(l[0], l[1]), b(l[2], l[3]);
-  const double len = (b - a).norm();
+  const Eigen::Vector2d d = b - a;
+  const double len = d.norm();
   if (len < 4) return;
-  const Eigen::Vector2d d = (b - a) / len, n(-d.y(), d.x());
-  constexpr int kHalf = 3;  // profile half-width [px]
-  std::vector<Eigen::Vector2d> pts;
-  int sign_sum = 0;
-  struct Slice {
-    Eigen::Vector2d q;
-    double diff[2 * kHalf];
-    bool ok;
+  const bool vertical = std::abs(d.y()) >= std::abs(d.x());
+  // Along-axis coordinate t (row or column) and across-axis coordinate s (column or row).
+  const double t0 = vertical ? a.y() : a.x(), t1 = vertical ? b.y() : b.x();
+  const double s0 = vertical ? a.x() : a.y(), s1 = vertical ? b.x() : b.y();
+  const double slope = (s1 - s0) / (t1 - t0);
+  const int W = smooth.cols, H = smooth.rows;
+  const int n_across = vertical ? W : H, n_along = vertical ? H : W;
+  constexpr int kHalf = 3;
+  auto at = [&](int t, int s) -> int {
+    return vertical ? smooth.ptr<uchar>(t)[s] : smooth.ptr<uchar>(s)[t];
   };
-  std::vector<Slice> slices;
-  for (double t = 1.0; t <= len - 1.0; t += 1.0) {
-    Slice sl;
-    sl.q = a + t * d;
-    sl.ok = true;
-    double prev = 0;
-    for (int k = -kHalf; k <= kHalf && sl.ok; ++k) {
-      double g = 0;
-      if (!sampleBilinear(smooth, sl.q.x() + k * n.x(), sl.q.y() + k * n.y(), g)) sl.ok = false;
-      if (k > -kHalf) sl.diff[k + kHalf - 1] = g - prev;
-      prev = g;
-    }
-    if (!sl.ok) continue;
-    double m = 0;
-    for (double v : sl.diff) m += v;
-    sign_sum += m >= 0 ? 1 : -1;
-    slices.push_back(sl);
+  const int ta = int(std::ceil(std::min(t0, t1))) + 1, tb = int(std::floor(std::max(t0, t1))) - 1;
+  if (tb - ta < 3) return;
+  // Which way the grey level rises across the line (+s or -s), by the summed differences.
+  std::vector<std::array<int, 2 * kHalf + 1>> prof;
+  std::vector<int> rows;
+  prof.reserve(size_t(tb - ta + 1));
+  rows.reserve(size_t(tb - ta + 1));
+  long sum = 0;
+  for (int t = std::max(ta, 0); t <= std::min(tb, n_along - 1); ++t) {
+    const int sc = int(std::lround(s0 + slope * (t - t0)));
+    if (sc - kHalf < 0 || sc + kHalf >= n_across) continue;
+    std::array<int, 2 * kHalf + 1> g;
+    for (int k = -kHalf; k <= kHalf; ++k) g[size_t(k + kHalf)] = at(t, sc + k);
+    sum += g[2 * kHalf] - g[0];
+    prof.push_back(g);
+    rows.push_back(t);
   }
-  const double sgn = sign_sum >= 0 ? 1.0 : -1.0;
-  for (const Slice& sl : slices) {
+  const int sgn = sum >= 0 ? 1 : -1;
+  double n = 0, mt = 0, ms = 0, stt = 0, sts = 0, sss = 0;
+  for (size_t i = 0; i < prof.size(); ++i) {
+    const auto& g = prof[i];
+    double D[2 * kHalf];
+    for (int k = 0; k < 2 * kHalf; ++k) D[k] = sgn * (g[size_t(k + 1)] - g[size_t(k)]);
     int best = -1;
     double bv = 0;
-    for (int j = 1; j + 1 < 2 * kHalf; ++j) {
-      const double v = sgn * sl.diff[j];
-      if (v > bv && v >= sgn * sl.diff[j - 1] && v >= sgn * sl.diff[j + 1]) bv = v, best = j;
-    }
+    for (int k = 1; k + 1 < 2 * kHalf; ++k)
+      if (D[k] > bv && D[k] >= D[k - 1] && D[k] >= D[k + 1]) bv = D[k], best = k;
     if (best < 0) continue;
-    const double dm = sgn * sl.diff[best - 1], d0 = bv, dp = sgn * sl.diff[best + 1];
-    const double den = dm - 2 * d0 + dp;
-    const double delta = den < 0 ? 0.5 * (dm - dp) / den : 0.0;
-    // diff[j] is the step between offsets j - kHalf and j - kHalf + 1: centred at j - kHalf + 0.5.
-    const double off = best - kHalf + 0.5 + delta;
-    if (std::abs(off) > 1.5) continue;
-    pts.push_back(sl.q + off * n);
+    const double den = D[best - 1] - 2 * D[best] + D[best + 1];
+    const double delta = den < 0 ? 0.5 * (D[best - 1] - D[best + 1]) / den : 0.0;
+    const int t = rows[i];
+    const int sc = int(std::lround(s0 + slope * (t - t0)));
+    // D[k] is the step between pixels sc + k - kHalf and sc + k - kHalf + 1.
+    const double sp = sc + best - kHalf + 0.5 + delta;
+    if (std::abs(sp - (s0 + slope * (t - t0))) > 1.5) continue;
+    n += 1;
+    mt += t;
+    ms += sp;
+    stt += double(t) * t;
+    sts += double(t) * sp;
+    sss += sp * sp;
   }
-  if (pts.size() < 4 || 2 * pts.size() < slices.size()) return;
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& p : pts) mean += p;
-  mean /= double(pts.size());
-  Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
-  for (const auto& p : pts) C += (p - mean) * (p - mean).transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(C);
-  Eigen::Vector2d dir = es.eigenvectors().col(1);
+  if (n < 4 || 2 * n < double(prof.size())) return;
+  mt /= n;
+  ms /= n;
+  const double ctt = stt / n - mt * mt, cts = sts / n - mt * ms, css = sss / n - ms * ms;
+  // Principal direction of the (t, s) scatter.
+  const double theta = 0.5 * std::atan2(2 * cts, ctt - css);
+  Eigen::Vector2d dir(std::cos(theta), std::sin(theta));  // in (t, s)
+  Eigen::Vector2d mean(mt, ms);
+  if (vertical) {
+    dir = Eigen::Vector2d(dir.y(), dir.x());  // to (u, v) = (s, t)
+    mean = Eigen::Vector2d(ms, mt);
+  }
   if (dir.dot(d) < 0) dir = -dir;
   const Eigen::Vector2d na = mean + (a - mean).dot(dir) * dir,
                         nb = mean + (b - mean).dot(dir) * dir;

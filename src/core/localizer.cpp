@@ -23,6 +23,7 @@ void LocalizerOptions::validate() const {
   if (!std::isfinite(map_axis_offset))
     throw std::invalid_argument("LocalizerOptions.map_axis_offset must be finite [rad]");
   fin(max_heading_jump, "max_heading_jump", true);
+  fin(heading_gate, "heading_gate", true);
   fin(min_heading_std, "min_heading_std", false);
   fin(lost_score, "lost_score", false);
   fin(lost_sharpness, "lost_sharpness", false);
@@ -112,17 +113,24 @@ void Localizer::requestGlobalLocalization() {
   state_ = LocalizerState::GlobalSearch;
 }
 
-bool Localizer::headingUsable(const HeadingObs& h, double predicted, double* resolved) const {
+bool Localizer::headingUsable(const HeadingObs& h, double predicted, double* resolved,
+                              double predicted_var) const {
   if (!h.valid || !std::isfinite(h.heading)) return false;
   const double r = resolveManhattanAmbiguity(h.heading + opt_.map_axis_offset, predicted);
-  if (std::abs(angleDiff(r, predicted)) > opt_.max_heading_jump) return false;
+  const double nu = angleDiff(r, predicted);
+  if (std::abs(nu) > opt_.max_heading_jump) return false;
+  if (predicted_var >= 0.0) {
+    const double hvar = std::max(h.variance, opt_.min_heading_std * opt_.min_heading_std);
+    if (nu * nu / (predicted_var + hvar) > opt_.heading_gate) return false;
+  }
   *resolved = r;
   return true;
 }
 
-RegistrationResult Localizer::registerNear(const MatureMap& m, const Pose2& predicted) const {
+RegistrationResult Localizer::registerNear(const MatureMap& m, const Pose2& predicted,
+                                           double predicted_var) const {
   double h = 0.0;
-  if (!headingUsable(m.heading, predicted.theta, &h))
+  if (!headingUsable(m.heading, predicted.theta, &h, predicted_var))
     return registrar_->register3D(m.points, predicted);
   const double hvar = std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
   return registrar_->register2D(m.points, predicted, h, hvar);
@@ -388,11 +396,17 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
     wide_initial = std::sqrt(std::max(cov_(0, 0), cov_(1, 1))) > opt_.initial_pose_search_std;
     initial_pending_ = false;
   }
+  // While tracking, the vanishing-point heading must agree with the odometry prediction.
+  const bool tracking = state_ == LocalizerState::Tracking && !wide_initial;
+  const double predicted_var = tracking ? predictCovariance(odom)(2, 2) : -1.0;
   double heading = 0.0;
-  const bool heading_ok = headingUsable(m.heading, predicted.theta, &heading);
+  const bool heading_seen = headingUsable(m.heading, predicted.theta, &heading);
+  const bool heading_ok =
+      heading_seen && headingUsable(m.heading, predicted.theta, &heading, predicted_var);
+  if (heading_seen && !heading_ok) ++diag_.headings_refused;
 
   if (!enough) {
-    if (heading_ok) {  // thesis Fig. 17: correct the heading alone
+    if (heading_seen) {  // thesis Fig. 17: correct the heading alone
       const double hvar = std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
       const Eigen::Matrix3d P = predictCovariance(odom);
       const double nu = angleDiff(heading, predicted.theta);
@@ -405,13 +419,13 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
         c.row(2).setZero();
         c.col(2).setZero();
         c(2, 2) = hvar;
-      } else if (r.innovation <= opt_.innovation_gate) {
+      } else if (r.innovation <= opt_.heading_gate) {
         // Scalar Kalman update of theta (x, y follow through their correlation with theta).
         const Eigen::Vector3d k = P.col(2) / s;
         p = Pose2(p.x + k(0) * nu, p.y + k(1) * nu, wrapAngle(p.theta + k(2) * nu));
         c = P - k * P.row(2);
       }
-      r.outlier = opt_.fuse_odometry && r.innovation > opt_.innovation_gate;
+      r.outlier = opt_.fuse_odometry && r.innovation > opt_.heading_gate;
       if (r.outlier) ++diag_.outliers;
       r.pose = p;
       r.covariance = 0.5 * (c + c.transpose());
@@ -429,14 +443,14 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
     return r;
   }
 
-  if (state_ == LocalizerState::Tracking && !wide_initial) {
-    const RegistrationResult rr = registerNear(m, predicted);
+  if (tracking) {
+    const RegistrationResult rr = registerNear(m, predicted, predicted_var);
     diag_.wall_rejections += rr.rejected_wall;
     r.iterations = rr.iterations;
     bool good = rr.score >= opt_.lost_score && rr.peak_sharpness >= opt_.lost_sharpness &&
                 !rr.at_window_edge;
     // This cycle on odometry alone; the kidnap check may still replace the pose.
-    auto odometryOnly = [&](const char* why) {
+    auto odometryOnly = [&](const std::string& why) {
       deadReckon(predicted, odom, r);
       r.score = rr.score;
       r.peak_sharpness = rr.peak_sharpness;
@@ -495,8 +509,19 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
       return r;
     }
     ++diag_.bad_cycles;
-    if (++bad_in_row_ < opt_.lost_after)
-      return odometryOnly("registration rejected (score or peak shape): odometry only this cycle");
+    if (++bad_in_row_ < opt_.lost_after) {
+      std::ostringstream os;
+      os << "registration rejected (";
+      if (rr.score < opt_.lost_score)
+        os << "score " << rr.score << " < lost_score " << opt_.lost_score;
+      else if (rr.peak_sharpness < opt_.lost_sharpness)
+        os << "flat peak: sharpness " << rr.peak_sharpness << " < lost_sharpness "
+           << opt_.lost_sharpness;
+      else
+        os << "optimum on the search window's edge";
+      os << "): odometry only this cycle";
+      return odometryOnly(os.str());
+    }
     state_ = LocalizerState::Lost;
     ++diag_.lost_events;
   }

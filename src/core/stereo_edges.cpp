@@ -20,6 +20,7 @@ void StereoMatchOptions::validate() const {
     bad("min_overlap_fraction", "must be in (0, 1]");
   if (!(min_overlap_px > 0)) bad("min_overlap_px", "must be > 0 [px]");
   if (!(min_segment_px > 0)) bad("min_segment_px", "must be > 0 [px]");
+  if (!(min_contrast >= 0)) bad("min_contrast", "must be >= 0 [grey levels]");
   if (!(max_end_row_diff_px >= 0)) bad("max_end_row_diff_px", "must be >= 0 [px]");
   if (!(min_height_span >= 0)) bad("min_height_span", "must be >= 0 [m]");
   if (!(ambiguity_margin >= 0)) bad("ambiguity_margin", "must be >= 0");
@@ -67,7 +68,7 @@ std::vector<StereoMatch> matchVerticalSegments(const std::vector<Segment>& left,
   std::vector<int> chosen_by(right.size(), 0);
   for (size_t i = 0; i < left.size(); ++i) {
     const Segment& L = left[i];
-    if (L.length < o.min_segment_px) continue;
+    if (L.length < o.min_segment_px || L.contrast < o.min_contrast) continue;
     const double aL = orientation(L);
     double c1 = 1e30, c2 = 1e30, best_dc = 0;
     StereoMatch bm;

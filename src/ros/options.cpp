@@ -16,11 +16,13 @@ EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p) {
   p.get("min_contrast", o.edges.min_contrast);
   p.get("canny_low", o.edges.canny_low);
   p.get("canny_high", o.edges.canny_high);
+  p.get("subpixel", o.edges.subpixel);
   p.get("min_depth", o.stereo.min_depth);
   p.get("max_depth", o.stereo.max_depth);
   p.get("max_angle_diff", o.stereo.max_angle_diff);
   p.get("max_contrast_diff", o.stereo.max_contrast_diff);
   p.get("max_end_row_diff_px", o.stereo.max_end_row_diff_px);
+  p.get("match_min_contrast", o.stereo.min_contrast);
   p.get("ambiguity_margin", o.stereo.ambiguity_margin);
   p.get("merge_sigma", o.stereo.merge_sigma);
   p.get("pixel_noise_px", o.stereo.pixel_noise_px);
@@ -73,6 +75,7 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   p.get("covariance_floor_xy", o.covariance_floor_xy);
   p.get("covariance_floor_theta", o.covariance_floor_theta);
   p.get("innovation_gate", o.innovation_gate);
+  p.get("heading_gate", o.heading_gate);
   p.get("max_outliers_in_row", o.max_outliers_in_row);
   p.get("research_growth", o.research_growth);
   p.get("sweep_merge", o.sweep_merge);

@@ -62,12 +62,12 @@ void usage() {
   std::cout
       << "usage: bench_perception [--json] [--pairs N] [--detector fld|lsd|edlines|canny]\n"
          "                        [--yud DIR | --no-yud] [--threads N]\n"
-         "                        [--repeats N]\n"
+         "                        [--repeats N] [--no-subpixel]\n"
          "Times each edge-stereo stage on synthetic 640x480 corridor stereo pairs with known\n"
          "truth (edges on both images, vanishing point, matching + triangulation), checks their\n"
          "accuracy, runs OpenCV StereoSGBM on the same pairs, and times edges and vanishing\n"
          "points on the York Urban images (default $EDGELOC_DATA_DIR/yud_train, else "
-         "../shared/data/yud_train).\n";
+         "../shared/data/yud_train). --no-subpixel: canny segments stay on Canny's pixels.\n";
 }
 
 }  // namespace
@@ -101,6 +101,8 @@ int main(int argc, char** argv) {
         yud_dir = next();
       else if (a == "--no-yud")
         yud = false;
+      else if (a == "--no-subpixel")
+        opt.edges.subpixel = false;
       else if (a == "--help" || a == "-h") {
         usage();
         return 0;

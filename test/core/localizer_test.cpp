@@ -187,6 +187,36 @@ TEST(Localizer, RegistrationFusedWithOdometryAndOutliersGated) {
   EXPECT_GE(loc2.diagnostics().lost_events, 1u);
 }
 
+TEST(Localizer, WrongVanishingPointHeadingRefusedWhileTracking) {
+  // Clutter at another angle (a box at 8.7 deg filling the view) gives a confident but wrong
+  // vanishing-point heading. While tracking, a heading that far from the prediction is not used
+  // to fix theta: the registration stays on the true pose and the refusal is counted.
+  const GlobalMap map = synthetic::corridor(20.0, 2.4, 35);
+  std::mt19937 rng(9);
+  auto vo = wideView();
+  vo.clutter = 0;
+  vo.dropout = 0.0;
+  const Pose2 truth(6.0, 1.2, 0.0);
+  Localizer loc(map);
+  loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4);
+  Pose2 odom;
+  for (int k = 0; k < 5; ++k) {
+    MatureMap m = mature(map, truth, 1.0 + k, rng, true, vo);
+    m.heading.heading = deg2rad(-8.7);
+    m.heading.variance = std::pow(deg2rad(0.3), 2);
+    const auto r = loc.update(m, odom);
+    ASSERT_TRUE(r.pose_valid) << r.message;
+    EXPECT_FALSE(r.heading_used) << k;
+    EXPECT_LT(std::abs(r.pose.theta - truth.theta), deg2rad(1.0)) << k << " " << r.message;
+    EXPECT_LT(err(r.pose, truth), 0.05) << k << " " << r.message;
+  }
+  EXPECT_EQ(loc.diagnostics().headings_refused, 5u);
+  // A heading that agrees with the prediction is used.
+  MatureMap good = mature(map, truth, 10.0, rng, true, vo);
+  EXPECT_TRUE(loc.update(good, odom).heading_used);
+  EXPECT_EQ(loc.diagnostics().headings_refused, 5u);
+}
+
 TEST(Localizer, SymmetricCorridorStaysAmbiguous) {
   const GlobalMap map = synthetic::corridor(12.0, 2.4, 8, true);
   Localizer loc(map);

@@ -31,10 +31,16 @@ struct LocalizerOptions {
   RegistrationOptions registration;
   GlobalSearchOptions global;
   MapChangeOptions changes;
-  double map_axis_offset = 0.0;            ///< map Manhattan axes = map x/y axes + this [rad]
-  bool global_on_start = true;             ///< no initial pose: search globally on first update
-  unsigned min_points = 3;                 ///< fewer points: heading-only correction or odometry
-  double max_heading_jump = deg2rad(20);   ///< resolved heading vs prediction, at most [rad]
+  double map_axis_offset = 0.0;           ///< map Manhattan axes = map x/y axes + this [rad]
+  bool global_on_start = true;            ///< no initial pose: search globally on first update
+  unsigned min_points = 3;                ///< fewer points: heading-only correction or odometry
+  double max_heading_jump = deg2rad(20);  ///< resolved heading vs prediction, at most [rad]
+  /// While tracking, a vanishing-point heading whose squared innovation against the odometry
+  /// prediction (variance: predicted + observation, floored) exceeds this is not used: a wrong
+  /// frame (clutter at another angle filling the view) would pull the registration off. chi2,
+  /// 1 dof: 10.83 = 99.9 %. The predicted variance grows while headings are refused, so a
+  /// drifted filter accepts them again.
+  double heading_gate = 10.83;
   double min_heading_std = deg2rad(0.5);   ///< floor of the heading observation's std [rad]
   double lost_score = 0.3;                 ///< a cycle scoring below is bad [0..1]
   double lost_sharpness = 0.15;            ///< a cycle whose peak is flatter is bad [0..1]
@@ -124,6 +130,7 @@ struct LocalizerDiagnostics {
                 global_searches = 0, widened_searches = 0, lost_events = 0, recoveries = 0,
                 ambiguous_cycles = 0, wall_rejections = 0, outliers = 0, kidnap_checks = 0,
                 challengers = 0, kidnaps = 0;
+  std::uint64_t headings_refused = 0;  ///< vanishing-point headings outside heading_gate
 };
 
 class Localizer {
@@ -159,10 +166,14 @@ class Localizer {
     Pose2 pose, odom;
     double evidence = 0.0;
   };
-  bool headingUsable(const HeadingObs& h, double predicted, double* resolved) const;
+  /// The vanishing-point heading resolved near `predicted`, if within max_heading_jump and,
+  /// when predicted_var >= 0 [rad^2], within heading_gate of the prediction.
+  bool headingUsable(const HeadingObs& h, double predicted, double* resolved,
+                     double predicted_var = -1.0) const;
   /// Local registration around `predicted`: 2D with the vanishing-point heading when it is
-  /// usable there (variance floored by min_heading_std), else 3D.
-  RegistrationResult registerNear(const MatureMap& m, const Pose2& predicted) const;
+  /// usable there (variance floored by min_heading_std; gated when predicted_var >= 0), else 3D.
+  RegistrationResult registerNear(const MatureMap& m, const Pose2& predicted,
+                                  double predicted_var = -1.0) const;
   void accept(LocalizationResult& r, const Pose2& odom);
   bool runGlobal(const MatureMap& m, const Pose2& odom, LocalizationResult& r);
   void deadReckon(const Pose2& predicted, const Pose2& odom, LocalizationResult& r);

@@ -34,6 +34,10 @@ struct StereoMatchOptions {
   /// f / 4 px long (125 px at f = 500 px); short vertical segments are mostly far, repetitive
   /// edges near the vanishing point, which give wrong matches.
   double min_segment_px = 40.0;
+  /// Left segments of weaker contrast are not matched [grey levels], >= 0 (they still count as
+  /// right-image candidates). The edge detector's own threshold serves the vanishing point,
+  /// which wants every line; stereo wants edges that stand out from texture.
+  double min_contrast = 0.0;
   /// At least one end of the two segments must lie on the same row within this [px], >= 0: an
   /// edge ends where the object (floor, door top, image border) ends, which is the same row in a
   /// rectified pair; an occluder may move one end, rarely both.
