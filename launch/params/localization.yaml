@@ -55,6 +55,14 @@ global_check_period: 10      # [cycles]
 kidnap_drop_ratio: 0.7
 challenge_cycles: 5          # [cycles] the challenger must lead on each
 challenge_min_points: 5      # fewer mature-map edges: no check
+# A carried robot sees an ordinary view of another place, which the right pose explains about as
+# well as normal tracking does; a challenger that leads in a poor view (few, partly false edges)
+# explains it clearly worse. So it is adopted only when its mean score over the last
+# challenge_cycles cycles reaches challenge_min_level x the normal score level (else followed
+# while it leads, dropped when it stops; 0 disables). The level is the running mean of the
+# tracked cycles' scores over about score_level_cycles cycles.
+challenge_min_level: 0.85    # [fraction of the normal score level]
+score_level_cycles: 100      # [cycles] (10 s at 10 Hz)
 
 # tf.
 transform_tolerance: 0.1     # map -> odom is stamped this far ahead [s] (amcl's convention)

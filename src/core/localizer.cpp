@@ -38,6 +38,7 @@ void LocalizerOptions::validate() const {
   fin(covariance_floor_theta, "covariance_floor_theta", false);
   fin(innovation_gate, "innovation_gate", true);
   fin(kidnap_drop_ratio, "kidnap_drop_ratio", false);
+  fin(challenge_min_level, "challenge_min_level", false);
   fin(sweep_max_travel, "sweep_max_travel", false);
   fin(sweep_max_turn, "sweep_max_turn", false);
   if (global_confirm_cycles < 1)
@@ -48,6 +49,8 @@ void LocalizerOptions::validate() const {
     throw std::invalid_argument("LocalizerOptions.global_check_period must be >= 1 [cycles]");
   if (challenge_cycles < 1)
     throw std::invalid_argument("LocalizerOptions.challenge_cycles must be >= 1 [cycles]");
+  if (score_level_cycles < 1)
+    throw std::invalid_argument("LocalizerOptions.score_level_cycles must be >= 1 [cycles]");
   if (max_outliers_in_row < 1)
     throw std::invalid_argument("LocalizerOptions.max_outliers_in_row must be >= 1");
   fin(change_min_score, "change_min_score", false);
@@ -89,7 +92,8 @@ void Localizer::setInitialPose(const Pose2& p, const Eigen::Matrix3d& cov) {
   initial_has_odom_ = false;
   tracks_.clear();
   has_challenger_ = false;
-  score_mean_ = 0.0;
+  score_mean_ = score_level_ = 0.0;
+  score_level_n_ = 0;
   bad_in_row_ = outliers_in_row_ = 0;
   state_ = LocalizerState::Tracking;
 }
@@ -105,7 +109,8 @@ void Localizer::requestGlobalLocalization() {
   initial_pending_ = false;
   tracks_.clear();
   has_challenger_ = false;
-  score_mean_ = 0.0;
+  score_mean_ = score_level_ = 0.0;
+  score_level_n_ = 0;
   confirm_count_ = 0;
   sweep_valid_ = false;
   bad_in_row_ = outliers_in_row_ = 0;
@@ -171,13 +176,37 @@ bool Localizer::challengeTracking(const MatureMap& m, const Pose2& odom, double 
       has_challenger_ = false;
       return false;
     }
+    challenge_scores_.push_back(rr.score);
+    if (challenge_scores_.size() > opt_.challenge_cycles)
+      challenge_scores_.erase(challenge_scores_.begin());
     if (++challenge_done_ < opt_.challenge_cycles) return false;
+    // It led on every cycle. Leading alone is weak evidence in a poor view, where every pose
+    // explains little and a few false edges decide; a real kidnap shows an ordinary view of
+    // another place, which the right pose explains about as well as normal tracking does. So
+    // its mean over the last challenge_cycles cycles must reach that level (the mean, not each
+    // cycle: a right pose's single cycles scatter, 1 in 10 below 0.75 of the level on the
+    // hallway bag, while the mean of several holds).
+    double recent = 0.0;
+    for (const double v : challenge_scores_) recent += v;
+    recent /= static_cast<double>(challenge_scores_.size());
+    const double level = score_level_ > 0.0 ? recent / score_level_ : 1.0;
+    if (level < opt_.challenge_min_level) {
+      if (challenge_done_ == opt_.challenge_cycles) ++diag_.held_challengers;
+      std::ostringstream os;
+      os << r.message << "; a pose " << std::hypot(rr.pose.x - r.pose.x, rr.pose.y - r.pose.y)
+         << " m away leads (" << challenge_done_ << " cycles) but scores only " << level
+         << " of the normal level (challenge_min_level " << opt_.challenge_min_level
+         << "): not adopted";
+      r.message = os.str();
+      return false;
+    }
     has_challenger_ = false;
     // The challenger kept leading: the robot was carried (or the track had slipped).
     std::ostringstream os;
     os << "kidnap detected: a pose " << std::hypot(rr.pose.x - r.pose.x, rr.pose.y - r.pose.y)
-       << " m away led over " << opt_.challenge_cycles << " cycles (score sum "
-       << challenger_.evidence << " vs " << incumbent_evidence_ << "); switched to it";
+       << " m away led over " << challenge_done_ << " cycles (score sum " << challenger_.evidence
+       << " vs " << incumbent_evidence_ << ", recent mean " << level
+       << " of the normal level); switched to it";
     r.pose = rr.pose;
     r.covariance = rr.covariance;
     r.score = rr.score;
@@ -195,7 +224,12 @@ bool Localizer::challengeTracking(const MatureMap& m, const Pose2& odom, double 
   if (m.points.size() < opt_.challenge_min_points) return false;
   const bool drop = score_mean_ > 0.0 && score < opt_.kidnap_drop_ratio * score_mean_;
   // The running mean follows normal cycles only, so a lasting drop keeps triggering checks.
-  if (!drop) score_mean_ = score_mean_ > 0.0 ? 0.9 * score_mean_ + 0.1 * score : score;
+  if (!drop) {
+    score_mean_ = score_mean_ > 0.0 ? 0.9 * score_mean_ + 0.1 * score : score;
+    // The normal level: the plain mean of the first cycles, then an exponential one.
+    score_level_n_ = std::min(score_level_n_ + 1, opt_.score_level_cycles);
+    score_level_ += (score - score_level_) / score_level_n_;
+  }
   if (!drop && ++since_check_ < opt_.global_check_period) return false;
   since_check_ = 0;
   ++diag_.kidnap_checks;
@@ -209,6 +243,7 @@ bool Localizer::challengeTracking(const MatureMap& m, const Pose2& odom, double 
     if (!distinct) continue;
     has_challenger_ = true;
     challenger_ = {h.pose, odom, h.score};
+    challenge_scores_.assign(1, h.score);
     incumbent_evidence_ = score;
     challenge_done_ = 1;
     ++diag_.challengers;

@@ -338,6 +338,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
     kv("heading_only", std::to_string(d.heading_only));
     kv("outliers", std::to_string(d.outliers));
     kv("kidnaps", std::to_string(d.kidnaps));
+    kv("held_challengers", std::to_string(d.held_challengers));
     kv("innovation", std::to_string(last_result_.innovation));
     kv("frames_skipped", std::to_string(problems_.total()));
     kv("last_message", last_result_.message);

@@ -85,6 +85,8 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   p.get("kidnap_drop_ratio", o.kidnap_drop_ratio);
   p.get("challenge_cycles", o.challenge_cycles);
   p.get("challenge_min_points", o.challenge_min_points);
+  p.get("challenge_min_level", o.challenge_min_level);
+  p.get("score_level_cycles", o.score_level_cycles);
   p.validate(o);
   return o;
 }

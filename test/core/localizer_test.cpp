@@ -253,6 +253,91 @@ TEST(Localizer, VagueInitialPoseIsSearched) {
   EXPECT_LT(err(r.pose, truth), 0.1);
 }
 
+// The kidnap check in a weak view: the robot stands at `truth`; its view holds only a few of the
+// edges seen from there plus edges that match the map at `other`, 4 m along the corridor (false
+// edges that happen to line up with a place elsewhere). `other` then leads the true pose on every
+// cycle but explains the view far worse than normal tracking does: not adopted. A real kidnap to
+// `other` (the whole view from there) is still adopted after challenge_cycles cycles, and so is
+// the weak one without the level test (challenge_min_level 0).
+namespace {
+struct KidnapRun {
+  bool switched = false;
+  int cycles_to_switch = -1;  ///< cycles after the challenger appeared
+  double max_error_truth = 0.0;
+  std::uint64_t held = 0;  ///< challengers that led challenge_cycles but were not adopted
+  LocalizationResult last;
+};
+KidnapRun standAndChallenge(double min_level, int true_points, int other_points, int cycles) {
+  const GlobalMap map = synthetic::corridor(20.0, 2.4, 41);
+  LocalizerOptions o;
+  o.challenge_min_level = min_level;
+  // Isolate the kidnap check: the tracked pose is never declared lost, however badly it scores.
+  o.lost_score = 0.0;
+  o.lost_sharpness = 0.0;
+  o.lost_after = 1000;
+  o.detect_changes = false;
+  Localizer loc(map, o);
+  std::mt19937 rng(11);
+  auto vo = wideView();
+  vo.clutter = 0;
+  vo.dropout = 0.0;
+  const Pose2 truth(6.0, 1.2, 0.0), other(10.0, 1.2, 0.0), odom(1.0, 2.0, 0.3);
+  loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
+  // Normal tracking establishes the score level.
+  for (int k = 0; k < 30; ++k) {
+    const auto r = loc.update(mature(map, truth, k, rng, true, vo), odom);
+    EXPECT_FALSE(r.kidnap_detected) << k << " " << r.message;
+  }
+  EXPECT_GT(loc.scoreLevel(), 0.5);
+  KidnapRun out;
+  const unsigned challengers = loc.diagnostics().challengers;
+  int since_challenger = -1;
+  for (int k = 0; k < cycles; ++k) {
+    MatureMap m = mature(map, truth, 30 + k, rng, true, vo);
+    const MatureMap far = mature(map, other, 30 + k, rng, true, vo);
+    // The first edges of each (shuffled) view; other_points < 0: all of the view from `other`.
+    const int n_other = other_points < 0 ? static_cast<int>(far.points.size()) : other_points;
+    EXPECT_GE(static_cast<int>(m.points.size()), true_points);
+    EXPECT_GE(static_cast<int>(far.points.size()), n_other);
+    m.points.resize(std::min<std::size_t>(m.points.size(), true_points));
+    m.points.insert(m.points.end(), far.points.begin(),
+                    far.points.begin() + std::min<std::size_t>(far.points.size(), n_other));
+    out.last = loc.update(m, odom);
+    if (since_challenger < 0 && loc.diagnostics().challengers > challengers) since_challenger = 0;
+    if (since_challenger >= 0) ++since_challenger;
+    if (out.last.kidnap_detected) {
+      out.switched = true;
+      out.cycles_to_switch = since_challenger;
+      break;
+    }
+    out.max_error_truth = std::max(out.max_error_truth, err(out.last.pose, truth));
+  }
+  out.held = loc.diagnostics().held_challengers;
+  return out;
+}
+}  // namespace
+
+TEST(Localizer, WeakViewChallengerNotAdoptedStrongOneIs) {
+  const LocalizerOptions defaults;
+  ASSERT_GT(defaults.challenge_min_level, 0.0);
+  const int n = static_cast<int>(defaults.challenge_cycles);
+  // Weak view: 3 true edges and 4 that fit `other`: the tracked pose explains less than half of
+  // the view, `other` a little more than half, neither anywhere near a normal view.
+  const KidnapRun weak = standAndChallenge(defaults.challenge_min_level, 3, 4, 4 * n);
+  EXPECT_FALSE(weak.switched) << weak.last.message;
+  EXPECT_LT(weak.max_error_truth, 0.05);
+  EXPECT_GE(weak.held, 1u) << "the weak challenger led on challenge_cycles cycles and was held";
+  // Without the level test the same weak challenger wins (the false switch the rule prevents).
+  const KidnapRun unguarded = standAndChallenge(0.0, 3, 4, 4 * n);
+  EXPECT_TRUE(unguarded.switched) << unguarded.last.message;
+  // A real kidnap: the whole view is the view from `other`; adopted as fast as before.
+  const KidnapRun strong = standAndChallenge(defaults.challenge_min_level, 0, -1, 4 * n);
+  ASSERT_TRUE(strong.switched) << strong.last.message;
+  EXPECT_EQ(strong.held, 0u);
+  EXPECT_EQ(strong.cycles_to_switch, n) << strong.last.message;
+  EXPECT_LT(err(strong.last.pose, Pose2(10.0, 1.2, 0.0)), 0.05);
+}
+
 TEST(Localizer, ValidateNamesNestedField) {
   LocalizerOptions o;
   o.registration.window_xy = -1;
@@ -265,4 +350,10 @@ TEST(Localizer, ValidateNamesNestedField) {
   LocalizerOptions p;
   p.lost_score = 2;
   EXPECT_THROW(p.validate(), std::invalid_argument);
+  LocalizerOptions q;
+  q.challenge_min_level = -0.1;
+  EXPECT_THROW(q.validate(), std::invalid_argument);
+  q = LocalizerOptions();
+  q.score_level_cycles = 0;
+  EXPECT_THROW(q.validate(), std::invalid_argument);
 }

@@ -63,12 +63,6 @@ struct LocalizerOptions {
   double covariance_floor_theta = deg2rad(0.5);
   double innovation_gate = 16.27;    ///< squared Mahalanobis innovation (chi2, 3 dof, 99.9 %)
   unsigned max_outliers_in_row = 5;  ///< gated registrations in a row before the robot is lost
-  /// Kidnap check while tracking: a global search of the mature map every
-  /// `global_check_period` cycles, and at once when the score falls below `kidnap_drop_ratio`
-  /// times its running mean. A distinct pose scoring clearly better (by global.ambiguity_ratio)
-  /// becomes a challenger; it is moved with odometry and registered beside the tracked pose,
-  /// and replaces it (a lost event and a recovery) when it has led by the ambiguity ratio on
-  /// `challenge_cycles` cycles in a row.
   /// While hypotheses are held, a mature map this many times larger (in edges) than the one
   /// they came from (a head sweep at a standstill widening the view) is searched afresh.
   double research_growth = 1.5;
@@ -83,13 +77,35 @@ struct LocalizerOptions {
   unsigned global_commit_points = 12;
   /// A unique global result commits after repeating at the same place on this many cycles.
   unsigned global_confirm_cycles = 3;
+  /// Kidnap check while tracking: a global search of the mature map every
+  /// `global_check_period` cycles, and at once when the score falls below `kidnap_drop_ratio`
+  /// times its running mean. A distinct pose scoring clearly better (by global.ambiguity_ratio)
+  /// becomes a challenger; it is moved with odometry and registered beside the tracked pose,
+  /// and replaces it (a lost event and a recovery) when it has led by the ambiguity ratio on
+  /// `challenge_cycles` cycles in a row and, over the last `challenge_cycles` cycles, scored on
+  /// average at least `challenge_min_level` times the normal score level.
   bool kidnap_check = true;
   unsigned global_check_period = 10;  ///< [cycles]
   double kidnap_drop_ratio = 0.7;     ///< [fraction of the running mean score]
   unsigned challenge_cycles = 5;      ///< [cycles] the challenger must lead on each of them
   unsigned challenge_min_points = 5;  ///< fewer mature-map edges: no check, the cycle not counted
-  bool detect_changes = true;         ///< run map-change detection after good cycles
-  double change_min_score = 0.5;      ///< only registrations this good feed map changes
+  /// A carried robot sees an ordinary view of another place: at the right pose the map explains
+  /// it about as well as it explains the views of normal tracking. A challenger that leads but
+  /// explains the view clearly worse than that is the best of poor explanations of a poor view
+  /// (false texture edges matching map edges elsewhere by chance) and is not adopted; it is
+  /// followed while it keeps leading (adopted once its recent mean reaches the level) and
+  /// dropped when it stops. A real kidnap into such a view leaves the tracked pose scoring
+  /// badly too, which the lost detection handles. The default is global.ambiguity_ratio's: the
+  /// challenger must score alike to normal tracking in the sense the search uses. A false switch
+  /// ruins the run while a held real one is only followed longer, so the test errs strict.
+  /// 0 disables it [fraction of the normal score level].
+  double challenge_min_level = 0.85;
+  /// The normal score level: running mean of the tracked cycles' scores (those that were not a
+  /// drop, as for kidnap_drop_ratio) over about this many cycles, long against a stretch of
+  /// weak views [cycles].
+  unsigned score_level_cycles = 100;
+  bool detect_changes = true;     ///< run map-change detection after good cycles
+  double change_min_score = 0.5;  ///< only registrations this good feed map changes
   /// Throws std::invalid_argument naming the offending field (also of the nested options).
   void validate() const;
 };
@@ -123,7 +139,8 @@ struct LocalizerDiagnostics {
   std::uint64_t cycles = 0, tracked = 0, bad_cycles = 0, heading_only = 0, dead_reckoning = 0,
                 global_searches = 0, widened_searches = 0, lost_events = 0, recoveries = 0,
                 ambiguous_cycles = 0, wall_rejections = 0, outliers = 0, kidnap_checks = 0,
-                challengers = 0, kidnaps = 0;
+                challengers = 0, kidnaps = 0,
+                held_challengers = 0;  ///< led challenge_cycles but below challenge_min_level
 };
 
 class Localizer {
@@ -150,6 +167,8 @@ class Localizer {
   const Registrar& registrar() const { return *registrar_; }
   const GlobalSearcher& globalSearcher() const { return *global_; }
   const LocalizerOptions& options() const { return opt_; }
+  /// The normal score level the kidnap check compares a challenger with (0: none yet).
+  double scoreLevel() const { return score_level_; }
   /// Global search of the whole map (with the Manhattan headings when `heading` is valid).
   GlobalSearchResult globalLocalize(const std::vector<FloorPoint>& points,
                                     const HeadingObs& heading) const;
@@ -190,6 +209,9 @@ class Localizer {
   bool has_challenger_ = false;
   Track challenger_;
   double incumbent_evidence_ = 0.0, score_mean_ = 0.0;
+  std::vector<double> challenge_scores_;  ///< the challenger's score on each counted cycle
+  double score_level_ = 0.0;              ///< slow running mean: see score_level_cycles
+  unsigned score_level_n_ = 0;
   unsigned challenge_done_ = 0, since_check_ = 0;
   Pose2 confirm_pose_, confirm_odom_;
   unsigned confirm_count_ = 0;
