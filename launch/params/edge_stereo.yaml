@@ -7,8 +7,8 @@
 detector: canny
 min_length_px: 20.0          # shorter segments are dropped [px]
 min_contrast: 6.0            # weaker edges are dropped [grey levels]
-canny_low: 50.0              # Canny hysteresis thresholds (canny, fld) [gradient, grey levels]
-canny_high: 100.0
+canny_low: 25.0              # Canny hysteresis thresholds (canny, fld) [gradient, grey levels];
+canny_high: 50.0             # the thesis: 50 / 100 (docs/perception.md compares them)
 subpixel: true               # canny: move each segment to the sub-pixel gradient peak across it
 
 # Stereo matching of vertical segments on the rectified pair.

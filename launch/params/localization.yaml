@@ -65,6 +65,10 @@ challenge_min_points: 5      # fewer mature-map edges: no check
 # tracked cycles' scores over about score_level_cycles cycles.
 challenge_min_level: 0.85    # [fraction of the normal score level]
 score_level_cycles: 100      # [cycles] (10 s at 10 Hz)
+# The tracked pose must have failed as well: its mean score over the same cycles below this x
+# the normal level (a carried robot's old pose explains little; a look-alike place that only
+# explains a good view a little better is no kidnap). 1 disables it.
+challenge_max_incumbent_level: 0.7   # [fraction of the normal score level]
 
 # tf.
 transform_tolerance: 0.1     # map -> odom is stamped this far ahead [s] (amcl's convention)

@@ -40,6 +40,7 @@ void LocalizerOptions::validate() const {
   fin(innovation_gate, "innovation_gate", true);
   fin(kidnap_drop_ratio, "kidnap_drop_ratio", false);
   fin(challenge_min_level, "challenge_min_level", false);
+  fin(challenge_max_incumbent_level, "challenge_max_incumbent_level", false);
   fin(sweep_max_travel, "sweep_max_travel", false);
   fin(sweep_max_turn, "sweep_max_turn", false);
   if (global_confirm_cycles < 1)
@@ -185,8 +186,11 @@ bool Localizer::challengeTracking(const MatureMap& m, const Pose2& odom, double 
       return false;
     }
     challenge_scores_.push_back(rr.score);
+    incumbent_scores_.push_back(score);
     if (challenge_scores_.size() > opt_.challenge_cycles)
       challenge_scores_.erase(challenge_scores_.begin());
+    if (incumbent_scores_.size() > opt_.challenge_cycles)
+      incumbent_scores_.erase(incumbent_scores_.begin());
     if (++challenge_done_ < opt_.challenge_cycles) return false;
     // It led on every cycle. Leading alone is weak evidence in a poor view, where every pose
     // explains little and a few false edges decide; a real kidnap shows an ordinary view of
@@ -198,6 +202,20 @@ bool Localizer::challengeTracking(const MatureMap& m, const Pose2& odom, double 
     for (const double v : challenge_scores_) recent += v;
     recent /= static_cast<double>(challenge_scores_.size());
     const double level = score_level_ > 0.0 ? recent / score_level_ : 1.0;
+    double incumbent = 0.0;
+    for (const double v : incumbent_scores_) incumbent += v;
+    incumbent /= static_cast<double>(incumbent_scores_.size());
+    const double incumbent_level = score_level_ > 0.0 ? incumbent / score_level_ : 0.0;
+    if (incumbent_level >= opt_.challenge_max_incumbent_level) {
+      if (challenge_done_ == opt_.challenge_cycles) ++diag_.held_challengers;
+      std::ostringstream os;
+      os << r.message << "; a pose " << std::hypot(rr.pose.x - r.pose.x, rr.pose.y - r.pose.y)
+         << " m away leads (" << challenge_done_ << " cycles) but the tracked pose still scores "
+         << incumbent_level << " of the normal level (challenge_max_incumbent_level "
+         << opt_.challenge_max_incumbent_level << "): not adopted";
+      r.message = os.str();
+      return false;
+    }
     if (level < opt_.challenge_min_level) {
       if (challenge_done_ == opt_.challenge_cycles) ++diag_.held_challengers;
       std::ostringstream os;
@@ -252,6 +270,7 @@ bool Localizer::challengeTracking(const MatureMap& m, const Pose2& odom, double 
     has_challenger_ = true;
     challenger_ = {h.pose, odom, h.score};
     challenge_scores_.assign(1, h.score);
+    incumbent_scores_.assign(1, score);
     incumbent_evidence_ = score;
     challenge_done_ = 1;
     ++diag_.challengers;

@@ -90,6 +90,7 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   p.get("challenge_min_points", o.challenge_min_points);
   p.get("challenge_min_level", o.challenge_min_level);
   p.get("score_level_cycles", o.score_level_cycles);
+  p.get("challenge_max_incumbent_level", o.challenge_max_incumbent_level);
   p.validate(o);
   return o;
 }

@@ -60,8 +60,8 @@ struct EdgeOptions {
   LineDetector detector = LineDetector::kCanny;
   double min_length_px = 20.0;      ///< shorter segments are dropped [px], > 0
   double min_contrast = 6.0;        ///< weaker edges are dropped [grey levels], >= 0
-  double canny_low = 50.0;          ///< Canny hysteresis thresholds (fld, canny) [grey levels]
-  double canny_high = 100.0;        ///< >= canny_low
+  double canny_low = 25.0;          ///< Canny hysteresis thresholds (fld, canny) [grey levels]
+  double canny_high = 50.0;         ///< >= canny_low
   double smoothing_sigma = 1.0;     ///< Gaussian pre-smoothing for the canny detector [px], >= 0
   double fit_tolerance_px = 1.2;    ///< max point-to-line distance when splitting chains [px], > 0
   double contrast_offset_px = 2.0;  ///< distance of the contrast samples from the edge [px], > 0

@@ -110,6 +110,13 @@ struct LocalizerOptions {
   /// drop, as for kidnap_drop_ratio) over about this many cycles, long against a stretch of
   /// weak views [cycles].
   unsigned score_level_cycles = 100;
+  /// The tracked pose must have failed too: its mean score over the same cycles must be below
+  /// this fraction of the normal level. When the robot is carried the map no longer explains
+  /// the view at the old pose (a quarter of the level on the kidnap bags); a look-alike place
+  /// that merely explains a good view a little better (an L corridor's other leg, 11 m away
+  /// and turned 90 deg, at 1.2 times the tracked pose's score) is no kidnap. 1 disables it
+  /// [fraction of the normal score level].
+  double challenge_max_incumbent_level = 0.7;
   bool detect_changes = true;     ///< run map-change detection after good cycles
   double change_min_score = 0.5;  ///< only registrations this good feed map changes
   /// Throws std::invalid_argument naming the offending field (also of the nested options).
@@ -221,6 +228,7 @@ class Localizer {
   Track challenger_;
   double incumbent_evidence_ = 0.0, score_mean_ = 0.0;
   std::vector<double> challenge_scores_;  ///< the challenger's score on each counted cycle
+  std::vector<double> incumbent_scores_;  ///< the tracked pose's score on the same cycles
   double score_level_ = 0.0;              ///< slow running mean: see score_level_cycles
   unsigned score_level_n_ = 0;
   unsigned challenge_done_ = 0, since_check_ = 0;
