@@ -297,10 +297,13 @@ struct KidnapRun {
   std::uint64_t held = 0;  ///< challengers that led challenge_cycles but were not adopted
   LocalizationResult last;
 };
-KidnapRun standAndChallenge(double min_level, int true_points, int other_points, int cycles) {
+KidnapRun standAndChallenge(
+    double min_level, int true_points, int other_points, int cycles,
+    double max_incumbent = LocalizerOptions().challenge_max_incumbent_level) {
   const GlobalMap map = synthetic::corridor(20.0, 2.4, 41);
   LocalizerOptions o;
   o.challenge_min_level = min_level;
+  o.challenge_max_incumbent_level = max_incumbent;
   // Isolate the kidnap check: the tracked pose is never declared lost, however badly it scores.
   o.lost_score = 0.0;
   o.lost_sharpness = 0.0;
@@ -368,6 +371,22 @@ TEST(Localizer, WeakViewChallengerNotAdoptedStrongOneIs) {
   EXPECT_LT(err(strong.last.pose, Pose2(10.0, 1.2, 0.0)), 0.05);
 }
 
+TEST(Localizer, ChallengerNotAdoptedWhileTheTrackedPoseStillExplainsTheView) {
+  // The unguarded weak view above: the tracked pose keeps 3 true edges, well under the normal
+  // level. A switch needs the tracked pose to have failed (challenge_max_incumbent_level): with
+  // the bar below its score it is not adopted, with the bar at 1 (disabled) it is.
+  const int n = static_cast<int>(LocalizerOptions().challenge_cycles);
+  const KidnapRun strict = standAndChallenge(0.0, 3, 4, 4 * n, 0.05);
+  EXPECT_FALSE(strict.switched) << strict.last.message;
+  EXPECT_GE(strict.held, 1u);
+  EXPECT_LT(strict.max_error_truth, 0.05);
+  const KidnapRun off = standAndChallenge(0.0, 3, 4, 4 * n, 1.0);
+  EXPECT_TRUE(off.switched) << off.last.message;
+  // The real kidnap: the old pose explains nothing of the new view; adopted with the default.
+  const KidnapRun strong = standAndChallenge(LocalizerOptions().challenge_min_level, 0, -1, 4 * n);
+  EXPECT_TRUE(strong.switched) << strong.last.message;
+}
+
 TEST(Localizer, ValidateNamesNestedField) {
   LocalizerOptions o;
   o.registration.window_xy = -1;
@@ -385,5 +404,8 @@ TEST(Localizer, ValidateNamesNestedField) {
   EXPECT_THROW(q.validate(), std::invalid_argument);
   q = LocalizerOptions();
   q.score_level_cycles = 0;
+  EXPECT_THROW(q.validate(), std::invalid_argument);
+  q = LocalizerOptions();
+  q.challenge_max_incumbent_level = -0.5;
   EXPECT_THROW(q.validate(), std::invalid_argument);
 }
