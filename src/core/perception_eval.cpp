@@ -23,6 +23,8 @@ void PerceptionEvalOptions::validate() const {
     bad("occlusion_margin", "must be >= 0 [m]");
   if (!(band_min >= 0) || !std::isfinite(band_min)) bad("band_min", "must be >= 0 [m]");
   if (!(band_max > band_min) || !std::isfinite(band_max)) bad("band_max", "must be > band_min [m]");
+  if (!(isolation_distance >= 0) || !std::isfinite(isolation_distance))
+    bad("isolation_distance", "must be >= 0 [m]");
 }
 
 PerceptionTruth perceptionTruthFromWorld(const World& world, bool unmapped_optional) {
@@ -139,6 +141,12 @@ PerceptionFrameResult evaluatePerceptionFrame(const PerceptionTruth& truth,
     if (ranges[i] < o.min_range || ranges[i] > o.max_range) continue;
     r.visible_edge_indices.push_back(int(i));
     r.visible_edge_ranges.push_back(ranges[i]);
+    bool isolated = true;
+    for (size_t j = 0; j < ranges.size() && isolated; ++j)
+      if (j != i && ranges[j] >= 0 &&
+          (truth.map.edges[j].p - truth.map.edges[i].p).norm() < o.isolation_distance)
+        isolated = false;
+    r.visible_edge_isolated.push_back(isolated);
     if (edge_used[i])
       ++r.matched_visible;
     else
@@ -166,6 +174,10 @@ void PerceptionScore::add(const PerceptionFrameResult& f) {
     const bool missed = std::find(f.missed_edges.begin(), f.missed_edges.end(),
                                   f.visible_edge_indices[i]) != f.missed_edges.end();
     visible_ranges_.emplace_back(f.visible_edge_ranges[i], !missed);
+    if (i < f.visible_edge_isolated.size() && f.visible_edge_isolated[i]) {
+      ++isolated_visible_;
+      isolated_matched_ += !missed;
+    }
   }
 }
 
@@ -175,6 +187,10 @@ double PerceptionScore::precision() const {
 
 double PerceptionScore::recall() const {
   return visible_ ? double(matched_visible_) / visible_ : 1.0;
+}
+
+double PerceptionScore::recallIsolated() const {
+  return isolated_visible_ ? double(isolated_matched_) / isolated_visible_ : 1.0;
 }
 
 namespace {

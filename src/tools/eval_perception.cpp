@@ -263,15 +263,17 @@ int main(int argc, char** argv) {
           "{\"bag\": \"%s\", \"world\": \"%s\", \"frames\": %d, \"skipped\": %ld, \"points\": %ld, "
           "\"matched_points\": %ld, \"visible_edges\": %ld, \"matched_visible_edges\": %ld, "
           "\"precision\": %s, \"recall\": %s, \"recall_1_2m\": %s, \"recall_2_3m\": %s, "
-          "\"recall_3_4m\": %s, \"median_error_m\": %s, \"median_error_2m_m\": %s, "
+          "\"recall_3_4m\": %s, \"recall_isolated\": %s, \"isolated_edges\": %ld, "
+          "\"median_error_m\": %s, \"median_error_2m_m\": %s, "
           "\"matches_2m\": %ld, \"median_range_error_2m_m\": %s, \"gate_m\": %s, \"min_range_m\": "
           "%s, \"max_range_m\": %s, "
           "\"unmapped_optional\": %s}\n",
           a.bag.c_str(), world.name.c_str(), score.frames(), skipped, score.points(),
           score.matchedPoints(), score.visibleEdges(), score.matchedVisible(),
           jnum(score.precision()).c_str(), jnum(score.recall()).c_str(), jnum(r12).c_str(),
-          jnum(r23).c_str(), jnum(r34).c_str(), jnum(med, 5).c_str(), jnum(med_band, 5).c_str(),
-          n_band, jnum(bias_band, 5).c_str(), jnum(a.o.match_gate, 3).c_str(),
+          jnum(r23).c_str(), jnum(r34).c_str(), jnum(score.recallIsolated()).c_str(),
+          score.isolatedVisibleEdges(), jnum(med, 5).c_str(), jnum(med_band, 5).c_str(), n_band,
+          jnum(bias_band, 5).c_str(), jnum(a.o.match_gate, 3).c_str(),
           jnum(a.o.min_range, 2).c_str(), jnum(a.o.max_range, 2).c_str(),
           a.unmapped_optional ? "true" : "false");
     } else {
@@ -288,6 +290,10 @@ int main(int argc, char** argv) {
           "%.1f %%, 3-4 m %.1f %%)\n",
           100 * score.recall(), score.matchedVisible(), score.visibleEdges(), a.o.min_range,
           a.o.max_range, 100 * r12, 100 * r23, 100 * r34);
+      std::printf(
+          "  recall    %.1f %% of the %ld isolated ones (no other visible true edge within %.0f "
+          "cm)\n",
+          100 * score.recallIsolated(), score.isolatedVisibleEdges(), 100 * a.o.isolation_distance);
       std::printf(
           "  median error %.2f cm overall, %.2f cm at %.2f-%.2f m (%ld matches; signed range "
           "error there %+.2f cm)\n",

@@ -230,6 +230,33 @@ TEST(PerceptionEval, OneToOneMatching) {
   }
 }
 
+TEST(PerceptionEval, IsolatedEdgesScoredApart) {
+  // A door frame's trim corners 6 cm apart (crowded) and a pillar corner 1 m away (isolated):
+  // one point on the trim, one on the pillar. Recall 2/3; of the isolated edges 1/1.
+  const PerceptionTruth t = truthOf({{2.05, 0.10}, {2.05, 0.16}, {2.5, -0.9}});
+  const PerceptionFrameResult r =
+      evaluatePerceptionFrame(t, view(), {{2.05, 0.11}, {2.5, -0.9}}, {});
+  ASSERT_EQ(r.visible_edges, 3);
+  ASSERT_EQ(r.visible_edge_isolated.size(), 3u);
+  EXPECT_FALSE(r.visible_edge_isolated[0]);
+  EXPECT_FALSE(r.visible_edge_isolated[1]);
+  EXPECT_TRUE(r.visible_edge_isolated[2]);
+  PerceptionScore score;
+  score.add(r);
+  EXPECT_DOUBLE_EQ(score.recall(), 2.0 / 3.0);
+  EXPECT_EQ(score.isolatedVisibleEdges(), 1);
+  EXPECT_DOUBLE_EQ(score.recallIsolated(), 1.0);
+  // With a smaller isolation distance the trim corners count as isolated too.
+  PerceptionEvalOptions o;
+  o.isolation_distance = 0.05;
+  PerceptionScore s2(o);
+  s2.add(evaluatePerceptionFrame(t, view(), {{2.05, 0.11}, {2.5, -0.9}}, o));
+  EXPECT_EQ(s2.isolatedVisibleEdges(), 3);
+  EXPECT_DOUBLE_EQ(s2.recallIsolated(), 2.0 / 3.0);
+  o.isolation_distance = -1;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
 TEST(PerceptionEval, TruePoseMovesPointsIntoTheMap) {
   // Robot at (10, 5) facing +y: base_link (2, 0) is map (10, 7).
   const Pose2 pose(10, 5, M_PI / 2);

@@ -38,6 +38,10 @@ struct PerceptionEvalOptions {
   /// Range band of the median error the issue asks for ("at 2 m") [m], band_min < band_max.
   double band_min = 1.75;
   double band_max = 2.25;
+  /// A visible edge with another visible true edge nearer than this is "crowded" (a door
+  /// frame's trim corners, a door panel beside its frame); recall is also reported for the
+  /// others ("isolated"), a diagnostic of what the stereo can separate [m], >= 0.
+  double isolation_distance = 0.12;
   /// Throws std::invalid_argument naming the field ("PerceptionEvalOptions.match_gate: ...").
   void validate() const;
 };
@@ -86,6 +90,8 @@ struct PerceptionFrameResult {
   std::vector<int> false_points;            ///< indices of unmatched points
   std::vector<int> visible_edge_indices;    ///< the recall band's edges (indices into map.edges)
   std::vector<double> visible_edge_ranges;  ///< their ranges [m], same order
+  /// Same order: no other visible true edge within isolation_distance.
+  std::vector<char> visible_edge_isolated;
   std::vector<int> missed_edges;            ///< visible edges in the band without a point
   std::vector<Eigen::Vector2d> points_map;  ///< the points moved into the map with the true pose
   double precision() const { return points ? double(matched_points) / points : 1.0; }
@@ -118,6 +124,9 @@ class PerceptionScore {
   long matchedVisible() const { return matched_visible_; }
   double precision() const;  ///< matched points / points (1 when there are no points)
   double recall() const;     ///< matched visible edges / visible edges (1 when none)
+  /// Recall of the visible edges with no other visible true edge within isolation_distance.
+  double recallIsolated() const;
+  long isolatedVisibleEdges() const { return isolated_visible_; }
   /// Median position error of all matches [m] (NaN without matches).
   double medianError() const;
   /// Median error of the matches whose edge range lies in [lo, hi] [m] (NaN without matches),
@@ -137,6 +146,7 @@ class PerceptionScore {
   PerceptionEvalOptions o_;
   int frames_ = 0;
   long points_ = 0, matched_points_ = 0, visible_ = 0, matched_visible_ = 0;
+  long isolated_visible_ = 0, isolated_matched_ = 0;
   std::vector<std::pair<double, double>> errors_;        ///< (range, error) per match
   std::vector<std::pair<double, double>> range_errors_;  ///< (range, range_error) per match
   std::vector<std::pair<double, bool>> visible_ranges_;  ///< (range, matched) per visible edge
