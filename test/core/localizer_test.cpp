@@ -30,6 +30,13 @@ MatureMap mature(const GlobalMap& map, const Pose2& truth, double stamp, std::mt
   }
   return m;
 }
+// The wide view without clutter or dropped edges.
+synthetic::ViewOptions cleanView() {
+  synthetic::ViewOptions vo = wideView();
+  vo.clutter = 0;
+  vo.dropout = 0.0;
+  return vo;
+}
 double err(const Pose2& a, const Pose2& b) { return (a.translation() - b.translation()).norm(); }
 }  // namespace
 
@@ -152,9 +159,7 @@ TEST(Localizer, HeadingOnlyWithoutEdges) {
 TEST(Localizer, RegistrationFusedWithOdometryAndOutliersGated) {
   const GlobalMap map = synthetic::corridor(20.0, 2.4, 34);
   std::mt19937 rng(6);
-  auto vo = wideView();
-  vo.clutter = 0;
-  vo.dropout = 0.0;
+  const auto vo = cleanView();
   const Pose2 truth(6.0, 1.2, 0.0), odom(1.0, 2.0, 0.5);
   // A confident prior 10 cm off: the fused pose lies between prior and registration.
   Localizer loc(map);
@@ -193,9 +198,7 @@ TEST(Localizer, WrongVanishingPointHeadingRefusedWhileTracking) {
   // to fix theta: the registration stays on the true pose and the refusal is counted.
   const GlobalMap map = synthetic::corridor(20.0, 2.4, 35);
   std::mt19937 rng(9);
-  auto vo = wideView();
-  vo.clutter = 0;
-  vo.dropout = 0.0;
+  const auto vo = cleanView();
   const Pose2 truth(6.0, 1.2, 0.0);
   Localizer loc(map);
   loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4);
@@ -221,9 +224,7 @@ TEST(Localizer, SymmetricCorridorStaysAmbiguous) {
   const GlobalMap map = synthetic::corridor(12.0, 2.4, 8, true);
   Localizer loc(map);
   std::mt19937 rng(4);
-  auto vo = wideView();
-  vo.clutter = 0;
-  vo.dropout = 0;
+  const auto vo = cleanView();
   Pose2 truth;
   ASSERT_TRUE(synthetic::randomPose(map, vo, rng, 6, &truth));
   const auto r = loc.update(mature(map, truth, 0.0, rng, false, vo), Pose2());
@@ -311,9 +312,7 @@ KidnapRun standAndChallenge(
   o.detect_changes = false;
   Localizer loc(map, o);
   std::mt19937 rng(11);
-  auto vo = wideView();
-  vo.clutter = 0;
-  vo.dropout = 0.0;
+  const auto vo = cleanView();
   const Pose2 truth(6.0, 1.2, 0.0), other(10.0, 1.2, 0.0), odom(1.0, 2.0, 0.3);
   loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
   // Normal tracking establishes the score level.
