@@ -36,7 +36,7 @@ TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
   double min_valid_fraction = 0.5, min_precision = 0.8;
   // Against the world's true edges (0 disables): precision of the local-map points and recall of
   // the visible edges at 1 m to 4 m.
-  double min_true_precision = 0.85, min_true_recall = 0.3;
+  double min_true_precision = 0.85, min_true_recall = 0.45;
   std::string calib_dir;  // default: <repo>/calib/b21 next to the bag's maps/<site>/world.yaml
   pnh.getParam("map_file", map_file);
   pnh.param("timeout", timeout, timeout);
