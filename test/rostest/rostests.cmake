@@ -53,6 +53,13 @@ if(TARGET simulate)
     label:=hallway_people max_position_error:=0.08 check_perception:=false
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_hallway_people)
 
+  # The second site through the nodelets: office_l's short run (known start), every pose and its
+  # covariance (its perception figures are in docs/benchmarks.md; 85 % precision there).
+  add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/office_l_short.bag
+    label:=office_short map:=${CMAKE_CURRENT_SOURCE_DIR}/maps/office_l/map.yaml initial_x:=1.0
+    initial_y:=0.9 check_perception:=false
+    DEPENDENCIES ${deps} edgeloc_bag_office_l_short)
+
   # The offline runner (localize_bag, the nodelets' core objects) on the same bags, checked by
   # check_poses: the same PoseChecker as the rostests.
   set(EDGELOC_BIN ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
