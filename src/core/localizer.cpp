@@ -198,31 +198,29 @@ bool Localizer::challengeTracking(const MatureMap& m, const Pose2& odom, double 
     // its mean over the last challenge_cycles cycles must reach that level (the mean, not each
     // cycle: a right pose's single cycles scatter, 1 in 10 below 0.75 of the level on the
     // hallway bag, while the mean of several holds).
-    double recent = 0.0;
-    for (const double v : challenge_scores_) recent += v;
-    recent /= static_cast<double>(challenge_scores_.size());
-    const double level = score_level_ > 0.0 ? recent / score_level_ : 1.0;
-    double incumbent = 0.0;
-    for (const double v : incumbent_scores_) incumbent += v;
-    incumbent /= static_cast<double>(incumbent_scores_.size());
-    const double incumbent_level = score_level_ > 0.0 ? incumbent / score_level_ : 0.0;
-    if (incumbent_level >= opt_.challenge_max_incumbent_level) {
+    auto mean = [](const std::vector<double>& v) {
+      double sum = 0.0;
+      for (const double x : v) sum += x;
+      return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+    };
+    const double level = score_level_ > 0.0 ? mean(challenge_scores_) / score_level_ : 1.0;
+    const double incumbent_level =
+        score_level_ > 0.0 ? mean(incumbent_scores_) / score_level_ : 0.0;
+    // The tracked pose must have failed too: a look-alike place that only explains a good view a
+    // little better is no kidnap.
+    std::ostringstream why;
+    if (incumbent_level >= opt_.challenge_max_incumbent_level)
+      why << "the tracked pose still scores " << incumbent_level
+          << " of the normal level (challenge_max_incumbent_level "
+          << opt_.challenge_max_incumbent_level << ")";
+    else if (level < opt_.challenge_min_level)
+      why << "scores only " << level << " of the normal level (challenge_min_level "
+          << opt_.challenge_min_level << ")";
+    if (!why.str().empty()) {
       if (challenge_done_ == opt_.challenge_cycles) ++diag_.held_challengers;
       std::ostringstream os;
       os << r.message << "; a pose " << std::hypot(rr.pose.x - r.pose.x, rr.pose.y - r.pose.y)
-         << " m away leads (" << challenge_done_ << " cycles) but the tracked pose still scores "
-         << incumbent_level << " of the normal level (challenge_max_incumbent_level "
-         << opt_.challenge_max_incumbent_level << "): not adopted";
-      r.message = os.str();
-      return false;
-    }
-    if (level < opt_.challenge_min_level) {
-      if (challenge_done_ == opt_.challenge_cycles) ++diag_.held_challengers;
-      std::ostringstream os;
-      os << r.message << "; a pose " << std::hypot(rr.pose.x - r.pose.x, rr.pose.y - r.pose.y)
-         << " m away leads (" << challenge_done_ << " cycles) but scores only " << level
-         << " of the normal level (challenge_min_level " << opt_.challenge_min_level
-         << "): not adopted";
+         << " m away leads (" << challenge_done_ << " cycles) but " << why.str() << ": not adopted";
       r.message = os.str();
       return false;
     }
