@@ -6,6 +6,7 @@
 // the interpolated pan-tilt joint states, the stereo field of view from left.yaml and the
 // baseline.
 #include <edgeloc/LocalEdgeMap.h>
+#include <edgeloc/MatureLocalMap.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -13,6 +14,7 @@
 #include <std_msgs/String.h>
 
 #include <algorithm>
+#include <boost/make_shared.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,7 +49,8 @@ void usage() {
       "Scores the local edge maps of a result bag (localize_bag --out) against the world's true\n"
       "vertical edges: precision, recall of the visible edges, median position error.\n"
       "  --calib DIR       head.yaml and left.yaml [<repo>/calib/b21, found from the world path]\n"
-      "  --topic T         local edge maps [/edgeloc/local_map]\n"
+      "  --topic T         local edge maps [/edgeloc/local_map]; /edgeloc/mature_map scores the\n"
+      "                    fused maps in the frame of their newest local map\n"
       "  --gate M          point-to-edge matching gate [0.10 m]\n"
       "  --min-range M --max-range M   recall band, horizontal range from the camera [1 4 m]\n"
       "  --no-unmapped     unmapped furniture corners do not count as correct points\n"
@@ -182,6 +185,13 @@ int main(int argc, char** argv) {
         if (auto s = m.instantiate<std_msgs::String>()) bag_world = s->data;
       } else if (auto lm = m.instantiate<edgeloc::LocalEdgeMap>()) {
         maps.push_back(lm);
+      } else if (auto mm = m.instantiate<edgeloc::MatureLocalMap>()) {
+        // A mature map (--topic /edgeloc/mature_map) is scored like a local map of its newest
+        // frame: its points are in base_link at its stamp.
+        auto as_local = boost::make_shared<edgeloc::LocalEdgeMap>();
+        as_local->header = mm->header;
+        as_local->points = mm->points;
+        maps.push_back(as_local);
       }
     }
     std::string missing;

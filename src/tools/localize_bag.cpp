@@ -278,6 +278,7 @@ int main(int argc, char** argv) {
       fuser.addLocalMap(local, odom_T_base);
       if (fuser.mapsHeld() < min_maps) return;
       const MatureMap mature = fuser.mature();
+      out.write("/edgeloc/mature_map", stamp, ros_conv::toMsg(mature, a.base_frame));
       const auto c2 = std::chrono::steady_clock::now();
       t_fuse.push_back(ms(c1, c2));
       const LocalizationResult res = localizer.update(mature, odom_T_base);
