@@ -448,19 +448,20 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
     wide_initial = std::sqrt(std::max(cov_(0, 0), cov_(1, 1))) > opt_.initial_pose_search_std;
     initial_pending_ = false;
   }
-  // While tracking, the vanishing-point heading must agree with the odometry prediction.
+  const Eigen::Matrix3d P = predictCovariance(odom);
+  // While tracking, the vanishing-point heading must agree with the odometry prediction (the
+  // heading-only update below applies the same gate to its innovation).
   const bool tracking = state_ == LocalizerState::Tracking && !wide_initial;
-  const double predicted_var = tracking ? predictCovariance(odom)(2, 2) : -1.0;
+  const double predicted_var = tracking ? P(2, 2) : -1.0;
   double heading = 0.0;
   const bool heading_seen = headingUsable(m.heading, predicted.theta, &heading);
   const bool heading_ok =
       heading_seen && headingUsable(m.heading, predicted.theta, &heading, predicted_var);
-  if (heading_seen && !heading_ok) ++diag_.headings_refused;
+  if (enough && heading_seen && !heading_ok) ++diag_.headings_refused;
 
   if (!enough) {
     if (heading_seen) {  // thesis Fig. 17: correct the heading alone
       const double hvar = std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
-      const Eigen::Matrix3d P = predictCovariance(odom);
       const double nu = angleDiff(heading, predicted.theta);
       const double s = P(2, 2) + hvar;
       r.innovation = nu * nu / s;
@@ -519,7 +520,6 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
     if (good && opt_.fuse_odometry) {
       // Extended Kalman update: the registration is a measurement of the pose, the odometry
       // prediction the prior; gross outliers (a jump onto another door) are gated out.
-      const Eigen::Matrix3d P = predictCovariance(odom);
       // Only x, y: the heading comes from one image's vanishing point, independent per cycle.
       Eigen::Matrix3d R = rr.covariance;
       R.topLeftCorner<2, 2>() *= opt_.measurement_correlation;
