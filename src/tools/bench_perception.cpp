@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/edge_stereo.h"
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/core/head.h"
@@ -83,10 +84,7 @@ int main(int argc, char** argv) {
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
+      auto next = [&]() { return edgeloc::optionValue(argc, argv, i); };
       if (a == "--json")
         json = true;
       else if (a == "--pairs")

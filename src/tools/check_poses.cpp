@@ -63,10 +63,7 @@ int main(int argc, char** argv) {
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
+      auto next = [&]() { return edgeloc::optionValue(argc, argv, i); };
       if (a == "--help" || a == "-h") {
         usage();
         return 0;

@@ -61,10 +61,7 @@ void usage() {
 bool parse(int argc, char** argv, Args* a) {
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(k + " needs a value");
-      return argv[++i];
-    };
+    auto next = [&]() { return edgeloc::optionValue(argc, argv, i); };
     if (k == "--help" || k == "-h") return false;
     if (k == "--bag")
       a->bag = next();

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
+#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/edges.h"
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/core/vanishing.h"
@@ -54,10 +55,7 @@ int main(int argc, char** argv) {
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
+      auto next = [&]() { return edgeloc::optionValue(argc, argv, i); };
       if (a == "--yud")
         dir = next();
       else if (a == "--json")

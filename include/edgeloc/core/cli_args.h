@@ -19,4 +19,12 @@ inline double parseNumber(const std::string& opt, const std::string& v) {
   }
 }
 
+/// The value of option argv[i], which is argv[i + 1]; advances i past it. Throws
+/// std::invalid_argument naming the option when it is the last argument ("--bag needs a value").
+inline std::string optionValue(int argc, char** argv, int& i) {
+  const std::string opt = argv[i];
+  if (i + 1 >= argc) throw std::invalid_argument(opt + " needs a value");
+  return argv[++i];
+}
+
 }  // namespace edgeloc
