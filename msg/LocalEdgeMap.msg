@@ -2,3 +2,5 @@
 # header.stamp: the image time; header.frame_id: the robot frame (base_link).
 std_msgs/Header header
 EdgePoint[] points
+# The pair's stereo field of view on the floor (one; empty when unknown).
+FieldOfView[] views

@@ -8,3 +8,5 @@ uint32 maps_merged
 float64 distance_travelled
 # Heading observation (if any) closest to header.stamp, forwarded for the registration.
 HeadingObservation heading
+# The views of the fused local maps, in header.frame_id at header.stamp.
+FieldOfView[] views

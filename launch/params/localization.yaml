@@ -24,51 +24,62 @@ lost_search_radius: 1.0      # widened search when lost [m]
 global_when_lost: true       # then search globally
 
 detect_changes: true         # collect persistent unmapped vertical edges (thesis 5.3)
+
+# Tracking filter: one EKF per place hypothesis (include/edgeloc/core/pose_tracker.h).
 odom_noise_xy: 0.05          # pose uncertainty growth with odometry [m per m]
 odom_noise_theta: 0.05       # [rad per rad turned]
 odom_noise_theta_per_m: 0.02 # [rad per m travelled]
-
-# Each registration is fused with the odometry prediction (Kalman update on x, y, theta).
-fuse_odometry: true
+fuse_odometry: true          # each registration is fused with the odometry prediction
 measurement_correlation: 3.0 # registration covariance x this: mature maps share points
 covariance_floor_xy: 0.025   # [m] systematic error added to the published x, y covariance
 covariance_floor_theta: 0.0087 # [rad] (0.5 deg) the same for the heading
 innovation_gate: 16.27       # chi2 (3 dof, 99.9 %): a registration farther off is an outlier
-heading_gate: 10.83          # chi2 (1 dof, 99.9 %): while tracking, a vanishing-point heading
-                             # farther from the odometry prediction is not used
+heading_gate: 10.83          # chi2 (1 dof, 99.9 %): a vanishing-point heading farther from the
+                             # prediction is not used
 max_outliers_in_row: 5       # outliers in a row before the robot counts as lost
+
+# Observation model (include/edgeloc/core/observation_model.h, docs/localization.md): the
+# log-likelihood of a mature map at a pose, with the map's own errors and negative evidence.
+detection_probability: 0.5   # a visible map edge is in the mature map (measured recall 55-72 %)
+spurious_probability: 0.05   # a map edge does not exist (surveyed plans)
+clutter_density: 0.25        # unexplained edges per m^2 of view (people, furniture, mistakes)
+position_sigma: 0.03         # [m] survey error + stereo range bias added to each point
+max_match_distance: 0.3      # [m]
+min_views_expected: 2        # a map edge must be inside this many fused views to be expected
+robot_radius: 0.2            # [m] poses closer to a wall face are inside the wall (impossible)
+door_close_radius: 0.5       # [m] gaps up to twice this are closed when flooding the outside
+behind_wall_clutter_ratio: 0.1  # a point seen through a wall costs log(this)
+heading_outlier_probability: 0.05  # a vanishing-point heading from a wrong frame
+
+# Places compared over time (include/edgeloc/core/hypotheses.h).
+max_hypotheses: 8
+prune_log_ratio: 12.0        # [nats] places less likely than the best by more are dropped
+kidnap_prior: 0.001          # initial weight of a new place found by the kidnap check
+merge_distance: 0.25         # [m] closer places are one (within the registration window)
+# A view's log-likelihood counts as much as it is new: clamp(travel / evidence_distance +
+# |turn| / evidence_turn, min_evidence_weight, 1) with the odometry since the previous view.
+evidence_distance: 0.5       # [m] of travel per independent view
+evidence_turn: 0.5236        # [rad] (30 deg) of turn per independent view
+min_evidence_weight: 0.05    # standing still: new images of the same view
+merged_view_weight: 0.3333   # a merged standstill head sweep (replaces the weights)
+ambiguous_posterior: 0.01    # a rival this probable: state ambiguous, covariance covers it
+switch_posterior: 0.99       # a search commits / a rival replaces the tracked place at this
+min_explained_fraction: 0.5  # ... and only if it explains this fraction of the view's points
 
 # Global search at a standstill: successive mature maps are merged into one view (a head sweep
 # then shows the search all around the robot) while odometry moves less than these.
 sweep_merge: true
 sweep_max_travel: 0.01       # [m]
 sweep_max_turn: 0.0087       # [rad]
-# Global search: hypotheses held while ambiguous are dropped and the map searched afresh when the
-# mature map has grown this many times (a head sweep at a standstill).
+# A search's bank is searched afresh when the mature map has grown this many times.
 research_growth: 1.5
-global_commit_points: 12     # a fresh search commits only on at least this many edges
-global_confirm_cycles: 3     # and only after the unique pose repeated on this many cycles
+global_commit_points: 12     # a search commits only after its place explained this many points
+global_confirm_cycles: 3     # and had a good registration on this many cycles in a row
 
-# Kidnap check while tracking: a global search every global_check_period cycles, and at once
-# when the score drops below kidnap_drop_ratio x its running mean; a distinct, clearly better
-# pose is tracked beside the current one for challenge_cycles cycles and wins if it still leads.
+# Kidnap check while tracking: a global search every global_check_period cycles (and after a
+# bad cycle); the places found enter the hypothesis bank under kidnap_prior.
 kidnap_check: true
 global_check_period: 10      # [cycles]
-kidnap_drop_ratio: 0.7
-challenge_cycles: 5          # [cycles] the challenger must lead on each
-challenge_min_points: 5      # fewer mature-map edges: no check
-# A carried robot sees an ordinary view of another place, which the right pose explains about as
-# well as normal tracking does; a challenger that leads in a poor view (few, partly false edges)
-# explains it clearly worse. So it is adopted only when its mean score over the last
-# challenge_cycles cycles reaches challenge_min_level x the normal score level (else followed
-# while it leads, dropped when it stops; 0 disables). The level is the running mean of the
-# tracked cycles' scores over about score_level_cycles cycles.
-challenge_min_level: 0.85    # [fraction of the normal score level]
-score_level_cycles: 100      # [cycles] (10 s at 10 Hz)
-# The tracked pose must have failed as well: its mean score over the same cycles below this x
-# the normal level (a carried robot's old pose explains little; a look-alike place that only
-# explains a good view a little better is no kidnap). 1 disables it.
-challenge_max_incumbent_level: 0.7   # [fraction of the normal score level]
 
 # tf.
 transform_tolerance: 0.1     # map -> odom is stamped this far ahead [s] (amcl's convention)

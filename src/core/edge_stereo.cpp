@@ -36,6 +36,21 @@ const char* toString(EdgeStereoStatus s) {
   return "?";
 }
 
+ViewCone stereoViewCone(const StereoModel& m, const Eigen::Isometry3d& T,
+                        const StereoMatchOptions& stereo) {
+  ViewCone v;
+  const Eigen::Vector3d axis = T.linear().col(2);
+  v.origin = T.translation().head<2>();
+  v.yaw = std::atan2(axis.y(), axis.x());
+  const double lost_px = m.fx * m.baseline / stereo.min_depth;
+  const double width = m.width > 0 ? m.width : 2.0 * m.cx;
+  const double half_px = std::min(m.cx - lost_px, width - m.cx);
+  v.half_fov = half_px > 0.0 && m.fx > 0.0 ? std::atan(half_px / m.fx) : 0.0;
+  v.min_depth = stereo.min_depth;
+  v.max_depth = stereo.max_depth;
+  return v;
+}
+
 EdgeStereoProcessor::EdgeStereoProcessor(const EdgeStereoOptions& options) : options_(options) {
   options_.validate();
 }
@@ -140,6 +155,7 @@ EdgeStereoResult EdgeStereoProcessor::process(const cv::Mat& left, const cv::Mat
   }
   r.matches = matchVerticalSegments(r.left_vertical, r.right_vertical, m, options_.stereo);
   r.floor_points = floorPoints(r.matches, r.left_vertical, T, options_.stereo);
+  r.view = stereoViewCone(m, T, options_.stereo);
   mergeEdgePieces(&r.matches, &r.floor_points, options_.stereo);
   const double t4 = cpu_ms();
   r.times.edges_left = t1 - t0;

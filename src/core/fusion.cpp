@@ -136,6 +136,11 @@ MatureMap MapFuser::mature() const {
       p.cov = R * p.cov * R.transpose() + Eigen::Matrix2d::Identity() * extra * extra;
     }
     sets.push_back(std::move(pts));
+    for (ViewCone v : maps_[i].map.views) {
+      v.origin = T * v.origin;
+      v.yaw = wrapAngle(v.yaw + T.theta);
+      out.views.push_back(v);
+    }
   }
   std::vector<FloorPoint> fused = fusePointSets(sets, opt_);
   const unsigned need = std::min<unsigned>(opt_.min_observations, out.maps_merged);

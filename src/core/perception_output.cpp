@@ -30,6 +30,7 @@ LocalMap toLocalMap(const EdgeStereoResult& r, double stamp) {
     p.observations = 1;
     m.points.push_back(p);
   }
+  if (r.view.valid()) m.views.push_back(r.view);
   return m;
 }
 

@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <sstream>
 
 #include "edgeloc/core/localizer.h"
 #include "edgeloc/core/map_source.h"
@@ -237,7 +238,12 @@ class LocalizationNodelet : public nodelet::Nodelet {
 
   void onTfTimer(const ros::TimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (have_correction_) publishTf(ros::Time::now() + ros::Duration(transform_tolerance_));
+    // While lost or searching the last correction is no longer vouched for: it is not
+    // re-broadcast as if valid (the diagnostics say why).
+    const bool valid =
+        last_state_ == LocalizerState::Tracking || last_state_ == LocalizerState::Ambiguous;
+    if (have_correction_ && valid)
+      publishTf(ros::Time::now() + ros::Duration(transform_tolerance_));
   }
 
   void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
@@ -251,11 +257,17 @@ class LocalizationNodelet : public nodelet::Nodelet {
     Eigen::Matrix3d cov = ros_conv::planarCovariance(m->pose);
     if (cov.isZero()) cov.diagonal() << 0.25 * 0.25, 0.25 * 0.25, 0.1 * 0.1;
     try {
-      const Pose2 odom = ros_conv::pose2FromTransform(
-          tf_->lookupTransform(odom_frame_, base_frame_, ros::Time(0)).transform);
-      localizer_->setInitialPose(pose, cov, odom);
-    } catch (const tf2::TransformException&) {
-      localizer_->setInitialPose(pose, cov);
+      try {
+        const Pose2 odom = ros_conv::pose2FromTransform(
+            tf_->lookupTransform(odom_frame_, base_frame_, ros::Time(0)).transform);
+        localizer_->setInitialPose(pose, cov, odom);
+      } catch (const tf2::TransformException&) {
+        localizer_->setInitialPose(pose, cov);
+      }
+    } catch (const std::invalid_argument& e) {
+      NODELET_WARN_STREAM("localization: initial pose refused: "
+                          << e.what() << " (check the /initialpose publisher)");
+      return;
     }
     NODELET_INFO("localization: initial pose (%.2f, %.2f, %.1f deg) set", pose.x, pose.y,
                  rad2deg(pose.theta));
@@ -307,13 +319,22 @@ class LocalizationNodelet : public nodelet::Nodelet {
                                             : diagnostic_msgs::DiagnosticStatus::WARN;
         s.message = since < 5.0 ? "tracking" : "tracking, but no correction for a while";
         break;
+      case LocalizerState::Ambiguous: {
+        s.level = diagnostic_msgs::DiagnosticStatus::WARN;
+        std::ostringstream os;
+        os << "ambiguous: a rival place " << last_result_.rival_distance
+           << " m away is plausible (posterior " << last_result_.rival_posterior
+           << "); the published covariance covers it";
+        s.message = os.str();
+        break;
+      }
       case LocalizerState::Lost:
         s.level = diagnostic_msgs::DiagnosticStatus::ERROR;
-        s.message = "lost";
+        s.message = "lost: no pose published, map -> odom not broadcast while searching";
         break;
       case LocalizerState::GlobalSearch:
         s.level = diagnostic_msgs::DiagnosticStatus::WARN;
-        s.message = "global search";
+        s.message = "global search: no pose published yet, map -> odom not broadcast";
         break;
       default:
         s.level = diagnostic_msgs::DiagnosticStatus::WARN;
@@ -339,7 +360,13 @@ class LocalizationNodelet : public nodelet::Nodelet {
     kv("outliers", std::to_string(d.outliers));
     kv("kidnaps", std::to_string(d.kidnaps));
     kv("headings_refused", std::to_string(d.headings_refused));
-    kv("held_challengers", std::to_string(d.held_challengers));
+    kv("hypotheses", std::to_string(last_result_.hypotheses));
+    kv("posterior", std::to_string(last_result_.posterior));
+    kv("rival_posterior", std::to_string(last_result_.rival_posterior));
+    kv("rival_distance_m", std::to_string(last_result_.rival_distance));
+    kv("ambiguous_cycles", std::to_string(d.ambiguous_cycles));
+    kv("places_added", std::to_string(d.places_added));
+    kv("impossible_places", std::to_string(d.impossible));
     kv("innovation", std::to_string(last_result_.innovation));
     kv("frames_skipped", std::to_string(problems_.total()));
     kv("last_message", last_result_.message);

@@ -30,12 +30,34 @@ FloorPoint fromMsg(const edgeloc::EdgePoint& m) {
   return p;
 }
 
+edgeloc::FieldOfView toMsg(const ViewCone& v) {
+  edgeloc::FieldOfView m;
+  m.x = v.origin.x();
+  m.y = v.origin.y();
+  m.yaw = v.yaw;
+  m.half_fov = v.half_fov;
+  m.min_depth = v.min_depth;
+  m.max_depth = v.max_depth;
+  return m;
+}
+
+ViewCone fromMsg(const edgeloc::FieldOfView& m) {
+  ViewCone v;
+  v.origin = Eigen::Vector2d(m.x, m.y);
+  v.yaw = m.yaw;
+  v.half_fov = m.half_fov;
+  v.min_depth = m.min_depth;
+  v.max_depth = m.max_depth;
+  return v;
+}
+
 edgeloc::LocalEdgeMap toMsg(const LocalMap& m, const std::string& frame_id) {
   edgeloc::LocalEdgeMap out;
   out.header.stamp = ros::Time(m.stamp);
   out.header.frame_id = frame_id;
   out.points.reserve(m.points.size());
   for (const auto& p : m.points) out.points.push_back(toMsg(p));
+  for (const auto& v : m.views) out.views.push_back(toMsg(v));
   return out;
 }
 
@@ -44,6 +66,10 @@ LocalMap fromMsg(const edgeloc::LocalEdgeMap& m) {
   out.stamp = m.header.stamp.toSec();
   out.points.reserve(m.points.size());
   for (const auto& p : m.points) out.points.push_back(fromMsg(p));
+  // A view that is not usable (an old recorder, a hostile message) is dropped: the localizer
+  // then has no negative evidence from it, never a wrong one.
+  for (const auto& v : m.views)
+    if (fromMsg(v).valid()) out.views.push_back(fromMsg(v));
   return out;
 }
 
@@ -81,6 +107,7 @@ edgeloc::MatureLocalMap toMsg(const MatureMap& m, const std::string& frame_id) {
   out.maps_merged = m.maps_merged;
   out.distance_travelled = m.distance_travelled;
   out.heading = toMsg(m.heading, "");
+  for (const auto& v : m.views) out.views.push_back(toMsg(v));
   return out;
 }
 
@@ -92,6 +119,8 @@ MatureMap fromMsg(const edgeloc::MatureLocalMap& m) {
   out.maps_merged = m.maps_merged;
   out.distance_travelled = m.distance_travelled;
   out.heading = fromMsg(m.heading);
+  for (const auto& v : m.views)
+    if (fromMsg(v).valid()) out.views.push_back(fromMsg(v));
   return out;
 }
 

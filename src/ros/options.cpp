@@ -67,15 +67,15 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   p.get("lost_search_radius", o.lost_search_radius);
   p.get("global_when_lost", o.global_when_lost);
   p.get("detect_changes", o.detect_changes);
-  p.get("odom_noise_xy", o.odom_noise_xy);
-  p.get("odom_noise_theta", o.odom_noise_theta);
-  p.get("odom_noise_theta_per_m", o.odom_noise_theta_per_m);
+  p.get("odom_noise_xy", o.tracker.odom_noise_xy);
+  p.get("odom_noise_theta", o.tracker.odom_noise_theta);
+  p.get("odom_noise_theta_per_m", o.tracker.odom_noise_theta_per_m);
   p.get("fuse_odometry", o.fuse_odometry);
-  p.get("measurement_correlation", o.measurement_correlation);
+  p.get("measurement_correlation", o.tracker.measurement_correlation);
   p.get("covariance_floor_xy", o.covariance_floor_xy);
   p.get("covariance_floor_theta", o.covariance_floor_theta);
-  p.get("innovation_gate", o.innovation_gate);
-  p.get("heading_gate", o.heading_gate);
+  p.get("innovation_gate", o.tracker.innovation_gate);
+  p.get("heading_gate", o.tracker.heading_gate);
   p.get("max_outliers_in_row", o.max_outliers_in_row);
   p.get("research_growth", o.research_growth);
   p.get("sweep_merge", o.sweep_merge);
@@ -85,12 +85,29 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   p.get("global_confirm_cycles", o.global_confirm_cycles);
   p.get("kidnap_check", o.kidnap_check);
   p.get("global_check_period", o.global_check_period);
-  p.get("kidnap_drop_ratio", o.kidnap_drop_ratio);
-  p.get("challenge_cycles", o.challenge_cycles);
-  p.get("challenge_min_points", o.challenge_min_points);
-  p.get("challenge_min_level", o.challenge_min_level);
-  p.get("score_level_cycles", o.score_level_cycles);
-  p.get("challenge_max_incumbent_level", o.challenge_max_incumbent_level);
+  p.get("ambiguous_posterior", o.ambiguous_posterior);
+  p.get("switch_posterior", o.switch_posterior);
+  p.get("min_explained_fraction", o.min_explained_fraction);
+  // Observation model.
+  p.get("detection_probability", o.model.detection_probability);
+  p.get("spurious_probability", o.model.spurious_probability);
+  p.get("clutter_density", o.model.clutter_density);
+  p.get("position_sigma", o.model.position_sigma);
+  p.get("max_match_distance", o.model.max_match_distance);
+  p.get("min_views_expected", o.model.min_views_expected);
+  p.get("robot_radius", o.model.robot_radius);
+  p.get("door_close_radius", o.model.door_close_radius);
+  p.get("behind_wall_clutter_ratio", o.model.behind_wall_clutter_ratio);
+  p.get("heading_outlier_probability", o.model.heading_outlier_probability);
+  // Hypotheses.
+  p.get("max_hypotheses", o.hypotheses.max_hypotheses);
+  p.get("prune_log_ratio", o.hypotheses.prune_log_ratio);
+  p.get("kidnap_prior", o.hypotheses.kidnap_prior);
+  p.get("merge_distance", o.hypotheses.merge_distance);
+  p.get("evidence_distance", o.hypotheses.evidence_distance);
+  p.get("evidence_turn", o.hypotheses.evidence_turn);
+  p.get("min_evidence_weight", o.hypotheses.min_evidence_weight);
+  p.get("merged_view_weight", o.hypotheses.merged_view_weight);
   p.validate(o);
   return o;
 }

@@ -17,6 +17,7 @@
 #include "edgeloc/core/fusion.h"
 #include "edgeloc/core/global_map.h"
 #include "edgeloc/core/localizer.h"
+#include "edgeloc/core/synthetic_scenes.h"
 
 using namespace edgeloc;
 using Clock = std::chrono::steady_clock;

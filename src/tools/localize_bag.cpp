@@ -298,6 +298,17 @@ int main(int argc, char** argv) {
       kv.key = "innovation";
       kv.value = std::to_string(res.innovation);
       s.values.push_back(kv);
+      for (const auto& [k, v] :
+           {std::pair<std::string, std::string>{"kidnap_detected", res.kidnap_detected ? "1" : "0"},
+            {"recovered", res.recovered ? "1" : "0"},
+            {"hypotheses", std::to_string(res.hypotheses)},
+            {"posterior", std::to_string(res.posterior)},
+            {"rival_posterior", std::to_string(res.rival_posterior)},
+            {"rival_distance", std::to_string(res.rival_distance)}}) {
+        kv.key = k;
+        kv.value = v;
+        s.values.push_back(kv);
+      }
       d.status.push_back(s);
       out.write("/edgeloc/diagnostics", stamp, d);
       if (!res.pose_valid) return;

@@ -7,6 +7,7 @@
 
 #include "edgeloc/core/global_search.h"
 #include "edgeloc/core/localizer.h"
+#include "edgeloc/core/synthetic_scenes.h"
 
 using namespace edgeloc;
 

@@ -3,9 +3,11 @@
 // detection and recovery after a 2 m kidnap, ambiguity in a symmetric corridor, options validation.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "edgeloc/core/localizer.h"
+#include "edgeloc/core/synthetic_scenes.h"
 
 using namespace edgeloc;
 
@@ -22,6 +24,7 @@ MatureMap mature(const GlobalMap& map, const Pose2& truth, double stamp, std::mt
   m.stamp = stamp;
   m.maps_merged = 3;
   m.points = synthetic::view(map, truth, vo, rng);
+  m.views.assign(2, synthetic::viewCone(vo));
   if (with_heading) {
     m.heading.valid = true;
     m.heading.stamp = stamp;
@@ -173,9 +176,8 @@ TEST(Localizer, RegistrationFusedWithOdometryAndOutliersGated) {
   const double floor2 = std::pow(loc.options().covariance_floor_xy, 2);
   EXPECT_LT(r.covariance(0, 0) - floor2, 1e-4);
   EXPECT_GE(r.covariance(0, 0), floor2);
-  // The same view registered 25 cm from a prediction certain to 1 mm is an outlier; after
-  // max_outliers_in_row of them the prediction is no longer believed and the robot is lost,
-  // which searches more widely and finds the truth.
+  // The same view registered 25 cm from a prediction certain to 1 mm is an outlier; the
+  // prediction is not believed for long: the truth is found within a few cycles.
   LocalizerOptions o;
   o.max_outliers_in_row = 3;
   Localizer loc2(map, o);
@@ -187,7 +189,10 @@ TEST(Localizer, RegistrationFusedWithOdometryAndOutliersGated) {
     outliers += last.outlier ? 1 : 0;
     if (err(last.pose, truth) < 0.05) break;
   }
-  EXPECT_EQ(outliers, 3);
+  // Either the prediction is given up after max_outliers_in_row outliers (lost, then searched)
+  // or the place found by the kidnap check after the first bad cycle wins first.
+  EXPECT_GE(outliers, 1);
+  EXPECT_LE(outliers, 3);
   EXPECT_LT(err(last.pose, truth), 0.05) << last.message;
   EXPECT_GE(loc2.diagnostics().lost_events, 1u);
 }
@@ -272,40 +277,46 @@ TEST(Localizer, WaitsWithoutGlobalOnStartAndHonoursRequests) {
 
 TEST(Localizer, VagueInitialPoseIsSearched) {
   const GlobalMap map = synthetic::corridor(15.0, 2.4, 35);
-  Localizer loc(map);
+  LocalizerOptions o;
+  o.global_commit_points = 5;  // the robot stands and the synthetic view is all it gets
+  Localizer loc(map, o);
   std::mt19937 rng(7);
   const auto vo = wideView();
   Pose2 truth;
   ASSERT_TRUE(synthetic::randomPose(map, vo, rng, 7, &truth));
   loc.setInitialPose(Pose2(truth.x + 0.6, truth.y, truth.theta),
                      Eigen::Matrix3d::Identity() * 0.25);
-  const auto r = loc.update(mature(map, truth, 0.0, rng, true, vo), Pose2());
+  // The region the pose gives is searched; its most likely place is confirmed over
+  // global_confirm_cycles cycles before it is published.
+  LocalizationResult r;
+  for (unsigned k = 0; k < loc.options().global_confirm_cycles; ++k) {
+    r = loc.update(mature(map, truth, k, rng, true, vo), Pose2());
+    if (k + 1 < loc.options().global_confirm_cycles) EXPECT_FALSE(r.pose_valid) << r.message;
+  }
   EXPECT_EQ(r.state, LocalizerState::Tracking) << r.message;
   EXPECT_LT(err(r.pose, truth), 0.1);
 }
 
-// The kidnap check in a weak view: the robot stands at `truth`; its view holds only a few of the
-// edges seen from there plus edges that match the map at `other`, 4 m along the corridor (false
-// edges that happen to line up with a place elsewhere). `other` then leads the true pose on every
-// cycle but explains the view far worse than normal tracking does: not adopted. A real kidnap to
-// `other` (the whole view from there) is still adopted after challenge_cycles cycles, and so is
-// the weak one without the level test (challenge_min_level 0).
+// Places compared over time. The robot stands at `truth`; its view holds `true_points` of the
+// edges seen from there plus `other_points` edges that match the map at `other`, 4 m along the
+// corridor (false edges that happen to line up with a place elsewhere). A weak view of mixed
+// evidence may make the state ambiguous, with a covariance that covers `other`, but a single
+// kind of view repeated while standing is little evidence: no switch within 20 cycles. A real
+// kidnap to `other` (the whole view from there) is adopted within a few cycles.
 namespace {
 struct KidnapRun {
   bool switched = false;
-  int cycles_to_switch = -1;  ///< cycles after the challenger appeared
-  double max_error_truth = 0.0;
-  std::uint64_t held = 0;  ///< challengers that led challenge_cycles but were not adopted
+  int cycles_to_switch = -1;
+  bool ever_ambiguous = false;
+  double max_error_truth = 0.0;  ///< of published poses before any switch
+  /// Published poses farther than 3 sigma (x, y) from the truth while it was at `truth`.
+  int outside_3_sigma = 0;
   LocalizationResult last;
 };
-KidnapRun standAndChallenge(
-    double min_level, int true_points, int other_points, int cycles,
-    double max_incumbent = LocalizerOptions().challenge_max_incumbent_level) {
+KidnapRun standAndChallenge(int true_points, int other_points, int cycles) {
   const GlobalMap map = synthetic::corridor(20.0, 2.4, 41);
   LocalizerOptions o;
-  o.challenge_min_level = min_level;
-  o.challenge_max_incumbent_level = max_incumbent;
-  // Isolate the kidnap check: the tracked pose is never declared lost, however badly it scores.
+  // Isolate the comparison of places: the tracked pose is never declared lost.
   o.lost_score = 0.0;
   o.lost_sharpness = 0.0;
   o.lost_after = 1000;
@@ -315,19 +326,15 @@ KidnapRun standAndChallenge(
   const auto vo = cleanView();
   const Pose2 truth(6.0, 1.2, 0.0), other(10.0, 1.2, 0.0), odom(1.0, 2.0, 0.3);
   loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
-  // Normal tracking establishes the score level.
   for (int k = 0; k < 30; ++k) {
     const auto r = loc.update(mature(map, truth, k, rng, true, vo), odom);
     EXPECT_FALSE(r.kidnap_detected) << k << " " << r.message;
+    EXPECT_EQ(r.state, LocalizerState::Tracking) << k << " " << r.message;
   }
-  EXPECT_GT(loc.scoreLevel(), 0.5);
   KidnapRun out;
-  const unsigned challengers = loc.diagnostics().challengers;
-  int since_challenger = -1;
   for (int k = 0; k < cycles; ++k) {
     MatureMap m = mature(map, truth, 30 + k, rng, true, vo);
     const MatureMap far = mature(map, other, 30 + k, rng, true, vo);
-    // The first edges of each (shuffled) view; other_points < 0: all of the view from `other`.
     const int n_other = other_points < 0 ? static_cast<int>(far.points.size()) : other_points;
     EXPECT_GE(static_cast<int>(m.points.size()), true_points);
     EXPECT_GE(static_cast<int>(far.points.size()), n_other);
@@ -335,55 +342,82 @@ KidnapRun standAndChallenge(
     m.points.insert(m.points.end(), far.points.begin(),
                     far.points.begin() + std::min<std::size_t>(far.points.size(), n_other));
     out.last = loc.update(m, odom);
-    if (since_challenger < 0 && loc.diagnostics().challengers > challengers) since_challenger = 0;
-    if (since_challenger >= 0) ++since_challenger;
+    out.ever_ambiguous |= out.last.state == LocalizerState::Ambiguous;
     if (out.last.kidnap_detected) {
       out.switched = true;
-      out.cycles_to_switch = since_challenger;
+      out.cycles_to_switch = k + 1;
       break;
     }
-    out.max_error_truth = std::max(out.max_error_truth, err(out.last.pose, truth));
+    if (out.last.pose_valid) {
+      const Eigen::Vector2d d = out.last.pose.translation() - truth.translation();
+      const Eigen::Matrix2d C = out.last.covariance.topLeftCorner<2, 2>();
+      out.max_error_truth = std::max(out.max_error_truth, d.norm());
+      if (d.dot(C.inverse() * d) > 9.0) ++out.outside_3_sigma;
+    }
   }
-  out.held = loc.diagnostics().held_challengers;
   return out;
 }
 }  // namespace
 
-TEST(Localizer, WeakViewChallengerNotAdoptedStrongOneIs) {
-  const LocalizerOptions defaults;
-  ASSERT_GT(defaults.challenge_min_level, 0.0);
-  const int n = static_cast<int>(defaults.challenge_cycles);
-  // Weak view: 3 true edges and 4 that fit `other`: the tracked pose explains less than half of
-  // the view, `other` a little more than half, neither anywhere near a normal view.
-  const KidnapRun weak = standAndChallenge(defaults.challenge_min_level, 3, 4, 4 * n);
+TEST(Localizer, WeakMixedViewIsNoKidnapRealKidnapIs) {
+  // Weak view: 3 true edges and 4 that fit `other`.
+  const KidnapRun weak = standAndChallenge(3, 4, 20);
   EXPECT_FALSE(weak.switched) << weak.last.message;
   EXPECT_LT(weak.max_error_truth, 0.05);
-  EXPECT_GE(weak.held, 1u) << "the weak challenger led on challenge_cycles cycles and was held";
-  // Without the level test the same weak challenger wins (the false switch the rule prevents).
-  const KidnapRun unguarded = standAndChallenge(0.0, 3, 4, 4 * n);
-  EXPECT_TRUE(unguarded.switched) << unguarded.last.message;
-  // A real kidnap: the whole view is the view from `other`; adopted as fast as before.
-  const KidnapRun strong = standAndChallenge(defaults.challenge_min_level, 0, -1, 4 * n);
+  EXPECT_EQ(weak.outside_3_sigma, 0);
+  // A real kidnap: the whole view is the view from `other`.
+  const KidnapRun strong = standAndChallenge(0, -1, 40);
   ASSERT_TRUE(strong.switched) << strong.last.message;
-  EXPECT_EQ(strong.held, 0u);
-  EXPECT_EQ(strong.cycles_to_switch, n) << strong.last.message;
+  EXPECT_LE(strong.cycles_to_switch, 20) << strong.last.message;
   EXPECT_LT(err(strong.last.pose, Pose2(10.0, 1.2, 0.0)), 0.05);
 }
 
-TEST(Localizer, ChallengerNotAdoptedWhileTheTrackedPoseStillExplainsTheView) {
-  // The unguarded weak view above: the tracked pose keeps 3 true edges, well under the normal
-  // level. A switch needs the tracked pose to have failed (challenge_max_incumbent_level): with
-  // the bar below its score it is not adopted, with the bar at 1 (disabled) it is.
-  const int n = static_cast<int>(LocalizerOptions().challenge_cycles);
-  const KidnapRun strict = standAndChallenge(0.0, 3, 4, 4 * n, 0.05);
-  EXPECT_FALSE(strict.switched) << strict.last.message;
-  EXPECT_GE(strict.held, 1u);
-  EXPECT_LT(strict.max_error_truth, 0.05);
-  const KidnapRun off = standAndChallenge(0.0, 3, 4, 4 * n, 1.0);
-  EXPECT_TRUE(off.switched) << off.last.message;
-  // The real kidnap: the old pose explains nothing of the new view; adopted with the default.
-  const KidnapRun strong = standAndChallenge(LocalizerOptions().challenge_min_level, 0, -1, 4 * n);
-  EXPECT_TRUE(strong.switched) << strong.last.message;
+TEST(Localizer, RivalPlaceMakesStateAmbiguousWithCoveringCovariance) {
+  // The point-symmetric corridor: tracked at `truth`, the 180 deg twin explains every view as
+  // well. Once the kidnap check has found the twin and it has kept up, the state is ambiguous
+  // and the published covariance covers the twin.
+  const GlobalMap map = synthetic::corridor(12.0, 2.4, 8, true);
+  LocalizerOptions o;
+  o.hypotheses.kidnap_prior = 0.05;  // let the twin reach the ambiguity level within the test
+  Localizer loc(map, o);
+  std::mt19937 rng(4);
+  const auto vo = cleanView();
+  Pose2 truth;
+  ASSERT_TRUE(synthetic::randomPose(map, vo, rng, 6, &truth));
+  loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4);
+  Pose2 odom;
+  bool ambiguous = false;
+  for (int k = 0; k < 40 && !ambiguous; ++k) {
+    const auto r = loc.update(mature(map, truth, k, rng, false, vo), odom);
+    ASSERT_TRUE(r.pose_valid) << r.message;
+    EXPECT_LT(err(r.pose, truth), 0.1) << k << " " << r.message;
+    if (r.state == LocalizerState::Ambiguous) {
+      ambiguous = true;
+      EXPECT_TRUE(r.ambiguous);
+      EXPECT_GT(r.rival_distance, 1.0);
+      EXPECT_GE(r.rival_posterior, o.ambiguous_posterior);
+      // The twin lies within 1 sigma of the published pose along the line to it.
+      const Pose2 twin(12.0 - truth.x, 2.4 - truth.y, wrapAngle(truth.theta + kPi));
+      const Eigen::Vector2d d = twin.translation() - r.pose.translation();
+      const Eigen::Matrix2d C = r.covariance.topLeftCorner<2, 2>();
+      EXPECT_LT(d.dot(C.inverse() * d), 1.5) << d.transpose();
+    }
+  }
+  EXPECT_TRUE(ambiguous);
+}
+
+TEST(Localizer, NonFiniteInitialPoseRefused) {
+  const GlobalMap map = synthetic::corridor(10.0, 2.4, 33);
+  Localizer loc(map);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(loc.setInitialPose(Pose2(nan, 1, 0), Eigen::Matrix3d::Identity()),
+               std::invalid_argument);
+  Eigen::Matrix3d bad = Eigen::Matrix3d::Identity();
+  bad(1, 1) = -1.0;
+  EXPECT_THROW(loc.setInitialPose(Pose2(2, 1, 0), bad), std::invalid_argument);
+  bad(1, 1) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(loc.setInitialPose(Pose2(2, 1, 0), bad), std::invalid_argument);
+  EXPECT_EQ(loc.state(), LocalizerState::WaitingForInitialPose);
 }
 
 TEST(Localizer, ValidateNamesNestedField) {
@@ -399,12 +433,20 @@ TEST(Localizer, ValidateNamesNestedField) {
   p.lost_score = 2;
   EXPECT_THROW(p.validate(), std::invalid_argument);
   LocalizerOptions q;
-  q.challenge_min_level = -0.1;
+  q.switch_posterior = 0.005;  // below ambiguous_posterior
   EXPECT_THROW(q.validate(), std::invalid_argument);
   q = LocalizerOptions();
-  q.score_level_cycles = 0;
+  q.model.detection_probability = 1.0;
+  try {
+    q.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("detection_probability"), std::string::npos);
+  }
+  q = LocalizerOptions();
+  q.hypotheses.kidnap_prior = 0.0;
   EXPECT_THROW(q.validate(), std::invalid_argument);
   q = LocalizerOptions();
-  q.challenge_max_incumbent_level = -0.5;
+  q.tracker.innovation_gate = -1;
   EXPECT_THROW(q.validate(), std::invalid_argument);
 }

@@ -9,6 +9,7 @@
 
 #include "edgeloc/core/localizer.h"
 #include "edgeloc/core/score_grid.h"
+#include "edgeloc/core/synthetic_scenes.h"
 
 using namespace edgeloc;
 

@@ -1,6 +1,7 @@
 // Round trips core <-> message for the local-map types.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "edgeloc/ros/msg_conversions.h"
@@ -75,4 +76,29 @@ TEST(MsgConversions, MatureMapAndHeadingRoundTrip) {
   EXPECT_EQ(back.heading.camera_pitch, m.heading.camera_pitch);
   EXPECT_EQ(back.heading.supporting_lines, 14u);
   EXPECT_TRUE(back.heading.valid);
+}
+
+TEST(MsgConversions, ViewConesRoundTripAndInvalidOnesDropped) {
+  ViewCone v;
+  v.origin = Eigen::Vector2d(0.12, -0.03);
+  v.yaw = 0.7;
+  v.half_fov = 0.45;
+  v.min_depth = 1.0;
+  v.max_depth = 4.0;
+  ViewCone bad = v;
+  bad.half_fov = std::numeric_limits<double>::quiet_NaN();
+  LocalMap lm;
+  lm.views = {v, bad};
+  const LocalMap lback = ros_conv::fromMsg(ros_conv::toMsg(lm, "base_link"));
+  ASSERT_EQ(lback.views.size(), 1u);
+  EXPECT_EQ(lback.views[0].origin, v.origin);
+  EXPECT_EQ(lback.views[0].yaw, v.yaw);
+  EXPECT_EQ(lback.views[0].half_fov, v.half_fov);
+  EXPECT_EQ(lback.views[0].min_depth, v.min_depth);
+  EXPECT_EQ(lback.views[0].max_depth, v.max_depth);
+  MatureMap mm;
+  mm.views = {bad, v, v};
+  const MatureMap mback = ros_conv::fromMsg(ros_conv::toMsg(mm, "base_link"));
+  ASSERT_EQ(mback.views.size(), 2u);
+  EXPECT_EQ(mback.views[1].yaw, v.yaw);
 }

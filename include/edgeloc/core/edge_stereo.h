@@ -13,6 +13,7 @@
 
 #include "edgeloc/core/camera.h"
 #include "edgeloc/core/edges.h"
+#include "edgeloc/core/local_map.h"
 #include "edgeloc/core/stereo_edges.h"
 #include "edgeloc/core/vanishing.h"
 
@@ -61,8 +62,18 @@ struct EdgeStereoResult {
   std::vector<StereoMatch> matches;             ///< indices refer to left_vertical / right_vertical
   std::vector<VerticalEdgePoint> floor_points;  ///< one per match, same order
   int left_segments = 0, right_segments = 0;    ///< detected before grouping
+  /// Where this pair could see vertical edges (stereo field of view between the matcher's depth
+  /// limits), on the floor in base_link; not valid when the input was refused.
+  ViewCone view;
   EdgeStereoTimes times;
 };
+
+/// The stereo field of view of a rectified pair on the floor: the left camera's optical axis
+/// projected on the base_link floor plane, the horizontal half-angle both images see at the
+/// nearest matched depth (the right image loses fx * baseline / min_depth columns on the left
+/// side; the cone is taken symmetric, i.e. the narrower side), depths from the matcher.
+ViewCone stereoViewCone(const StereoModel& model, const Eigen::Isometry3d& base_to_left_optical,
+                        const StereoMatchOptions& stereo);
 
 class EdgeStereoProcessor {
  public:

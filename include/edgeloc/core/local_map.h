@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -22,9 +23,25 @@ struct FloorPoint {
   uint32_t observations = 1;  ///< local maps in which it was seen
 };
 
+/// Where a stereo pair could see vertical edges, on the floor in base_link: the stereo field of
+/// view of the left camera (both images) between the matcher's depth limits. A map edge inside
+/// it that is not hidden by a wall should have been seen (negative evidence for the localizer).
+struct ViewCone {
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< camera position on the floor [m]
+  double yaw = 0.0;                                  ///< optical axis on the floor [rad]
+  double half_fov = 0.0;   ///< half the horizontal stereo field of view [rad]
+  double min_depth = 0.0;  ///< [m] along the axis
+  double max_depth = 0.0;  ///< [m] along the axis
+  bool valid() const;      ///< finite, 0 < half_fov < pi/2, 0 <= min_depth < max_depth
+  /// True when floor point p [m, same frame] lies inside, shrunk by margins [rad], [m].
+  bool contains(const Eigen::Vector2d& p, double angle_margin = 0.0,
+                double depth_margin = 0.0) const;
+};
+
 struct LocalMap {
   double stamp = 0.0;  ///< image time [s]
   std::vector<FloorPoint> points;
+  std::vector<ViewCone> views;  ///< the pair's view (one; empty when unknown)
 };
 
 struct HeadingObs {
@@ -43,6 +60,7 @@ struct MatureMap {
   uint32_t maps_merged = 0;
   double distance_travelled = 0.0;  ///< [m]
   HeadingObs heading;               ///< closest valid heading to `stamp` (valid = false if none)
+  std::vector<ViewCone> views;      ///< views of the fused local maps, in base_link at `stamp`
 };
 
 }  // namespace edgeloc

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <edgeloc/EdgePoint.h>
+#include <edgeloc/FieldOfView.h>
 #include <edgeloc/HeadingObservation.h>
 #include <edgeloc/LocalEdgeMap.h>
 #include <edgeloc/MatureLocalMap.h>
@@ -14,6 +15,9 @@ namespace ros_conv {
 
 edgeloc::EdgePoint toMsg(const FloorPoint& p);
 FloorPoint fromMsg(const edgeloc::EdgePoint& m);
+
+edgeloc::FieldOfView toMsg(const ViewCone& v);
+ViewCone fromMsg(const edgeloc::FieldOfView& m);
 
 /// stamp and frame go into the header; the core keeps the stamp only.
 edgeloc::LocalEdgeMap toMsg(const LocalMap& m, const std::string& frame_id);

@@ -1,0 +1,114 @@
+// HypothesisBank: the places the robot may be, compared over time (a multi-hypothesis tracker,
+// a bank of EKFs). Each hypothesis is a PoseTracker moved by the same odometry, refined by its
+// own registration, and weighted by the accumulated log-likelihood of the views under the
+// observation model. New places (from global searches) enter with a prior that kidnaps are rare,
+// so a switch needs evidence over several views that a single view cannot give. Weights are
+// kept normalised (the best at 0 nats); hypotheses far less likely than the best are dropped,
+// hypotheses at the same place merged. The posterior of a hypothesis is its share of the
+// weights. ROS-free.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "edgeloc/core/geometry.h"
+#include "edgeloc/core/observation_model.h"
+#include "edgeloc/core/pose_tracker.h"
+
+namespace edgeloc {
+
+struct HypothesisBankOptions {
+  unsigned max_hypotheses = 8;  ///< the least likely beyond this are dropped, >= 1
+  /// A hypothesis less likely than the best by more than this is dropped [nats], > 0 (12 nats:
+  /// 6e-6 of the best).
+  double prune_log_ratio = 12.0;
+  /// Prior probability that the robot was carried to another place since the last global
+  /// check: the initial weight of a new place relative to the best held one, (0, 1).
+  double kidnap_prior = 1e-3;
+  /// How much independent evidence a view adds. Consecutive mature maps share their local maps,
+  /// and a place that looks like another from here looks like it from 3 cm further on too: the
+  /// structure of the view, which tells places apart, is new only as far as the robot has moved
+  /// or turned. A view's log-likelihood is weighted by
+  ///   clamp(travel / evidence_distance + |turn| / evidence_turn, min_evidence_weight, 1)
+  /// with the odometry since the previous view.
+  double evidence_distance = 0.5;        ///< [m] of travel per independent view, > 0
+  double evidence_turn = deg2rad(30.0);  ///< [rad] of turn per independent view, > 0
+  double min_evidence_weight = 0.05;     ///< standing still (new images, same view) (0, 1]
+  /// Weight of a merged standstill view (a head sweep), which holds all the evidence of the
+  /// standstill and replaces the weights instead of adding to them (0, 1].
+  double merged_view_weight = 1.0 / 3.0;
+  /// Closer hypotheses are one place [m], > 0: within the registration's window (0.3 m), where
+  /// their registrations converge anyway.
+  double merge_distance = 0.25;
+  double merge_angle = deg2rad(10.0);  ///< and turned by less than this [rad], > 0
+  /// Throws std::invalid_argument naming the offending field.
+  void validate() const;
+};
+
+struct PlaceHypothesis {
+  PoseTracker track;
+  double log_weight = 0.0;  ///< accumulated, normalised so that the best is 0 [nats]
+  std::uint32_t id = 0;     ///< stable while the hypothesis lives
+  unsigned age = 0;         ///< cycles weighed
+  unsigned bad_in_row = 0;  ///< cycles in a row without a good registration
+  unsigned good_in_row = 0;
+  double matched_total = 0.0;  ///< points explained over its cycles
+  double last_score = 0.0;     ///< the last registration's normalised score
+  ViewEvaluation last;         ///< the last view's evaluation
+};
+
+/// Where a hypothesis stands against the others.
+struct Rivalry {
+  double posterior = 1.0;        ///< of the hypothesis asked about
+  double rival_posterior = 0.0;  ///< the most probable other hypothesis
+  double rival_distance = 0.0;   ///< its distance [m]
+  double rival_angle = 0.0;      ///< its heading difference [rad]
+  int rivals = 0;                ///< others with posterior >= the threshold asked for
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< see HypothesisBank::rivalry
+};
+
+class HypothesisBank {
+ public:
+  explicit HypothesisBank(const HypothesisBankOptions& opt = HypothesisBankOptions());
+
+  void clear() { h_.clear(); }
+  bool empty() const { return h_.empty(); }
+  std::size_t size() const { return h_.size(); }
+  std::vector<PlaceHypothesis>& hypotheses() { return h_; }
+  const std::vector<PlaceHypothesis>& hypotheses() const { return h_; }
+
+  /// Adds a place with log weight `log_weight` (relative to the best held, which is at 0). A
+  /// place within the merge distance of a held one is not added; the id of the held one is
+  /// returned then (and its weight raised to log_weight if that is higher when `raise`).
+  std::uint32_t add(const PoseTracker& t, double log_weight, bool raise = false);
+  /// A new place's weight under the kidnap prior: log(kidnap_prior).
+  double kidnapLogWeight() const;
+  /// The weight of a view after the odometry increment `delta` (see evidence_distance).
+  double evidenceWeight(const Pose2& delta) const;
+
+  /// Index of the hypothesis with this id, -1 when gone.
+  int find(std::uint32_t id) const;
+  /// Index of the most likely hypothesis (-1 when empty).
+  int best() const;
+  /// Normalises (the best at 0), merges hypotheses at the same place (weights summed, the
+  /// better-weighted track kept), drops those below -prune_log_ratio and, beyond
+  /// max_hypotheses, the least likely; the hypothesis `keep` (an id) is never dropped.
+  void normalize(std::uint32_t keep);
+  /// Posterior of hypothesis i (its share of exp(log_weight)).
+  double posterior(std::size_t i) const;
+  /// The hypothesis `id` against the others. `covariance`: around its pose, an envelope of every
+  /// hypothesis whose posterior is at least `min_posterior`: their posterior-weighted mean
+  /// covariance plus d d^T for each such rival at offset d (x, y, theta), so that every rival
+  /// lies within one sigma of the published pose, whatever its weight.
+  Rivalry rivalry(std::uint32_t id, double min_posterior) const;
+  const HypothesisBankOptions& options() const { return opt_; }
+
+ private:
+  HypothesisBankOptions opt_;
+  std::vector<PlaceHypothesis> h_;
+  std::uint32_t next_id_ = 1;
+};
+
+}  // namespace edgeloc

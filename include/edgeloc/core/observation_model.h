@@ -1,0 +1,127 @@
+// The observation model of the Localizer: how likely a mature local map is at a pose of the
+// global map, with the map's own errors. ROS-free.
+//
+// Each map edge that the stereo pair could see (inside a view cone, not hidden by a wall from
+// the camera) is detected with probability p_d = detection_probability * (1 -
+// spurious_probability); a detection lands on the floor with the point's stereo covariance plus
+// position_sigma (survey error, range bias); everything else the stereo reports is clutter, a
+// Poisson process of clutter_density per square metre. The log-likelihood ratio of a view
+// against "everything is clutter" is then (the standard multi-target likelihood, one-to-one
+// association, greedy on the term):
+//   sum over matched (point j, edge e):  log(p_d N(T q_j - e; S_j) / clutter_density)
+//   sum over expected, unmatched edges:  log(1 - p_d)              (negative evidence)
+//   per point behind a wall:             log(behind_wall_clutter_ratio)
+//   the vanishing-point heading:         log((1 - e) N(nu; sigma) pi / 2 + e)
+// An observed point that would lie behind a wall from the camera, and a map edge hidden by a
+// wall, are never matched. A pose inside a wall slab (closer than robot_radius to a wall face)
+// or outside the building (cells reached from the map's border without crossing a wall, door
+// gaps closed) is impossible. The free-space grid is an MRPT occupancy grid.
+#pragma once
+
+#include <mrpt/maps/COccupancyGridMap2D.h>
+
+#include <Eigen/Core>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "edgeloc/core/geometry.h"
+#include "edgeloc/core/global_map.h"
+#include "edgeloc/core/local_map.h"
+
+namespace edgeloc {
+
+struct ObservationModelOptions {
+  /// Probability that a visible map edge is in the mature map (the detector's recall of the
+  /// edges in view; measured 55-72 % on the simulated runs, docs/benchmarks.md) (0, 1).
+  double detection_probability = 0.5;
+  /// Probability that a map edge does not exist in the building (a surveyed plan's spurious
+  /// edges) [0, 1).
+  double spurious_probability = 0.05;
+  /// Density of unexplained edges in the view (people, furniture, stereo mistakes, edges missing
+  /// from the plan) [1/m^2], > 0. About two per view of 8 m^2 at 88-93 % precision.
+  double clutter_density = 0.25;
+  /// Std added to each point's covariance: survey error of the map and the stereo range bias
+  /// the point covariance does not carry [m], > 0.
+  double position_sigma = 0.03;
+  double max_match_distance = 0.3;  ///< no match farther than this [m], > 0
+  double view_margin_angle =
+      deg2rad(2.0);                 ///< edges this close to the view border: not expected [rad]
+  double view_margin_depth = 0.15;  ///< the same at the depth limits [m]
+  /// A map edge is expected when it is inside this many of the views (capped at the number of
+  /// views): a mature map keeps points seen in two local maps.
+  unsigned min_views_expected = 2;
+  /// Free space: a pose closer than this to a wall face is inside a wall slab [m], >= 0. Below
+  /// the B21's 0.26 m radius so that an estimate a few cm off near a wall is not refused.
+  double robot_radius = 0.2;
+  /// Door gaps up to twice this wide are closed when the outside of the building is flooded
+  /// from the map border [m], >= 0; 0 disables the outside test.
+  double door_close_radius = 0.5;
+  double free_space_resolution = 0.05;  ///< [m], > 0
+  /// Clutter behind a wall (seen through it from the camera: a stereo mistake) is this much
+  /// rarer than clutter in plain view [factor], (0, 1]: each such point costs log(this).
+  double behind_wall_clutter_ratio = 0.1;
+  /// The vanishing-point heading: Gaussian about the pose's heading (nearest Manhattan axis,
+  /// std floored by min_heading_std), mixed with this probability of a wrong frame (clutter at
+  /// another angle), uniform over the quarter turn [0, 1).
+  double heading_outlier_probability = 0.05;
+  double min_heading_std = deg2rad(0.5);  ///< [rad], > 0 (the Localizer sets its own)
+  double map_axis_offset = 0.0;           ///< map Manhattan axes [rad] (the Localizer sets its own)
+  /// Throws std::invalid_argument naming the offending field.
+  void validate() const;
+};
+
+struct ViewEvaluation {
+  bool possible = true;  ///< false: the pose is inside a wall or outside the building
+  /// Log-likelihood ratio against "all clutter" (untempered); -inf when impossible.
+  double log_likelihood = 0.0;
+  int points = 0;              ///< observed points
+  int matched = 0;             ///< points explained by a map edge
+  int expected = 0;            ///< map edges that should have been seen
+  int missed = 0;              ///< expected map edges not matched
+  int behind_wall = 0;         ///< observed points that would be behind a wall from the camera
+  double heading_error = 0.0;  ///< vanishing-point heading minus the pose's (resolved) [rad]
+  /// matched / points (1 when there are no points).
+  double explainedFraction() const { return points > 0 ? double(matched) / points : 1.0; }
+};
+
+class ObservationModel {
+ public:
+  ObservationModel(std::shared_ptr<const GlobalMap> map,
+                   const ObservationModelOptions& opt = ObservationModelOptions());
+
+  /// The view (points and view cones in base_link) at map -> base_link `pose`.
+  ViewEvaluation evaluate(const std::vector<FloorPoint>& points, const std::vector<ViewCone>& views,
+                          const Pose2& pose, const HeadingObs& heading = HeadingObs()) const;
+  ViewEvaluation evaluate(const MatureMap& m, const Pose2& pose) const {
+    return evaluate(m.points, m.views, pose, m.heading);
+  }
+  /// False inside a wall slab, outside the building or outside the grid.
+  bool isFree(const Eigen::Vector2d& p) const;
+  /// True when the straight motion a -> b stays in free space and crosses no wall.
+  bool motionAllowed(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  /// True when the segment a-b crosses a wall (only walls near the segment are tested).
+  bool occluded(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  /// Free (1), wall slab or outside (0) as an MRPT grid (display, tests).
+  const mrpt::maps::COccupancyGridMap2D& freeSpace() const { return free_; }
+  /// False when the map's walls do not close the building (the outside test is then off).
+  bool outsideKnown() const { return outside_known_; }
+  const ObservationModelOptions& options() const { return opt_; }
+
+ private:
+  void indexCandidates(const Eigen::Vector2d& center, double radius, std::vector<int>* edges,
+                       std::vector<int>* walls) const;
+  bool crosses(const std::vector<int>& walls, const Eigen::Vector2d& a,
+               const Eigen::Vector2d& b) const;
+
+  std::shared_ptr<const GlobalMap> map_;
+  ObservationModelOptions opt_;
+  mrpt::maps::COccupancyGridMap2D free_;
+  bool outside_known_ = false;
+  // Buckets of edge and wall indices on a coarse grid.
+  double cell_ = 1.0, x0_ = 0.0, y0_ = 0.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::vector<int>> edge_cells_, wall_cells_;
+};
+
+}  // namespace edgeloc

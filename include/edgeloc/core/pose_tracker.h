@@ -1,0 +1,59 @@
+// PoseTracker: the extended Kalman filter of one pose hypothesis on x, y, theta. The odometry
+// increment is the motion model (first-order propagation through the pose composition
+// p' = p * delta, so heading uncertainty becomes lateral uncertainty, plus motion noise); a
+// registration of the mature local map, or a vanishing-point heading alone, is the measurement,
+// gated on its squared Mahalanobis innovation. ROS-free; poses map -> base_link.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "edgeloc/core/geometry.h"
+
+namespace edgeloc {
+
+struct PoseTrackerOptions {
+  double odom_noise_xy = 0.05;           ///< std added per metre travelled [m/m]
+  double odom_noise_theta = 0.05;        ///< std added per radian turned [rad/rad]
+  double odom_noise_theta_per_m = 0.02;  ///< heading std added per metre travelled [rad/m]
+  /// The registration's x, y covariance is inflated by this before the update: consecutive
+  /// mature maps share most of their points, so their errors are far from independent [factor].
+  double measurement_correlation = 3.0;
+  double innovation_gate = 16.27;  ///< squared Mahalanobis innovation, chi2 3 dof 99.9 %
+  double heading_gate = 10.83;     ///< the same for a heading alone, chi2 1 dof 99.9 %
+  /// Throws std::invalid_argument naming the offending field.
+  void validate() const;
+};
+
+class PoseTracker {
+ public:
+  PoseTracker() = default;
+  /// A hypothesis at `pose` with covariance `cov` (x, y, theta), valid at odometry `odom`.
+  PoseTracker(const Pose2& pose, const Eigen::Matrix3d& cov, const Pose2& odom);
+
+  /// The covariance moved to odometry `odom` (motion noise added), without changing the state.
+  Eigen::Matrix3d predictedCovariance(const Pose2& odom, const PoseTrackerOptions& o) const;
+  /// The pose at odometry `odom`.
+  Pose2 predictedPose(const Pose2& odom) const { return pose_ * (odom_.inverse() * odom); }
+  /// Moves the state to odometry `odom`.
+  void predict(const Pose2& odom, const PoseTrackerOptions& o);
+  /// Kalman update with a measured pose and its covariance (x, y inflated by
+  /// measurement_correlation). False (state unchanged) when the innovation is beyond the gate or
+  /// not finite; `innovation` gets its squared Mahalanobis length.
+  bool update(const Pose2& measured, const Eigen::Matrix3d& cov, const PoseTrackerOptions& o,
+              double* innovation = nullptr);
+  /// The same with a heading alone (x, y follow through their correlation with theta).
+  bool updateHeading(double heading, double variance, const PoseTrackerOptions& o,
+                     double* innovation = nullptr);
+  /// Replaces the state (a registration taken as it is).
+  void reset(const Pose2& pose, const Eigen::Matrix3d& cov, const Pose2& odom);
+
+  const Pose2& pose() const { return pose_; }
+  const Eigen::Matrix3d& covariance() const { return cov_; }
+  const Pose2& odom() const { return odom_; }
+
+ private:
+  Pose2 pose_, odom_;
+  Eigen::Matrix3d cov_ = Eigen::Matrix3d::Identity();
+};
+
+}  // namespace edgeloc

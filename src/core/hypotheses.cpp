@@ -1,0 +1,163 @@
+#include "edgeloc/core/hypotheses.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace edgeloc {
+
+void HypothesisBankOptions::validate() const {
+  auto bad = [](const char* f, const char* what) {
+    throw std::invalid_argument(std::string("HypothesisBankOptions.") + f + " " + what);
+  };
+  if (max_hypotheses < 1) bad("max_hypotheses", "must be >= 1");
+  if (!(prune_log_ratio > 0.0) || !std::isfinite(prune_log_ratio))
+    bad("prune_log_ratio", "must be > 0 [nats]");
+  if (!(kidnap_prior > 0.0 && kidnap_prior < 1.0)) bad("kidnap_prior", "must be in (0, 1)");
+  if (!(evidence_distance > 0.0) || !std::isfinite(evidence_distance))
+    bad("evidence_distance", "must be > 0 [m]");
+  if (!(evidence_turn > 0.0) || !std::isfinite(evidence_turn))
+    bad("evidence_turn", "must be > 0 [rad]");
+  if (!(min_evidence_weight > 0.0 && min_evidence_weight <= 1.0))
+    bad("min_evidence_weight", "must be in (0, 1]");
+  if (!(merged_view_weight > 0.0 && merged_view_weight <= 1.0))
+    bad("merged_view_weight", "must be in (0, 1]");
+  if (!(merge_distance > 0.0) || !std::isfinite(merge_distance))
+    bad("merge_distance", "must be > 0 [m]");
+  if (!(merge_angle > 0.0) || !std::isfinite(merge_angle)) bad("merge_angle", "must be > 0 [rad]");
+}
+
+HypothesisBank::HypothesisBank(const HypothesisBankOptions& opt) : opt_(opt) { opt_.validate(); }
+
+double HypothesisBank::kidnapLogWeight() const { return std::log(opt_.kidnap_prior); }
+
+double HypothesisBank::evidenceWeight(const Pose2& d) const {
+  const double w = std::hypot(d.x, d.y) / opt_.evidence_distance +
+                   std::abs(wrapAngle(d.theta)) / opt_.evidence_turn;
+  return std::isfinite(w) ? std::clamp(w, opt_.min_evidence_weight, 1.0) : opt_.min_evidence_weight;
+}
+
+namespace {
+bool samePlace(const Pose2& a, const Pose2& b, const HypothesisBankOptions& o) {
+  return std::hypot(a.x - b.x, a.y - b.y) <= o.merge_distance &&
+         std::abs(angleDiff(a.theta, b.theta)) <= o.merge_angle;
+}
+double logSumExp(double a, double b) {
+  const double m = std::max(a, b);
+  if (!std::isfinite(m)) return m;
+  return m + std::log(std::exp(a - m) + std::exp(b - m));
+}
+}  // namespace
+
+std::uint32_t HypothesisBank::add(const PoseTracker& t, double log_weight, bool raise) {
+  for (auto& h : h_)
+    if (samePlace(h.track.pose(), t.pose(), opt_)) {
+      if (raise && log_weight > h.log_weight) h.log_weight = log_weight;
+      return h.id;
+    }
+  PlaceHypothesis h;
+  h.track = t;
+  h.log_weight = log_weight;
+  h.id = next_id_++;
+  h_.push_back(h);
+  return h.id;
+}
+
+int HypothesisBank::find(std::uint32_t id) const {
+  for (std::size_t i = 0; i < h_.size(); ++i)
+    if (h_[i].id == id) return static_cast<int>(i);
+  return -1;
+}
+
+int HypothesisBank::best() const {
+  int b = -1;
+  for (std::size_t i = 0; i < h_.size(); ++i)
+    if (b < 0 || h_[i].log_weight > h_[b].log_weight) b = static_cast<int>(i);
+  return b;
+}
+
+void HypothesisBank::normalize(std::uint32_t keep) {
+  // Non-finite weights (an impossible pose) go first, unless kept.
+  h_.erase(std::remove_if(h_.begin(), h_.end(),
+                          [&](const PlaceHypothesis& h) {
+                            return h.id != keep && !std::isfinite(h.log_weight);
+                          }),
+           h_.end());
+  // Merge: the better-weighted track survives with the summed weight.
+  std::sort(h_.begin(), h_.end(), [](const PlaceHypothesis& a, const PlaceHypothesis& b) {
+    return a.log_weight > b.log_weight;
+  });
+  std::vector<PlaceHypothesis> kept;
+  for (auto& h : h_) {
+    bool merged = false;
+    for (auto& k : kept)
+      if (samePlace(k.track.pose(), h.track.pose(), opt_)) {
+        k.log_weight = logSumExp(k.log_weight, h.log_weight);
+        if (h.id == keep) {  // the kept identity survives the merge
+          const double w = k.log_weight;
+          k = h;
+          k.log_weight = w;
+        }
+        merged = true;
+        break;
+      }
+    if (!merged) kept.push_back(h);
+  }
+  h_ = std::move(kept);
+  if (h_.empty()) return;
+  double top = -std::numeric_limits<double>::infinity();
+  for (const auto& h : h_) top = std::max(top, h.log_weight);
+  if (!std::isfinite(top)) top = 0.0;
+  for (auto& h : h_) h.log_weight = std::isfinite(h.log_weight) ? h.log_weight - top : -1e9;
+  std::vector<PlaceHypothesis> out;
+  for (const auto& h : h_)
+    if (h.id == keep || h.log_weight >= -opt_.prune_log_ratio) out.push_back(h);
+  // Beyond max_hypotheses: the least likely go (sorted best first already), never `keep`.
+  while (out.size() > opt_.max_hypotheses) {
+    std::size_t drop = out.size() - 1;
+    if (out[drop].id == keep && drop > 0) --drop;
+    out.erase(out.begin() + static_cast<std::ptrdiff_t>(drop));
+  }
+  h_ = std::move(out);
+}
+
+double HypothesisBank::posterior(std::size_t i) const {
+  if (i >= h_.size()) return 0.0;
+  double top = -std::numeric_limits<double>::infinity();
+  for (const auto& h : h_) top = std::max(top, h.log_weight);
+  double sum = 0.0;
+  for (const auto& h : h_) sum += std::exp(h.log_weight - top);
+  return sum > 0.0 ? std::exp(h_[i].log_weight - top) / sum : 0.0;
+}
+
+Rivalry HypothesisBank::rivalry(std::uint32_t id, double min_posterior) const {
+  Rivalry r;
+  const int c = find(id);
+  if (c < 0) return r;
+  const Pose2& p0 = h_[c].track.pose();
+  r.posterior = posterior(c);
+  double wsum = 0.0;
+  Eigen::Matrix3d m = Eigen::Matrix3d::Zero(), spread = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < h_.size(); ++i) {
+    const double w = posterior(i);
+    const Pose2& p = h_[i].track.pose();
+    if (static_cast<int>(i) != c) {
+      if (w > r.rival_posterior) {
+        r.rival_posterior = w;
+        r.rival_distance = std::hypot(p.x - p0.x, p.y - p0.y);
+        r.rival_angle = angleDiff(p.theta, p0.theta);
+      }
+      if (w < min_posterior) continue;
+      ++r.rivals;
+    }
+    const Eigen::Vector3d d(p.x - p0.x, p.y - p0.y, angleDiff(p.theta, p0.theta));
+    m += w * h_[i].track.covariance();
+    wsum += w;
+    spread += d * d.transpose();
+  }
+  r.covariance = (wsum > 0.0 ? Eigen::Matrix3d(m / wsum) : h_[c].track.covariance()) + spread;
+  return r;
+}
+
+}  // namespace edgeloc

@@ -1,0 +1,86 @@
+#include "edgeloc/core/pose_tracker.h"
+
+#include <Eigen/LU>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace edgeloc {
+
+void PoseTrackerOptions::validate() const {
+  auto check = [](double v, const char* f, bool positive) {
+    if (!std::isfinite(v) || (positive ? !(v > 0.0) : !(v >= 0.0)))
+      throw std::invalid_argument(std::string("PoseTrackerOptions.") + f + " must be " +
+                                  (positive ? "positive" : ">= 0") + ", got " + std::to_string(v));
+  };
+  check(odom_noise_xy, "odom_noise_xy", false);
+  check(odom_noise_theta, "odom_noise_theta", false);
+  check(odom_noise_theta_per_m, "odom_noise_theta_per_m", false);
+  check(measurement_correlation, "measurement_correlation", true);
+  check(innovation_gate, "innovation_gate", true);
+  check(heading_gate, "heading_gate", true);
+}
+
+PoseTracker::PoseTracker(const Pose2& pose, const Eigen::Matrix3d& cov, const Pose2& odom)
+    : pose_(pose), odom_(odom), cov_(0.5 * (cov + cov.transpose())) {}
+
+void PoseTracker::reset(const Pose2& pose, const Eigen::Matrix3d& cov, const Pose2& odom) {
+  *this = PoseTracker(pose, cov, odom);
+}
+
+Eigen::Matrix3d PoseTracker::predictedCovariance(const Pose2& odom,
+                                                 const PoseTrackerOptions& o) const {
+  const Pose2 delta = odom_.inverse() * odom;
+  const double dist = std::hypot(delta.x, delta.y);
+  const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
+  const double dx = c * delta.x - s * delta.y, dy = s * delta.x + c * delta.y;
+  Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+  J(0, 2) = -dy;
+  J(1, 2) = dx;
+  Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
+  q(0, 0) = q(1, 1) = std::pow(o.odom_noise_xy * dist, 2);
+  q(2, 2) = std::pow(o.odom_noise_theta * std::abs(delta.theta), 2) +
+            std::pow(o.odom_noise_theta_per_m * dist, 2);
+  return J * cov_ * J.transpose() + q;
+}
+
+void PoseTracker::predict(const Pose2& odom, const PoseTrackerOptions& o) {
+  cov_ = predictedCovariance(odom, o);
+  pose_ = predictedPose(odom);
+  odom_ = odom;
+}
+
+bool PoseTracker::update(const Pose2& measured, const Eigen::Matrix3d& cov,
+                         const PoseTrackerOptions& o, double* innovation) {
+  Eigen::Matrix3d R = cov;
+  R.topLeftCorner<2, 2>() *= o.measurement_correlation;
+  const Eigen::Vector3d nu(measured.x - pose_.x, measured.y - pose_.y,
+                           angleDiff(measured.theta, pose_.theta));
+  const Eigen::Matrix3d S_inv = (cov_ + R).inverse();
+  const double d2 = nu.dot(S_inv * nu);
+  if (innovation) *innovation = d2;
+  if (!std::isfinite(d2) || d2 > o.innovation_gate) return false;
+  const Eigen::Matrix3d K = cov_ * S_inv;
+  const Eigen::Vector3d dx = K * nu;
+  const Eigen::Matrix3d IK = Eigen::Matrix3d::Identity() - K;
+  pose_ = Pose2(pose_.x + dx(0), pose_.y + dx(1), wrapAngle(pose_.theta + dx(2)));
+  cov_ = IK * cov_ * IK.transpose() + K * R * K.transpose();  // Joseph form: stays SPD
+  cov_ = 0.5 * (cov_ + cov_.transpose());
+  return true;
+}
+
+bool PoseTracker::updateHeading(double heading, double variance, const PoseTrackerOptions& o,
+                                double* innovation) {
+  const double nu = angleDiff(heading, pose_.theta);
+  const double s = cov_(2, 2) + variance;
+  const double d2 = nu * nu / s;
+  if (innovation) *innovation = d2;
+  if (!std::isfinite(d2) || d2 > o.heading_gate) return false;
+  const Eigen::Vector3d k = cov_.col(2) / s;
+  pose_ = Pose2(pose_.x + k(0) * nu, pose_.y + k(1) * nu, wrapAngle(pose_.theta + k(2) * nu));
+  Eigen::Matrix3d c = cov_ - k * cov_.row(2);
+  cov_ = 0.5 * (c + c.transpose());
+  return true;
+}
+
+}  // namespace edgeloc
