@@ -53,8 +53,8 @@ heading_outlier_probability: 0.05  # a vanishing-point heading from a wrong fram
 
 # Places compared over time (include/edgeloc/core/hypotheses.h).
 max_hypotheses: 8
-prune_log_ratio: 12.0        # [nats] places less likely than the best by more are dropped
-kidnap_prior: 0.001          # initial weight of a new place found by the kidnap check
+prune_log_ratio: 16.0        # [nats] places less likely than the best by more are dropped
+kidnap_prior: 1.0e-5         # a new place found by the kidnap check (a carry per ~1e5 s)
 merge_distance: 0.25         # [m] closer places are one (within the registration window)
 # A view's log-likelihood counts as much as it is new: clamp(travel / evidence_distance +
 # |turn| / evidence_turn, min_evidence_weight, 1) with the odometry since the previous view.

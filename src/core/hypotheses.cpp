@@ -15,6 +15,8 @@ void HypothesisBankOptions::validate() const {
   if (!(prune_log_ratio > 0.0) || !std::isfinite(prune_log_ratio))
     bad("prune_log_ratio", "must be > 0 [nats]");
   if (!(kidnap_prior > 0.0 && kidnap_prior < 1.0)) bad("kidnap_prior", "must be in (0, 1)");
+  if (!(prune_log_ratio > -std::log(kidnap_prior)))
+    bad("prune_log_ratio", "must exceed -log(kidnap_prior): a new place would be dropped at once");
   if (!(evidence_distance > 0.0) || !std::isfinite(evidence_distance))
     bad("evidence_distance", "must be > 0 [m]");
   if (!(evidence_turn > 0.0) || !std::isfinite(evidence_turn))

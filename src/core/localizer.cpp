@@ -226,8 +226,10 @@ Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool g
       ++diag_.impossible;
       continue;
     }
+    // The predictive likelihood: the view at the predicted pose with its uncertainty, before
+    // the registration fits the pose to this very view.
+    const ViewEvaluation ev = model_->evaluate(m, h.track.pose(), h.track.covariance());
     const Step s = refine(h, m, gate_heading);
-    const ViewEvaluation ev = model_->evaluate(m, h.track.pose());
     h.last = ev;
     ++h.age;
     if (!ev.possible) {
@@ -383,6 +385,16 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
     bank_.normalize(committed_);
     c = bank_.find(committed_);
   }
+  if (const char* dbg = std::getenv("EDGELOC_DEBUG"); dbg && std::string(dbg) == "2")
+    for (const auto& hh : bank_.hypotheses())
+      if (hh.log_weight > -8)
+        std::fprintf(stderr,
+                     "CYC t=%.2f id=%u w=%.2f pose=(%.2f,%.2f,%.1f) pts=%d matched=%d "
+                     "expected=%d missed=%d behind=%d ll=%.2f herr=%.2f %s\n",
+                     m.stamp, hh.id, hh.log_weight, hh.track.pose().x, hh.track.pose().y,
+                     rad2deg(hh.track.pose().theta), hh.last.points, hh.last.matched,
+                     hh.last.expected, hh.last.missed, hh.last.behind_wall, hh.last.log_likelihood,
+                     rad2deg(hh.last.heading_error), hh.id == committed_ ? "COMMITTED" : "");
   // Another place clearly more likely over the views so far: it replaces the tracked one.
   const int b = bank_.best();
   if (b != c && b >= 0) {

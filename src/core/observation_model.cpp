@@ -237,7 +237,8 @@ bool ObservationModel::motionAllowed(const Eigen::Vector2d& a, const Eigen::Vect
 
 ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
                                           const std::vector<ViewCone>& views, const Pose2& pose,
-                                          const HeadingObs& heading) const {
+                                          const HeadingObs& heading,
+                                          const Eigen::Matrix3d& pose_cov) const {
   ViewEvaluation ev;
   ev.points = static_cast<int>(points.size());
   if (!isFree(pose.translation()) || !std::isfinite(pose.theta)) {
@@ -299,6 +300,13 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
     Eigen::Matrix2d S = R * points[j].cov * R.transpose();
     if (!S.allFinite()) S.setZero();
     S += Eigen::Matrix2d::Identity() * sigma2;
+    if (pose_cov.allFinite() && !pose_cov.isZero()) {
+      // q = R(theta) p + t: dq / d(x, y, theta) = [I | R' p].
+      const Eigen::Vector2d rp = R * points[j].p;
+      Eigen::Matrix<double, 2, 3> J;
+      J << 1.0, 0.0, -rp.y(), 0.0, 1.0, rp.x();
+      S += J * pose_cov * J.transpose();
+    }
     // A point on a wall's face may lie a little behind it (stereo range noise, 8 cm at 4 m):
     // the sight line stops 2.5 sigma short of it.
     const double slack = std::clamp(2.5 * std::sqrt(S.trace()), kSightShort, 0.3);
@@ -334,8 +342,9 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
   if (heading.valid && std::isfinite(heading.heading)) {
     const double r = resolveManhattanAmbiguity(heading.heading + opt_.map_axis_offset, pose.theta);
     ev.heading_error = angleDiff(r, pose.theta);
-    const double var = std::max(std::isfinite(heading.variance) ? heading.variance : 0.0,
-                                opt_.min_heading_std * opt_.min_heading_std);
+    double var = std::max(std::isfinite(heading.variance) ? heading.variance : 0.0,
+                          opt_.min_heading_std * opt_.min_heading_std);
+    if (std::isfinite(pose_cov(2, 2)) && pose_cov(2, 2) > 0.0) var += pose_cov(2, 2);
     const double e = opt_.heading_outlier_probability;
     const double n =
         std::exp(-0.5 * ev.heading_error * ev.heading_error / var) / std::sqrt(2.0 * kPi * var);

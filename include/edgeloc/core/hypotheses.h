@@ -21,12 +21,14 @@ namespace edgeloc {
 
 struct HypothesisBankOptions {
   unsigned max_hypotheses = 8;  ///< the least likely beyond this are dropped, >= 1
-  /// A hypothesis less likely than the best by more than this is dropped [nats], > 0 (12 nats:
-  /// 6e-6 of the best).
-  double prune_log_ratio = 12.0;
+  /// A hypothesis less likely than the best by more than this is dropped [nats], > 0 (16 nats:
+  /// 1e-7 of the best); above -log(kidnap_prior), so that a new place lives to be weighed.
+  double prune_log_ratio = 16.0;
   /// Prior probability that the robot was carried to another place since the last global
-  /// check: the initial weight of a new place relative to the best held one, (0, 1).
-  double kidnap_prior = 1e-3;
+  /// check (about a second): the initial weight of a new place relative to the best held one,
+  /// (0, 1). A carry that leaves the tracked place unexplained is found faster, by the lost
+  /// state, where new places enter at the best one's weight.
+  double kidnap_prior = 1e-5;
   /// How much independent evidence a view adds. Consecutive mature maps share their local maps,
   /// and a place that looks like another from here looks like it from 3 cm further on too: the
   /// structure of the view, which tells places apart, is new only as far as the robot has moved

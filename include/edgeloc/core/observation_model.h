@@ -7,7 +7,7 @@
 // position_sigma (survey error, range bias); everything else the stereo reports is clutter, a
 // Poisson process of clutter_density per square metre. The log-likelihood ratio of a view
 // against "everything is clutter" is then (the standard multi-target likelihood, one-to-one
-// association, greedy on the term):
+// association, greedy on the term; S_j also carries the pose's own uncertainty):
 //   sum over matched (point j, edge e):  log(p_d N(T q_j - e; S_j) / clutter_density)
 //   sum over expected, unmatched edges:  log(1 - p_d)              (negative evidence)
 //   per point behind a wall:             log(behind_wall_clutter_ratio)
@@ -91,10 +91,15 @@ class ObservationModel {
                    const ObservationModelOptions& opt = ObservationModelOptions());
 
   /// The view (points and view cones in base_link) at map -> base_link `pose`.
+  /// `pose_cov` (x, y, theta): the pose's own uncertainty, propagated into each point's
+  /// covariance (the predictive likelihood of a hypothesis whose pose is not known exactly; a
+  /// pose fitted to this very view would explain it too well).
   ViewEvaluation evaluate(const std::vector<FloorPoint>& points, const std::vector<ViewCone>& views,
-                          const Pose2& pose, const HeadingObs& heading = HeadingObs()) const;
-  ViewEvaluation evaluate(const MatureMap& m, const Pose2& pose) const {
-    return evaluate(m.points, m.views, pose, m.heading);
+                          const Pose2& pose, const HeadingObs& heading = HeadingObs(),
+                          const Eigen::Matrix3d& pose_cov = Eigen::Matrix3d::Zero()) const;
+  ViewEvaluation evaluate(const MatureMap& m, const Pose2& pose,
+                          const Eigen::Matrix3d& pose_cov = Eigen::Matrix3d::Zero()) const {
+    return evaluate(m.points, m.views, pose, m.heading, pose_cov);
   }
   /// False inside a wall slab, outside the building or outside the grid.
   bool isFree(const Eigen::Vector2d& p) const;

@@ -1,0 +1,187 @@
+// The observation model on small hand-made maps: matched edges against clutter, negative
+// evidence for map edges in view, occlusion by walls, points behind walls, the vanishing-point
+// heading, free space (wall slabs, the outside of the building) and option validation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "edgeloc/core/observation_model.h"
+
+using namespace edgeloc;
+
+namespace {
+std::shared_ptr<const GlobalMap> makeMap(
+    const std::vector<Eigen::Vector2d>& edges,
+    const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& walls) {
+  auto g = std::make_shared<GlobalMap>();
+  g->name = "test";
+  for (const auto& e : edges) {
+    MapEdge m;
+    m.p = e;
+    g->edges.push_back(m);
+  }
+  for (const auto& w : walls) {
+    MapWall m;
+    m.a = w.first;
+    m.b = w.second;
+    g->walls.push_back(m);
+  }
+  return g;
+}
+// A closed 10 m x 6 m room (walls on its border).
+std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> room() {
+  return {{{0, 0}, {10, 0}}, {{10, 0}, {10, 6}}, {{10, 6}, {0, 6}}, {{0, 6}, {0, 0}}};
+}
+FloorPoint point(const Eigen::Vector2d& p) {
+  FloorPoint f;
+  f.p = p;
+  f.cov = Eigen::Matrix2d::Identity() * 1e-4;
+  return f;
+}
+// The camera at the base looking along x, 60 deg wide, 1 to 4 m deep.
+ViewCone cone() {
+  ViewCone v;
+  v.half_fov = deg2rad(30);
+  v.min_depth = 1.0;
+  v.max_depth = 4.0;
+  return v;
+}
+const std::vector<ViewCone> kViews = {cone(), cone()};
+}  // namespace
+
+TEST(ObservationModel, MatchedEdgesBeatClutterAndAShiftedPose) {
+  const auto map = makeMap({{4, 2.5}, {5, 3.5}, {4.5, 3.0}}, room());
+  const ObservationModel model(map);
+  const Pose2 truth(2.0, 3.0, 0.0);
+  std::vector<FloorPoint> pts;
+  for (const auto& e : map->edges) pts.push_back(point(truth.inverse() * e.p));
+  const ViewEvaluation at = model.evaluate(pts, kViews, truth);
+  ASSERT_TRUE(at.possible);
+  EXPECT_EQ(at.points, 3);
+  EXPECT_EQ(at.matched, 3);
+  EXPECT_EQ(at.expected, 3);
+  EXPECT_EQ(at.missed, 0);
+  EXPECT_GT(at.log_likelihood, 10.0);
+  const ViewEvaluation off = model.evaluate(pts, kViews, Pose2(2.0, 3.4, 0.0));
+  EXPECT_LT(off.log_likelihood, at.log_likelihood - 10.0);
+  EXPECT_LT(off.matched, 3);
+  // One more point that no map edge explains changes nothing (clutter is the baseline).
+  pts.push_back(point(Eigen::Vector2d(2.0, -0.3)));
+  const ViewEvaluation clutter = model.evaluate(pts, kViews, truth);
+  EXPECT_EQ(clutter.matched, 3);
+  EXPECT_NEAR(clutter.log_likelihood, at.log_likelihood, 1e-9);
+}
+
+TEST(ObservationModel, UnseenMapEdgeInViewIsNegativeEvidence) {
+  const Pose2 pose(2.0, 3.0, 0.0);
+  const auto one = makeMap({{4, 3.0}}, room());
+  const auto two = makeMap({{4, 3.0}, {5, 2.5}}, room());
+  const std::vector<FloorPoint> pts = {point(pose.inverse() * Eigen::Vector2d(4, 3.0))};
+  const ObservationModel m1(one), m2(two);
+  const ViewEvaluation a = m1.evaluate(pts, kViews, pose), b = m2.evaluate(pts, kViews, pose);
+  EXPECT_EQ(b.expected, 2);
+  EXPECT_EQ(b.missed, 1);
+  const ObservationModelOptions& o = m2.options();
+  const double pd = o.detection_probability * (1.0 - o.spurious_probability);
+  EXPECT_NEAR(b.log_likelihood - a.log_likelihood, std::log(1.0 - pd), 1e-9);
+  // Outside the view cone (behind the robot) or beyond its depth it is not expected.
+  const auto behind = makeMap({{4, 3.0}, {0.5, 3.0}, {7.5, 3.0}}, room());
+  const ViewEvaluation c = ObservationModel(behind).evaluate(pts, kViews, pose);
+  EXPECT_EQ(c.expected, 1);
+  // Without view cones there is no negative evidence at all.
+  EXPECT_EQ(m2.evaluate(pts, {}, pose).expected, 0);
+}
+
+TEST(ObservationModel, WallsHideEdgesAndPointsBehindThemAreNotExplained) {
+  // A wall across the view at x = 4: the edge at x = 5 is hidden from (2, 3).
+  auto walls = room();
+  walls.push_back({{4, 1}, {4, 5}});
+  const auto map = makeMap({{3.5, 2.8}, {5, 3.0}}, walls);
+  const ObservationModel model(map);
+  const Pose2 pose(2.0, 3.0, 0.0);
+  const std::vector<FloorPoint> seen = {point(pose.inverse() * Eigen::Vector2d(3.5, 2.8))};
+  const ViewEvaluation a = model.evaluate(seen, kViews, pose);
+  EXPECT_EQ(a.expected, 1) << "the hidden edge is not expected";
+  EXPECT_EQ(a.missed, 0);
+  // A point observed where the hidden edge stands cannot be explained by it, and costs.
+  std::vector<FloorPoint> through = seen;
+  through.push_back(point(pose.inverse() * Eigen::Vector2d(5, 3.0)));
+  const ViewEvaluation b = model.evaluate(through, kViews, pose);
+  EXPECT_EQ(b.matched, 1);
+  EXPECT_EQ(b.behind_wall, 1);
+  EXPECT_NEAR(b.log_likelihood - a.log_likelihood,
+              std::log(model.options().behind_wall_clutter_ratio), 1e-9);
+  EXPECT_TRUE(model.occluded(pose.translation(), Eigen::Vector2d(5, 3)));
+  EXPECT_FALSE(model.occluded(pose.translation(), Eigen::Vector2d(3.5, 3)));
+}
+
+TEST(ObservationModel, FreeSpaceRefusesWallSlabsAndTheOutside) {
+  // The room with a 0.9 m door in its south wall: the gap is closed for the outside test.
+  auto walls = room();
+  walls[0] = {{0, 0}, {4, 0}};
+  walls.push_back({{4.9, 0}, {10, 0}});
+  const auto map = makeMap({{4, 0}, {4.9, 0}}, walls);
+  const ObservationModel model(map);
+  EXPECT_TRUE(model.outsideKnown());
+  EXPECT_TRUE(model.isFree({5.0, 3.0}));
+  EXPECT_TRUE(model.isFree({4.45, 0.5}));
+  EXPECT_FALSE(model.isFree({5.0, 0.1})) << "inside the wall slab";
+  EXPECT_FALSE(model.isFree({5.0, -2.0})) << "outside the building";
+  EXPECT_FALSE(model.isFree({-0.5, 3.0})) << "outside the building";
+  EXPECT_FALSE(model.isFree({500.0, 3.0})) << "outside the grid";
+  const ViewEvaluation ev = model.evaluate({}, kViews, Pose2(5.0, -2.0, 0.0));
+  EXPECT_FALSE(ev.possible);
+  EXPECT_TRUE(std::isinf(ev.log_likelihood));
+  EXPECT_FALSE(model.motionAllowed({5.0, 3.0}, {5.0, -1.0}));
+  EXPECT_TRUE(model.motionAllowed({5.0, 3.0}, {6.0, 2.0}));
+  // A map whose walls do not close anything: no outside test, only the slabs.
+  const auto open = makeMap({{1, 1}}, {{{0, 0}, {10, 0}}});
+  const ObservationModel m2(open);
+  EXPECT_FALSE(m2.outsideKnown());
+  EXPECT_TRUE(m2.isFree({5.0, 1.0}));
+  EXPECT_TRUE(m2.isFree({5.0, -0.5}));
+  EXPECT_FALSE(m2.isFree({5.0, 0.05}));
+}
+
+TEST(ObservationModel, VanishingPointHeadingWeighsTheHeading) {
+  const auto map = makeMap({{4, 3.0}}, room());
+  const ObservationModel model(map);
+  HeadingObs h;
+  h.valid = true;
+  h.heading = 0.0;
+  h.variance = std::pow(deg2rad(0.3), 2);
+  const ViewEvaluation right = model.evaluate({}, {}, Pose2(5, 3, 0.0), h);
+  const ViewEvaluation turned = model.evaluate({}, {}, Pose2(5, 3, deg2rad(9)), h);
+  const ViewEvaluation manhattan = model.evaluate({}, {}, Pose2(5, 3, kPi / 2), h);
+  EXPECT_GT(right.log_likelihood - turned.log_likelihood, 5.0);
+  EXPECT_NEAR(right.log_likelihood, manhattan.log_likelihood, 1e-9) << "a quarter turn is alike";
+  EXPECT_NEAR(turned.heading_error, -deg2rad(9), 1e-9);
+  // The outlier floor: a wrong frame costs at most -log(heading_outlier_probability).
+  EXPECT_GT(turned.log_likelihood, std::log(model.options().heading_outlier_probability) - 1e-9);
+}
+
+TEST(ObservationModel, OptionsValidated) {
+  const auto map = makeMap({{4, 3.0}}, room());
+  auto expectBad = [&](ObservationModelOptions o, const char* field) {
+    try {
+      ObservationModel m(map, o);
+      FAIL() << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  ObservationModelOptions o;
+  o.detection_probability = 0.0;
+  expectBad(o, "detection_probability");
+  o = ObservationModelOptions();
+  o.clutter_density = std::nan("");
+  expectBad(o, "clutter_density");
+  o = ObservationModelOptions();
+  o.behind_wall_clutter_ratio = 0.0;
+  expectBad(o, "behind_wall_clutter_ratio");
+  o = ObservationModelOptions();
+  o.robot_radius = -0.1;
+  expectBad(o, "robot_radius");
+  EXPECT_THROW(ObservationModel(std::make_shared<GlobalMap>()), std::invalid_argument);
+}
