@@ -55,6 +55,8 @@ void LocalizerOptions::validate() const {
     throw std::invalid_argument("LocalizerOptions.ambiguous_posterior must be in [0, 1)");
   if (!(switch_posterior > 0.0 && switch_posterior <= 1.0))
     throw std::invalid_argument("LocalizerOptions.switch_posterior must be in (0, 1]");
+  if (!(commit_posterior > 0.0 && commit_posterior <= 1.0))
+    throw std::invalid_argument("LocalizerOptions.commit_posterior must be in (0, 1]");
   if (!(switch_posterior > ambiguous_posterior))
     throw std::invalid_argument(
         "LocalizerOptions.switch_posterior must be above ambiguous_posterior");
@@ -332,9 +334,9 @@ int Localizer::committable(LocalizationResult& r) {
   const double post = bank_.posterior(b);
   const unsigned confirm = h.id == committed_ ? 1u : opt_.global_confirm_cycles;
   std::ostringstream os;
-  if (post < opt_.switch_posterior)
-    os << bank_.size() << " places, the most likely at posterior " << post << " (switch_posterior "
-       << opt_.switch_posterior << "): gathering evidence";
+  if (post < opt_.commit_posterior)
+    os << bank_.size() << " places, the most likely at posterior " << post << " (commit_posterior "
+       << opt_.commit_posterior << "): gathering evidence";
   else if (h.good_in_row < confirm)
     os << "most likely place confirming (" << h.good_in_row << " of " << confirm << " cycles)";
   else if (h.matched_total < opt_.global_commit_points)
@@ -375,9 +377,14 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
   } else {
     ++diag_.dead_reckoning;
   }
-  // Kidnap check: other places found by a global search compete from now on.
+  // Kidnap check: other places found by a global search compete from now on. Periodically, and
+  // at once when the tracked place fails to register or explains less than
+  // min_explained_fraction of the view.
+  const PlaceHypothesis& cur = bank_.hypotheses()[c];
+  const bool poor =
+      (s.registered && !s.good) || cur.last.explainedFraction() < opt_.min_explained_fraction;
   if (opt_.kidnap_check && m.points.size() >= opt_.min_points &&
-      (++since_check_ >= opt_.global_check_period || (s.registered && !s.good))) {
+      (++since_check_ >= opt_.global_check_period || poor)) {
     since_check_ = 0;
     ++diag_.kidnap_checks;
     r.global_search_run = true;

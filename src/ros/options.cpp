@@ -87,6 +87,7 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   p.get("global_check_period", o.global_check_period);
   p.get("ambiguous_posterior", o.ambiguous_posterior);
   p.get("switch_posterior", o.switch_posterior);
+  p.get("commit_posterior", o.commit_posterior);
   p.get("min_explained_fraction", o.min_explained_fraction);
   // Observation model.
   p.get("detection_probability", o.model.detection_probability);

@@ -103,10 +103,11 @@ TEST(Localizer, KidnappedRecoveredWhenLost) {
   truth = Pose2(truth.x + 2.0, truth.y - 0.2, truth.theta);
   // Bad cycles (the view no longer fits) make it lost after lost_after of them in a row; the
   // widened or global search of that cycle finds the pose. A marginal cycle in between (the
-  // shifted view happens to score just above lost_score) restarts the count, so allow twice.
+  // shifted view happens to score just above lost_score) restarts the count, so allow three
+  // times.
   bool recovered = false;
   // A global search's result is confirmed over global_confirm_cycles cycles before it commits.
-  const int limit = 3 + 2 * static_cast<int>(loc.options().lost_after) +
+  const int limit = 3 + 3 * static_cast<int>(loc.options().lost_after) +
                     static_cast<int>(loc.options().global_confirm_cycles);
   for (int k = 3; k < limit && !recovered; ++k) {
     const auto r = loc.update(mature(map, truth, k, rng, true, vo), odom);
@@ -433,7 +434,7 @@ TEST(Localizer, ValidateNamesNestedField) {
   p.lost_score = 2;
   EXPECT_THROW(p.validate(), std::invalid_argument);
   LocalizerOptions q;
-  q.switch_posterior = 0.005;  // below ambiguous_posterior
+  q.switch_posterior = 0.0005;  // below ambiguous_posterior
   EXPECT_THROW(q.validate(), std::invalid_argument);
   q = LocalizerOptions();
   q.model.detection_probability = 1.0;

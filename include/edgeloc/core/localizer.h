@@ -81,14 +81,19 @@ struct LocalizerOptions {
   /// ... and had a good registration on this many cycles in a row [cycles].
   unsigned global_confirm_cycles = 3;
   /// Kidnap check while tracking: the mature map is searched globally every
-  /// global_check_period cycles (and after each bad cycle); the distinct places found enter the
+  /// global_check_period cycles (and when the tracked place registers badly or explains less
+  /// than min_explained_fraction of the view); the distinct places found enter the
   /// hypothesis bank under the kidnap prior and compete with the tracked one over the views.
   bool kidnap_check = true;
   unsigned global_check_period = 10;  ///< [cycles]
   /// A rival place at least this probable (posterior) makes the state Ambiguous [0, 1).
-  double ambiguous_posterior = 0.01;
-  /// A search commits to, and a rival replaces the tracked place at, this posterior (0, 1].
-  double switch_posterior = 0.99;
+  double ambiguous_posterior = 0.001;
+  /// A rival replaces the tracked place at this posterior (0, 1]: leaving a place that still
+  /// registers needs more evidence than ending a search.
+  double switch_posterior = 0.999;
+  /// A search (global, lost, vague initial pose) commits to its most likely place at this
+  /// posterior (0, 1].
+  double commit_posterior = 0.99;
   /// A pose committed or switched to must explain at least this fraction of the view's points
   /// (model check: with 10-25 % clutter the right place explains most) [0, 1].
   double min_explained_fraction = 0.5;
