@@ -61,10 +61,10 @@ merge_distance: 0.25         # [m] closer places are one (within the registratio
 evidence_distance: 0.5       # [m] of travel per independent view
 evidence_turn: 0.5236        # [rad] (30 deg) of turn per independent view
 min_evidence_weight: 0.05    # standing still: new images of the same view
-merged_view_weight: 0.3333   # a merged standstill head sweep (replaces the weights)
+merged_view_weight: 1.0      # at most, a merged standstill view: min_evidence_weight per cycle + pan range / evidence_turn
 ambiguous_posterior: 0.001   # a rival this probable: state ambiguous, covariance covers it
 switch_posterior: 0.999      # a rival replaces the tracked place at this posterior
-commit_posterior: 0.99       # a search (global, lost, vague initial pose) commits at this
+commit_posterior: 0.999      # a search (global, lost, vague initial pose) commits at this
 min_explained_fraction: 0.5  # ... and only if it explains this fraction of the view's points
 
 # Global search at a standstill: successive mature maps are merged into one view (a head sweep
@@ -75,7 +75,7 @@ sweep_max_turn: 0.0087       # [rad]
 # A search's bank is searched afresh when the mature map has grown this many times.
 research_growth: 1.5
 global_commit_points: 12     # a search commits only after its place explained this many points
-global_confirm_cycles: 3     # and had a good registration on this many cycles in a row
+global_confirm_cycles: 3     # and was the most likely place on this many cycles in a row
 
 # Kidnap check while tracking: a global search every global_check_period cycles (and when the
 # tracked place registers badly or explains less than min_explained_fraction of the view); the

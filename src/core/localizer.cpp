@@ -3,8 +3,6 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -216,8 +214,8 @@ Localizer::Step Localizer::refine(PlaceHypothesis& h, const MatureMap& m, bool g
 Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool gate_heading,
                                    bool accumulate) {
   Step committed_step;
-  const double weight = accumulate ? bank_.evidenceWeight(last_odom_.inverse() * odom)
-                                   : bank_.options().merged_view_weight;
+  const double weight =
+      accumulate ? bank_.evidenceWeight(last_odom_.inverse() * odom) : mergedViewWeight();
   for (auto& h : bank_.hypotheses()) {
     const Eigen::Vector2d from = h.track.pose().translation();
     h.track.predict(odom, opt_.tracker);
@@ -245,7 +243,11 @@ Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool g
       const double ll = weight * ev.log_likelihood;
       h.log_weight = accumulate ? h.log_weight + ll : ll;
     }
-    h.matched_total = accumulate ? h.matched_total + ev.matched : ev.matched;
+    // Independent evidence: a point seen again from 3 cm further on is not a new point.
+    h.matched_total = accumulate ? h.matched_total + weight * ev.matched : ev.matched;
+    if (ev.points > 0)
+      h.explained =
+          h.age > 1 ? 0.7 * h.explained + 0.3 * ev.explainedFraction() : ev.explainedFraction();
     if (s.registered) {
       h.last_score = s.reg.score;
       if (s.good && ev.possible) {
@@ -259,7 +261,27 @@ Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool g
     if (mine) committed_step = s;
   }
   bank_.normalize(committed_);
+  const int best = bank_.best();
+  for (std::size_t i = 0; i < bank_.size(); ++i) {
+    PlaceHypothesis& h = bank_.hypotheses()[i];
+    h.best_in_row = static_cast<int>(i) == best ? h.best_in_row + 1 : 0;
+  }
   return committed_step;
+}
+
+double Localizer::mergedViewWeight() const {
+  // As much as the standstill is new: min_evidence_weight per cycle standing, plus the pan
+  // range the views cover (a head sweep shows new parts of the building) per evidence_turn.
+  const HypothesisBankOptions& o = bank_.options();
+  double lo = 0.0, hi = 0.0;
+  for (std::size_t i = 0; i < sweep_views_.size(); ++i) {
+    const double d = angleDiff(sweep_views_[i].yaw, sweep_views_.front().yaw);
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  const double w =
+      o.min_evidence_weight * static_cast<double>(sweep_cycles_) + (hi - lo) / o.evidence_turn;
+  return std::clamp(w, o.min_evidence_weight, o.merged_view_weight);
 }
 
 void Localizer::seed(const MatureMap& m, const Pose2& odom, const SearchRegion* region,
@@ -327,7 +349,7 @@ void Localizer::publish(const PlaceHypothesis& h, const Step& s, const Pose2& od
   }
 }
 
-int Localizer::committable(LocalizationResult& r) {
+int Localizer::committable(const MatureMap& current, LocalizationResult& r) {
   const int b = bank_.best();
   if (b < 0) return -1;
   const PlaceHypothesis& h = bank_.hypotheses()[b];
@@ -337,13 +359,15 @@ int Localizer::committable(LocalizationResult& r) {
   if (post < opt_.commit_posterior)
     os << bank_.size() << " places, the most likely at posterior " << post << " (commit_posterior "
        << opt_.commit_posterior << "): gathering evidence";
-  else if (h.good_in_row < confirm)
-    os << "most likely place confirming (" << h.good_in_row << " of " << confirm << " cycles)";
+  else if (h.best_in_row < confirm)
+    os << "most likely place confirming (" << h.best_in_row << " of " << confirm << " cycles)";
   else if (h.matched_total < opt_.global_commit_points)
     os << "most likely place explains only " << h.matched_total
        << " points so far (global_commit_points " << opt_.global_commit_points << ")";
-  else if (h.last.explainedFraction() < opt_.min_explained_fraction) {
-    os << "most likely place explains only " << h.last.matched << " of " << h.last.points
+  else if (const ViewEvaluation now = model_->evaluate(current, h.track.pose());
+           now.explainedFraction() < opt_.min_explained_fraction) {
+    // On this cycle's mature map (a merged standstill view keeps every stray point).
+    os << "most likely place explains only " << now.matched << " of " << now.points
        << " points (min_explained_fraction " << opt_.min_explained_fraction << ")";
     ++diag_.commits_refused;
   } else {
@@ -392,33 +416,17 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
     bank_.normalize(committed_);
     c = bank_.find(committed_);
   }
-  if (const char* dbg = std::getenv("EDGELOC_DEBUG"); dbg && std::string(dbg) == "2")
-    for (const auto& hh : bank_.hypotheses())
-      if (hh.log_weight > -8)
-        std::fprintf(stderr,
-                     "CYC t=%.2f id=%u w=%.2f pose=(%.2f,%.2f,%.1f) pts=%d matched=%d "
-                     "expected=%d missed=%d behind=%d ll=%.2f herr=%.2f %s\n",
-                     m.stamp, hh.id, hh.log_weight, hh.track.pose().x, hh.track.pose().y,
-                     rad2deg(hh.track.pose().theta), hh.last.points, hh.last.matched,
-                     hh.last.expected, hh.last.missed, hh.last.behind_wall, hh.last.log_likelihood,
-                     rad2deg(hh.last.heading_error), hh.id == committed_ ? "COMMITTED" : "");
   // Another place clearly more likely over the views so far: it replaces the tracked one.
   const int b = bank_.best();
   if (b != c && b >= 0) {
     const PlaceHypothesis& w = bank_.hypotheses()[b];
-    if (bank_.posterior(b) >= opt_.switch_posterior && w.good_in_row >= 1 &&
-        w.last.explainedFraction() >= opt_.min_explained_fraction) {
+    // A place that still explains the views is not left on likelihood alone (a surveyed map's
+    // errors are the same at every view of a stretch): the state stays ambiguous, with a
+    // covariance that covers the rival, until the tracked place fails to explain them.
+    const bool failing = bank_.hypotheses()[c].explained < opt_.min_explained_fraction;
+    if (bank_.posterior(b) >= opt_.switch_posterior && w.good_in_row >= 1 && failing &&
+        w.explained >= opt_.min_explained_fraction) {
       const Pose2 old = bank_.hypotheses()[c].track.pose();
-      if (std::getenv("EDGELOC_DEBUG")) {
-        for (const auto& hh : bank_.hypotheses())
-          std::fprintf(stderr,
-                       "DBG t=%.2f id=%u w=%.2f pose=(%.2f,%.2f,%.1f) pts=%d matched=%d "
-                       "expected=%d missed=%d behind=%d ll=%.2f age=%u %s\n",
-                       m.stamp, hh.id, hh.log_weight, hh.track.pose().x, hh.track.pose().y,
-                       rad2deg(hh.track.pose().theta), hh.last.points, hh.last.matched,
-                       hh.last.expected, hh.last.missed, hh.last.behind_wall,
-                       hh.last.log_likelihood, hh.age, hh.id == committed_ ? "COMMITTED" : "");
-      }
       committed_ = w.id;
       std::ostringstream os;
       os << "kidnap detected: a place "
@@ -483,10 +491,12 @@ void Localizer::onSearching(const MatureMap& mature, const Pose2& odom, Localiza
   const bool standing = sweep_valid_ && std::hypot(since.x, since.y) < opt_.sweep_max_travel &&
                         std::abs(since.theta) < opt_.sweep_max_turn;
   if (standing && opt_.sweep_merge) {
+    ++sweep_cycles_;
     sweep_points_ = fusePointSets({sweep_points_, mature.points}, MapFuserOptions());
     sweep_views_.insert(sweep_views_.end(), mature.views.begin(), mature.views.end());
     if (sweep_views_.size() > 48) sweep_views_.erase(sweep_views_.begin(), sweep_views_.end() - 48);
   } else {
+    sweep_cycles_ = 1;
     sweep_points_ = mature.points;
     sweep_views_ = mature.views;
   }
@@ -536,7 +546,7 @@ void Localizer::onSearching(const MatureMap& mature, const Pose2& odom, Localiza
   // Standing, the merged view holds all the evidence: it replaces the weights.
   advance(m, odom, false, !merged);
   r.hypotheses = static_cast<int>(bank_.size());
-  const int b = committable(r);
+  const int b = committable(mature, r);
   if (b < 0) {
     r.state = state_;
     r.ambiguous = bank_.size() > 1;

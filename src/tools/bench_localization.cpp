@@ -126,6 +126,9 @@ SweepStats sweepRun(const GlobalMap& map, int starts, std::mt19937& rng) {
         p.cov = R * p.cov * R.transpose();
         lm.points.push_back(p);
       }
+      ViewCone cone = synthetic::viewCone(vo);  // what the camera could see, in base_link
+      cone.yaw = pan;
+      lm.views.push_back(cone);
       HeadingObs h;
       h.stamp = lm.stamp;
       h.valid = true;
@@ -181,6 +184,7 @@ MultiStats multiCycle(const GlobalMap& map, int starts, int max_cycles, std::mt1
       MatureMap m;
       m.stamp = k;
       m.points = synthetic::view(map, truth, vo, rng);
+      m.views.assign(2, synthetic::viewCone(vo));
       m.heading.valid = true;
       m.heading.heading = wrapToManhattan(truth.theta + hn(rng));
       const LocalizationResult r = loc.update(m, odom);

@@ -107,8 +107,10 @@ TEST(Localizer, KidnappedRecoveredWhenLost) {
   // times.
   bool recovered = false;
   // A global search's result is confirmed over global_confirm_cycles cycles before it commits.
+  // Standing, the search then gathers evidence for up to 1 / min_evidence_weight cycles.
   const int limit = 3 + 3 * static_cast<int>(loc.options().lost_after) +
-                    static_cast<int>(loc.options().global_confirm_cycles);
+                    static_cast<int>(loc.options().global_confirm_cycles) +
+                    static_cast<int>(std::ceil(1.0 / loc.options().hypotheses.min_evidence_weight));
   for (int k = 3; k < limit && !recovered; ++k) {
     const auto r = loc.update(mature(map, truth, k, rng, true, vo), odom);
     recovered = r.pose_valid && r.state == LocalizerState::Tracking && err(r.pose, truth) < 0.1;
@@ -270,7 +272,11 @@ TEST(Localizer, WaitsWithoutGlobalOnStartAndHonoursRequests) {
   EXPECT_EQ(r.state, LocalizerState::WaitingForInitialPose);
   EXPECT_FALSE(r.pose_valid);
   loc.requestGlobalLocalization();
-  for (unsigned k = 0; k < o.global_confirm_cycles; ++k)
+  // Standing with a fixed head, each new mature map is little new evidence: the search commits
+  // once the standstill has gathered enough (at most 1 / min_evidence_weight cycles).
+  const int most = static_cast<int>(std::ceil(1.0 / o.hypotheses.min_evidence_weight)) +
+                   static_cast<int>(o.global_confirm_cycles);
+  for (int k = 0; k < most && r.state != LocalizerState::Tracking; ++k)
     r = loc.update(mature(map, truth, 1.0 + k, rng, true, vo), Pose2());
   EXPECT_EQ(r.state, LocalizerState::Tracking) << r.message;
   EXPECT_LT(err(r.pose, truth), 0.1);

@@ -38,9 +38,11 @@ struct HypothesisBankOptions {
   double evidence_distance = 0.5;        ///< [m] of travel per independent view, > 0
   double evidence_turn = deg2rad(30.0);  ///< [rad] of turn per independent view, > 0
   double min_evidence_weight = 0.05;     ///< standing still (new images, same view) (0, 1]
-  /// Weight of a merged standstill view (a head sweep), which holds all the evidence of the
-  /// standstill and replaces the weights instead of adding to them (0, 1].
-  double merged_view_weight = 1.0 / 3.0;
+  /// The most a merged standstill view (a head sweep) may weigh; it holds all the evidence of
+  /// the standstill and replaces the weights instead of adding to them. It weighs
+  /// min_evidence_weight per cycle standing plus its pan range / evidence_turn, up to this
+  /// (0, 1].
+  double merged_view_weight = 1.0;
   /// Closer hypotheses are one place [m], > 0: within the registration's window (0.3 m), where
   /// their registrations converge anyway.
   double merge_distance = 0.25;
@@ -56,9 +58,12 @@ struct PlaceHypothesis {
   unsigned age = 0;         ///< cycles weighed
   unsigned bad_in_row = 0;  ///< cycles in a row without a good registration
   unsigned good_in_row = 0;
-  double matched_total = 0.0;  ///< points explained over its cycles
-  double last_score = 0.0;     ///< the last registration's normalised score
-  ViewEvaluation last;         ///< the last view's evaluation
+  unsigned best_in_row = 0;    ///< cycles in a row as the most likely place
+  double matched_total = 0.0;  ///< points explained over its cycles (evidence-weighted)
+  /// Running mean (weight 0.3 on the newest) of the fraction of each view's points explained.
+  double explained = 1.0;
+  double last_score = 0.0;  ///< the last registration's normalised score
+  ViewEvaluation last;      ///< the last view's evaluation
 };
 
 /// Where a hypothesis stands against the others.

@@ -76,9 +76,11 @@ struct LocalizerOptions {
   double sweep_max_travel = 0.01;        ///< [m]
   double sweep_max_turn = deg2rad(0.5);  ///< [rad]
   /// A search commits only when its most likely hypothesis has explained at least this many
-  /// points over the cycles it was followed (one narrow view of a few edges is not enough).
+  /// points over the cycles it was followed, each view's count weighted by its evidence weight
+  /// (HypothesisBankOptions::evidence_distance; a merged standstill view counts as it is): one
+  /// narrow view of a few edges, seen again and again, is not enough.
   unsigned global_commit_points = 12;
-  /// ... and had a good registration on this many cycles in a row [cycles].
+  /// ... and was the most likely place on this many cycles in a row [cycles].
   unsigned global_confirm_cycles = 3;
   /// Kidnap check while tracking: the mature map is searched globally every
   /// global_check_period cycles (and when the tracked place registers badly or explains less
@@ -88,12 +90,13 @@ struct LocalizerOptions {
   unsigned global_check_period = 10;  ///< [cycles]
   /// A rival place at least this probable (posterior) makes the state Ambiguous [0, 1).
   double ambiguous_posterior = 0.001;
-  /// A rival replaces the tracked place at this posterior (0, 1]: leaving a place that still
-  /// registers needs more evidence than ending a search.
+  /// A rival replaces the tracked place at this posterior (0, 1], and only once the tracked
+  /// place explains less than min_explained_fraction of the views (running mean): leaving a
+  /// place that still explains them needs more than likelihood (until then: Ambiguous).
   double switch_posterior = 0.999;
   /// A search (global, lost, vague initial pose) commits to its most likely place at this
   /// posterior (0, 1].
-  double commit_posterior = 0.99;
+  double commit_posterior = 0.999;
   /// A pose committed or switched to must explain at least this fraction of the view's points
   /// (model check: with 10-25 % clutter the right place explains most) [0, 1].
   double min_explained_fraction = 0.5;
@@ -206,9 +209,9 @@ class Localizer {
   void seed(const MatureMap& m, const Pose2& odom, const SearchRegion* region, double log_weight);
   void onTracking(const MatureMap& m, const Pose2& odom, LocalizationResult& r);
   void onSearching(const MatureMap& m, const Pose2& odom, LocalizationResult& r);
-  /// A hypothesis that may be committed to: most likely by switch_posterior, confirmed, and
-  /// explaining the view. -1 when none.
-  int committable(LocalizationResult& r);
+  /// A hypothesis that may be committed to: most likely by commit_posterior, confirmed, and
+  /// explaining this cycle's mature map `current`. -1 when none.
+  int committable(const MatureMap& current, LocalizationResult& r);
   void publish(const PlaceHypothesis& h, const Step& s, const Pose2& odom, LocalizationResult& r,
                bool jump);
   void enterSearch(LocalizerState s);
@@ -236,6 +239,9 @@ class Localizer {
   Pose2 sweep_odom_;
   std::vector<FloorPoint> sweep_points_;  ///< the merged view of a standstill search
   std::vector<ViewCone> sweep_views_;
+  unsigned sweep_cycles_ = 0;  ///< mature maps merged into the standstill view
+  /// Evidence weight of the merged standstill view (see HypothesisBankOptions).
+  double mergedViewWeight() const;
 };
 
 }  // namespace edgeloc
