@@ -27,6 +27,24 @@ if(TARGET simulate)
   edgeloc_test_bag(office_l_short office_l short)
   edgeloc_test_bag(mmw4f_hallway_people mmw4f hallway_people)
 
+  # Surveyed maps: the map as a real building plan gives it (1 cm survey noise, 5 % of the edges
+  # missing, 5 % spurious ones), made from the world at test-build time by make_map.
+  set(EDGELOC_TEST_MAPS ${CMAKE_BINARY_DIR}/test_maps)
+  file(MAKE_DIRECTORY ${EDGELOC_TEST_MAPS})
+  function(edgeloc_surveyed_map name site seed)
+    set(out ${EDGELOC_TEST_MAPS}/${name}.yaml)
+    add_custom_command(OUTPUT ${out}
+      COMMAND ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/make_map
+              --world ${CMAKE_CURRENT_SOURCE_DIR}/maps/${site}/world.yaml --out ${out}
+              --survey-noise 0.01 --missing 0.05 --extra 0.05 --seed ${seed}
+      DEPENDS make_map ${CMAKE_CURRENT_SOURCE_DIR}/maps/${site}/world.yaml
+      COMMENT "Surveyed test map ${name} (${site}, seed ${seed})")
+    add_custom_target(edgeloc_map_${name} DEPENDS ${out})
+    add_dependencies(tests edgeloc_map_${name})
+  endfunction()
+  edgeloc_surveyed_map(mmw4f_surveyed_s1 mmw4f 1)
+  edgeloc_surveyed_map(mmw4f_surveyed_s2 mmw4f 2)
+
   set(deps edgeloc_nodelets pose_checker_node perception_checker_node)
   add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_short)
@@ -52,6 +70,13 @@ if(TARGET simulate)
   add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_hallway_people.bag
     label:=hallway_people max_position_error:=0.08 check_perception:=false
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_hallway_people)
+
+  # The rectangle through the nodelets on a surveyed map (issue "Localization integrity"): every
+  # pose within 15 cm and its own covariance.
+  add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_rectangle.bag
+    label:=rectangle_surveyed map:=${EDGELOC_TEST_MAPS}/mmw4f_surveyed_s1.yaml initial_x:=11.1
+    initial_y:=0.65 max_position_error:=0.15 max_heading_error:=0.07 check_perception:=false
+    DEPENDENCIES ${deps} edgeloc_bag_mmw4f_rectangle edgeloc_map_mmw4f_surveyed_s1)
 
   # The second site through the nodelets: office_l's short run (known start), every pose and its
   # covariance (its perception figures are in docs/benchmarks.md; 85 % precision there).
@@ -82,6 +107,12 @@ if(TARGET simulate)
     --initial 1.0,0.9,0 -- --min-poses 20)
   edgeloc_offline_test(kidnap mmw4f_kidnap -- --settle-time 8 --excuse-start 36 --excuse-duration 1
     --max-position-error 0.15 --max-heading-error 0.05 --min-poses 10)
+  # The hallway with people on two surveyed maps (seed 2 is the one where a look-alike place 3 m
+  # ahead explains the views better for 2 s): every pose within 15 cm and its covariance.
+  edgeloc_offline_test(hallway_surveyed_s1 mmw4f_hallway_people --initial 1.0,1.0,0
+    --map ${EDGELOC_TEST_MAPS}/mmw4f_surveyed_s1.yaml -- --max-position-error 0.15 --min-poses 20)
+  edgeloc_offline_test(hallway_surveyed_s2 mmw4f_hallway_people --initial 1.0,1.0,0
+    --map ${EDGELOC_TEST_MAPS}/mmw4f_surveyed_s2.yaml -- --max-position-error 0.15 --min-poses 20)
 endif()
 
 # roslaunch's check of every shipped launch file (and the parameter files they load).
