@@ -21,6 +21,7 @@
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -82,10 +83,17 @@ class LocalizationNodelet : public nodelet::Nodelet {
                                                     << " vertical edges, " << map_.walls.size()
                                                     << " walls");
     if (initial_known) {
+      // The pose holds where the robot stood when the stack started: it is applied with the
+      // first odometry seen (the tf timer looks for it), so that motion before the first mature
+      // map (cameras that start late while the robot drives) is not lost.
       Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
       cov(0, 0) = cov(1, 1) = istd_xy * istd_xy;
       cov(2, 2) = istd_yaw * istd_yaw;
-      localizer_->setInitialPose(Pose2(ix, iy, iyaw), cov);
+      const Pose2 p0(ix, iy, iyaw);
+      localizer_->setInitialPose(p0, cov);  // validates it (throws on NaN)
+      param_initial_pending_ = true;
+      param_initial_pose_ = p0;
+      param_initial_cov_ = cov;
     }
 
     tf_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(tf_buffer));
@@ -198,6 +206,11 @@ class LocalizationNodelet : public nodelet::Nodelet {
       problems_.report("tf", std::string("tf lookup failed: ") + e.what());
       return;
     }
+    if (param_initial_pending_) {
+      param_initial_pending_ = false;
+      if (first_odom_known_)
+        localizer_->setInitialPose(param_initial_pose_, param_initial_cov_, first_odom_);
+    }
     const ros::WallTime w0 = ros::WallTime::now();
     const LocalizationResult r = localizer_->update(ros_conv::fromMsg(*m), odom_T_base);
     last_cycle_ms_ = (ros::WallTime::now() - w0).toSec() * 1e3;
@@ -238,6 +251,15 @@ class LocalizationNodelet : public nodelet::Nodelet {
 
   void onTfTimer(const ros::TimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (param_initial_pending_ && !first_odom_known_) {
+      try {
+        first_odom_ = ros_conv::pose2FromTransform(
+            tf_->lookupTransform(odom_frame_, base_frame_, ros::Time(0)).transform);
+        first_odom_known_ = std::isfinite(first_odom_.x) && std::isfinite(first_odom_.y) &&
+                            std::isfinite(first_odom_.theta);
+      } catch (const tf2::TransformException&) {
+      }
+    }
     // While lost or searching the last correction is no longer vouched for: it is not
     // re-broadcast as if valid (the diagnostics say why).
     const bool valid =
@@ -392,6 +414,10 @@ class LocalizationNodelet : public nodelet::Nodelet {
   ros::WallTimer diag_timer_;
   nav_msgs::Path path_;
   bool have_correction_ = false;
+  // The initial pose from parameters, applied with the first odometry seen.
+  bool param_initial_pending_ = false, first_odom_known_ = false;
+  Pose2 param_initial_pose_, first_odom_;
+  Eigen::Matrix3d param_initial_cov_ = Eigen::Matrix3d::Identity();
   Pose2 map_to_odom_;
   ros::WallTime last_correction_wall_;
   LocalizationResult last_result_;

@@ -73,9 +73,8 @@ if(TARGET simulate)
 
   # The rectangle through the nodelets on a surveyed map (issue "Localization integrity"): every
   # pose within 15 cm and its own covariance.
-  add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_rectangle.bag
-    label:=rectangle_surveyed map:=${EDGELOC_TEST_MAPS}/mmw4f_surveyed_s1.yaml initial_x:=11.1
-    initial_y:=0.65 max_position_error:=0.15 max_heading_error:=0.07 check_perception:=false
+  add_rostest(test/rostest/stack_surveyed.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_rectangle.bag
+    map:=${EDGELOC_TEST_MAPS}/mmw4f_surveyed_s1.yaml
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_rectangle edgeloc_map_mmw4f_surveyed_s1)
 
   # The second site through the nodelets: office_l's short run (known start), every pose and its
