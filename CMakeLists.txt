@@ -80,12 +80,22 @@ if(EDGELOC_NODELET_SRCS)
 endif()
 
 file(GLOB EDGELOC_TOOL_SRCS CONFIGURE_DEPENDS src/tools/*.cpp)
+# bench_integrity has its own block below.
+list(REMOVE_ITEM EDGELOC_TOOL_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/bench_integrity.cpp)
 foreach(src ${EDGELOC_TOOL_SRCS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
 endforeach()
+
+# ---------------------------------------------------------------------------------------------
+# bench_integrity: the localization-integrity benchmark (issue 12). It drives simulate, make_map
+# and localize_bag as subprocesses and scores their result bags with core/integrity_metrics.
+add_executable(bench_integrity src/tools/bench_integrity.cpp)
+target_link_libraries(bench_integrity edgeloc_ros ${EDGELOC_SIM_LIB})
+set_target_properties(bench_integrity PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
+# ---------------------------------------------------------------------------------------------
 
 # Python helpers (plots, headless screenshots) are installed next to the tools for rosrun.
 file(GLOB EDGELOC_SCRIPTS CONFIGURE_DEPENDS scripts/*.py)
