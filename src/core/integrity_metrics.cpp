@@ -67,6 +67,13 @@ std::string lower(std::string s) {
   return s;
 }
 
+// A lost episode that began and ended within one cycle (the Localizer's messages).
+bool namesRecovery(const std::string& message) {
+  const std::string m = lower(message);
+  return m.find("widened search found") != std::string::npos ||
+         (m.rfind("lost:", 0) == 0 && m.find("recovered") != std::string::npos);
+}
+
 bool namesSwitch(const std::string& message) {
   const std::string m = lower(message);
   return m.find("kidnap detected") != std::string::npos ||
@@ -131,6 +138,7 @@ IntegrityResult computeIntegrity(const Trajectory2& truth_in, const std::vector<
 
   IntegrityResult r;
   r.truth_kidnaps = kidnaps;
+  r.start_time = truth.front().t;
   r.cycles = cycles.size();
   r.poses = poses.size();
 
@@ -232,7 +240,10 @@ IntegrityResult computeIntegrity(const Trajectory2& truth_in, const std::vector<
           jump = poseDistance(a * odom_T_base, poses[pi].pose) > o.switch_jump_distance ||
                  std::abs(angleDiff(b.theta, a.theta)) > o.switch_jump_angle;
         }
-        if (jump || namesSwitch(c.message)) {
+        if (namesRecovery(c.message)) {
+          event = true;
+          e.kind = IntegrityEventKind::Recovery;
+        } else if (jump || namesSwitch(c.message)) {
           event = true;
           e.kind = IntegrityEventKind::Switch;
         }
@@ -331,15 +342,16 @@ std::string integrityJson(const IntegrityResult& r) {
      << ", \"time_to_first_fix_s\": " << jsonNumber(r.time_to_first_fix)
      << ", \"truth_kidnaps_s\": [";
   for (std::size_t i = 0; i < r.truth_kidnaps.size(); ++i)
-    os << (i ? ", " : "") << jsonNumber(r.truth_kidnaps[i]);
+    os << (i ? ", " : "") << jsonNumber(r.truth_kidnaps[i] - r.start_time);
   os << "], \"kidnap_recovery_s\": [";
   for (std::size_t i = 0; i < r.kidnap_recovery.size(); ++i)
     os << (i ? ", " : "") << jsonNumber(r.kidnap_recovery[i]);
   os << "], \"events\": [";
   for (std::size_t i = 0; i < r.events.size(); ++i) {
     const IntegrityEvent& e = r.events[i];
-    os << (i ? ", " : "") << "{\"t\": " << jsonNumber(e.t) << ", \"kind\": \"" << toString(e.kind)
-       << "\", \"from\": " << jsonString(e.from_state) << ", \"error_m\": " << jsonNumber(e.error)
+    os << (i ? ", " : "") << "{\"t_s\": " << jsonNumber(e.t - r.start_time) << ", \"kind\": \""
+       << toString(e.kind) << "\", \"from\": " << jsonString(e.from_state)
+       << ", \"error_m\": " << jsonNumber(e.error)
        << ", \"wrong\": " << (e.wrong ? "true" : "false")
        << ", \"near_kidnap\": " << (e.near_kidnap ? "true" : "false");
     if (e.has_pose)

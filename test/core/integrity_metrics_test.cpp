@@ -218,3 +218,24 @@ TEST(IntegrityMetrics, OptionsValidated) {
   EXPECT_THROW(o.validate(), std::invalid_argument);
   EXPECT_THROW(computeIntegrity({{0.0, Pose2()}}, {}, {}, {}), std::invalid_argument);
 }
+
+TEST(IntegrityMetrics, LostAndRecoveredWithinOneCycleIsARecovery) {
+  std::vector<IntegrityCycle> c;
+  std::vector<IntegrityPose> p;
+  perfectRun(4.0, &c, &p);
+  // Tracking 1 m off until t = 2, then "lost" and a widened search within the same cycle puts
+  // the pose back (map -> odom jumps by 1.2 m): a recovery, not a (false) kidnap.
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (c[i].t < 1.95) {
+      p[i].pose.y = 1.2;
+      p[i].map_to_odom = Pose2(0, 1.2, 0);
+    }
+  c[19].message = "widened search found the pose";
+  const IntegrityResult r = computeIntegrity(straightTruth(4.0), {}, c, p);
+  EXPECT_EQ(r.switches, 0u);
+  EXPECT_EQ(r.false_kidnaps, 0u);
+  ASSERT_EQ(r.recoveries, 1u);
+  EXPECT_NEAR(r.events[0].t, 2.0, 1e-9);
+  EXPECT_EQ(r.wrong_commits, 0u);
+  EXPECT_NE(integrityJson(r).find("\"kind\": \"recovery\""), std::string::npos);
+}

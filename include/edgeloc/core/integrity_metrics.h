@@ -9,10 +9,12 @@
 //   is more than wrong_pose_error from the truth. Every other state ("ambiguous", "lost",
 //   "global_search", ...) is not tracking and does not count.
 // * events, from consecutive cycles: a commit (into "tracking" from any state other than
-//   "tracking" and "lost"), a recovery (from "lost" into "tracking"), a switch ("tracking" to
-//   "tracking" with a message naming a kidnap or switch, or map -> odom jumping by more than
-//   switch_jump_distance / switch_jump_angle between consecutive published cycles). The first
-//   cycle of a run starts no event (a known initial pose).
+//   "tracking" and "lost"), a recovery (from "lost" into "tracking", or "tracking" to
+//   "tracking" with a message saying a lost episode ended within the cycle: "widened search
+//   found", "lost: ... recovered"), a switch (any other "tracking" to "tracking" with a
+//   message naming a kidnap or switch, or map -> odom jumping by more than
+//   switch_jump_distance / switch_jump_angle at the robot between consecutive published
+//   cycles). The first cycle of a run starts no event (a known initial pose).
 // * wrong commit: a commit, recovery or switch whose pose is more than commit_error from truth.
 // * false kidnap: a switch with no ground-truth kidnap in [k - kidnap_window_before,
 //   k + kidnap_window_after].
@@ -106,6 +108,7 @@ struct IntegrityResult {
   std::size_t lost_cycles = 0;          ///< poses with error > lost_threshold
   /// From the first truth stamp to the first published pose closer than fix_error [s]; NaN: none.
   double time_to_first_fix = std::numeric_limits<double>::quiet_NaN();
+  double start_time = 0.0;            ///< first truth stamp; the JSON gives times from it [s]
   std::vector<double> truth_kidnaps;  ///< times of ground-truth kidnaps [s]
   /// Per truth kidnap: time to the first "tracking" pose closer than fix_error after it [s]
   /// (NaN: never).
