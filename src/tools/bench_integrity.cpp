@@ -67,6 +67,7 @@ struct Args {
   int seeds = 2, jobs = 1;
   long max_frames = -1;
   bool json = false, keep = false, list = false, per_run = false;
+  std::string json_out;  ///< also write the JSON object here
 };
 
 void usage() {
@@ -94,7 +95,8 @@ void usage() {
       "  --per-run          also print one row per run\n"
       "  --keep             keep the result bags (cache/runs/...) after scoring\n"
       "  --list             print the runs that would be made and exit\n"
-      "  --json             print one JSON object (runs, scenario cells, cells)");
+      "  --json             print one JSON object (runs, scenario cells, cells)\n"
+      "  --json-out FILE    write that JSON object to FILE as well (with the tables printed)");
 }
 
 std::vector<std::string> splitList(const std::string& v) {
@@ -136,6 +138,8 @@ bool parse(int argc, char** argv, Args* a) {
       a->params = optionValue(argc, argv, i);
     } else if (k == "--json") {
       a->json = true;
+    } else if (k == "--json-out") {
+      a->json_out = optionValue(argc, argv, i);
     } else if (k == "--keep") {
       a->keep = true;
     } else if (k == "--list") {
@@ -555,7 +559,7 @@ int main(int argc, char** argv) {
       }
     }
 
-    if (a.json) {
+    if (a.json || !a.json_out.empty()) {
       std::ostringstream os;
       os << "{\"runs\": [";
       for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -585,8 +589,15 @@ int main(int argc, char** argv) {
       }
       os << "}, \"total_wall_s\": " << total_s
          << ", \"localize_wall_s_mean\": " << (wall_n ? wall_sum / wall_n : 0.0) << "}";
-      std::printf("%s\n", os.str().c_str());
-      return 0;
+      if (!a.json_out.empty()) {
+        std::ofstream f(a.json_out);
+        f << os.str() << "\n";
+        if (!f) throw std::runtime_error(a.json_out + ": cannot write");
+      }
+      if (a.json) {
+        std::printf("%s\n", os.str().c_str());
+        return 0;
+      }
     }
 
     std::printf(
