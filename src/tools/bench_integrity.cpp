@@ -513,6 +513,10 @@ int main(int argc, char** argv) {
       r.localization_ms_median = jsonField(js, "localization_ms_median");
       try {
         if (!fs::exists(r.result)) throw std::runtime_error("no result bag");
+        // rosbag::Bag loads and unloads its encryptor plugins (class_loader) in its constructor
+        // and destructor, which is not thread-safe: one bag open at a time.
+        static std::mutex bag_mutex;
+        std::lock_guard<std::mutex> bl(bag_mutex);
         r.metrics = scoreResultBag(r.result, opt);
         r.ok = true;
         if (rc != 0 && r.metrics.poses == 0) r.ok = false, r.error = "localize_bag: no pose";
