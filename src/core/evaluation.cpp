@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "edgeloc/core/pose_check.h"
+
 namespace edgeloc {
 
 void EvaluationOptions::validate() const {
@@ -76,7 +78,32 @@ EvaluationResult evaluateTrajectory(const Trajectory2& truth_in, const Trajector
   options.validate();
   const Trajectory2 truth = sortedTrajectory(truth_in, "truth");
   const Trajectory2 odometry = sortedTrajectory(odometry_in, "odometry");
-  const Trajectory2 estimates = sortedTrajectory(estimates_in, "estimates");
+  // Invalid estimates are failures of the run, not of the evaluation: count them, keep the rest.
+  Trajectory2 valid_estimates;
+  std::size_t invalid = 0;
+  std::string first_invalid;
+  for (std::size_t i = 0; i < estimates_in.size(); ++i) {
+    const StampedPose2& e = estimates_in[i];
+    std::string bad;
+    if (!std::isfinite(e.t))
+      bad = "non-finite stamp";
+    else if (e.has_covariance)
+      bad = poseProblem(e.pose, e.covariance);
+    else if (!std::isfinite(e.pose.x) || !std::isfinite(e.pose.y))
+      bad = "non-finite position";
+    else if (!std::isfinite(e.pose.theta))
+      bad = "non-finite heading";
+    if (bad.empty()) {
+      valid_estimates.push_back(e);
+      continue;
+    }
+    if (invalid++ == 0) {
+      std::ostringstream os;
+      os << "estimate at t=" << std::fixed << std::setprecision(3) << e.t << ": " << bad;
+      first_invalid = os.str();
+    }
+  }
+  const Trajectory2 estimates = sortedTrajectory(valid_estimates, "estimates");
   if (truth.size() < 2)
     throw std::invalid_argument(
         "evaluateTrajectory: the ground truth needs at least 2 poses, got " +
@@ -100,6 +127,8 @@ EvaluationResult evaluateTrajectory(const Trajectory2& truth_in, const Trajector
 
   EvaluationResult r;
   EvaluationSummary& s = r.summary;
+  s.invalid_estimates = invalid;
+  s.first_invalid = first_invalid;
   s.start_time = odom.empty() ? truth.front().t : odom.front().t;
   const double d_start = distanceAt(s.start_time);
   double sum = 0.0, sum2 = 0.0, sum_h = 0.0;
@@ -198,6 +227,9 @@ std::string formatEvaluationTable(const EvaluationResult& r, bool per_cycle) {
      << num(s.odometry_max_error, 3) << " m\n"
      << "time to first good fix: " << num(s.time_to_first_good_fix, 2) << " s; lost cycles "
      << s.lost_cycles << "\n";
+  if (s.invalid_estimates > 0)
+    os << "INVALID: " << s.invalid_estimates << " estimate(s) with non-finite values or a "
+       << "covariance that is not positive definite (first: " << s.first_invalid << ")\n";
   return os.str();
 }
 
@@ -214,7 +246,8 @@ std::string evaluationJson(const EvaluationResult& r) {
      << ", \"odometry_max_error_m\": " << num(s.odometry_max_error, 6)
      << ", \"distance_travelled_m\": " << num(s.distance_travelled, 6)
      << ", \"time_to_first_good_fix_s\": " << num(s.time_to_first_good_fix, 6)
-     << ", \"lost_cycles\": " << s.lost_cycles << "}";
+     << ", \"lost_cycles\": " << s.lost_cycles << ", \"invalid_estimates\": " << s.invalid_estimates
+     << "}";
   return os.str();
 }
 

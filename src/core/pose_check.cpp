@@ -1,7 +1,9 @@
 #include "edgeloc/core/pose_check.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -18,9 +20,40 @@ void PoseCheckOptions::validate() const {
     throw std::invalid_argument("excuse_start and excuse_duration must be >= 0 [s]");
 }
 
+std::string covarianceProblem(const Eigen::Matrix3d& cov) {
+  if (!cov.allFinite()) return "non-finite covariance";
+  const double scale = std::max(cov.cwiseAbs().maxCoeff(), 1e-300);
+  if ((cov - cov.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale)
+    return "covariance not symmetric";
+  const double min_eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov, Eigen::EigenvaluesOnly)
+                             .eigenvalues()
+                             .minCoeff();
+  if (!(min_eig > 0.0)) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "covariance not positive definite (smallest eigenvalue %g)",
+                  min_eig);
+    return buf;
+  }
+  return "";
+}
+
+std::string poseProblem(const Pose2& pose, const Eigen::Matrix3d& cov) {
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y)) return "non-finite position";
+  if (!std::isfinite(pose.theta)) return "non-finite heading";
+  return covarianceProblem(cov);
+}
+
 PoseChecker::PoseChecker(const PoseCheckOptions& options) : o_(options) { o_.validate(); }
 
 void PoseChecker::addTruth(double t, const Pose2& pose) {
+  if (!std::isfinite(t) || !std::isfinite(pose.x) || !std::isfinite(pose.y) ||
+      !std::isfinite(pose.theta)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "ground truth at t=%.2f is not finite (%g, %g, %g)", t, pose.x,
+                  pose.y, pose.theta);
+    invalid_truth_.push_back(buf);
+    return;  // kept out of the interpolation; counted as a failure by check()
+  }
   if (!truth_.empty() && t < truth_.back().first) sorted_ = false;
   truth_.emplace_back(t, pose);
 }
@@ -51,6 +84,9 @@ bool PoseChecker::truthAt(double t, Pose2* out) const {
 
 PoseCheckResult PoseChecker::check() const {
   PoseCheckResult r;
+  r.invalid_truth = static_cast<unsigned>(invalid_truth_.size());
+  for (std::size_t i = 0; i < invalid_truth_.size() && r.messages.size() < 5; ++i)
+    r.messages.push_back(invalid_truth_[i]);
   if (est_.empty()) {
     r.messages.push_back("no estimates");
     return r;
@@ -69,6 +105,16 @@ PoseCheckResult PoseChecker::check() const {
               return a.first < b.first;
             })->first;
   for (const Est& e : est_) {
+    char buf[256];
+    const std::string bad = std::isfinite(e.t) ? poseProblem(e.p, e.cov) : "non-finite stamp";
+    if (!bad.empty()) {
+      // Never excused: a non-finite or impossible pose must not be published at all.
+      ++r.invalid_estimates;
+      std::snprintf(buf, sizeof buf, "t=%.2f: invalid estimate: %s (pose %g, %g, %g)", e.t,
+                    bad.c_str(), e.p.x, e.p.y, e.p.theta);
+      note(buf);
+      continue;
+    }
     if (e.t - t0 < o_.settle_time) continue;
     Pose2 truth;
     if (!truthAt(e.t, &truth)) continue;
@@ -84,7 +130,6 @@ PoseCheckResult PoseChecker::check() const {
     sum += pe;
     r.max_position_error = std::max(r.max_position_error, pe);
     r.max_heading_error = std::max(r.max_heading_error, std::abs(dth));
-    char buf[256];
     if (pe > o_.max_position_error) {
       ++r.position_failures;
       std::snprintf(buf, sizeof buf, "t=%.2f: position error %.3f m > %.3f m", e.t, pe,

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "edgeloc/core/evaluation.h"
@@ -141,4 +142,52 @@ TEST(Evaluation, GapsAndBadInput) {
   Trajectory2 shuffled = {truth[2], truth[0], truth[1]};
   EXPECT_NEAR(evaluateTrajectory(shuffled, {}, est).summary.mean_position_error,
               evaluateTrajectory(truth, {}, est).summary.mean_position_error, 1e-12);
+}
+
+// A run that published NaN poses or impossible covariances must fail the evaluation, not vanish
+// from it (comparisons with NaN are false: the thresholds alone let such poses through).
+TEST(Evaluation, NonFiniteEstimatesAreCountedAsInvalid) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  Trajectory2 est;
+  for (int i = 1; i <= 10; ++i) est.push_back({i + 0.05, truthAt(i + 0.05)});
+  const EvaluationResult good = evaluateTrajectory(straightTruth(), {}, est);
+  EXPECT_TRUE(good.ok());
+  EXPECT_EQ(good.summary.invalid_estimates, 0u);
+  EXPECT_NE(evaluationJson(good).find("\"invalid_estimates\": 0"), std::string::npos);
+
+  Trajectory2 bad = est;
+  bad[2].pose.x = nan;
+  bad[4].pose.theta = nan;
+  bad[6].pose.y = inf;
+  const EvaluationResult r = evaluateTrajectory(straightTruth(), {}, bad);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.summary.invalid_estimates, 3u);
+  EXPECT_EQ(r.summary.cycles, 7u);  // the valid ones are still compared
+  EXPECT_NEAR(r.summary.max_position_error, 0.0, 1e-9);
+  EXPECT_NE(r.summary.first_invalid.find("non-finite position"), std::string::npos)
+      << r.summary.first_invalid;
+  EXPECT_NE(evaluationJson(r).find("\"invalid_estimates\": 3"), std::string::npos);
+  EXPECT_NE(formatEvaluationTable(r).find("INVALID: 3"), std::string::npos);
+}
+
+TEST(Evaluation, NonPositiveDefiniteCovarianceIsInvalid) {
+  Trajectory2 est;
+  for (int i = 1; i <= 10; ++i) {
+    StampedPose2 s{i + 0.05, truthAt(i + 0.05)};
+    s.has_covariance = true;
+    s.covariance = Eigen::Matrix3d::Identity() * 1e-4;
+    est.push_back(s);
+  }
+  EXPECT_TRUE(evaluateTrajectory(straightTruth(), {}, est).ok());
+  est[1].covariance(0, 0) = -1e-4;                           // negative variance
+  est[3].covariance(2, 2) = std::nan("");                    // NaN heading variance
+  est[5].covariance(0, 1) = est[5].covariance(1, 0) = 0.01;  // correlation > 1
+  est[7].covariance.setZero();                               // zero: not positive definite
+  const EvaluationResult r = evaluateTrajectory(straightTruth(), {}, est);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.summary.invalid_estimates, 4u);
+  EXPECT_EQ(r.summary.cycles, 6u);
+  EXPECT_NE(r.summary.first_invalid.find("positive definite"), std::string::npos)
+      << r.summary.first_invalid;
 }

@@ -1,6 +1,8 @@
 // The pose checker finds exactly the poses whose errors were put there by construction.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "edgeloc/core/pose_check.h"
 
 using namespace edgeloc;
@@ -84,4 +86,90 @@ TEST(PoseCheck, RejectsBadOptions) {
   PoseCheckOptions o;
   o.sigma_factor = 0;
   EXPECT_THROW(PoseChecker{o}, std::invalid_argument);
+}
+
+// The oracle must not pass what it cannot compare: every comparison with NaN is false, so a NaN
+// position, heading or covariance used to count as no failure at all.
+namespace {
+PoseCheckResult runWithBadPose(const Pose2& bad, const Eigen::Matrix3d& cov,
+                               const PoseCheckOptions& o = {}) {
+  PoseChecker c = makeRun(o, 0.0, 0.02);
+  c.addEstimate(5.55, bad, cov);
+  return c.check();
+}
+const Eigen::Matrix3d kCov = Eigen::Matrix3d::Identity() * 0.02 * 0.02;
+const double kNan = std::numeric_limits<double>::quiet_NaN();
+const double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+TEST(PoseCheck, NonFinitePositionFails) {
+  PoseCheckOptions o;
+  for (const Pose2& p :
+       {Pose2(kNan, 0, 0), Pose2(0.8325, kNan, 0), Pose2(kInf, 0, 0), Pose2(0.8325, -kInf, 0)}) {
+    const auto r = runWithBadPose(p, kCov, o);
+    EXPECT_EQ(r.invalid_estimates, 1u);
+    EXPECT_FALSE(r.ok(o));
+    ASSERT_FALSE(r.messages.empty());
+    EXPECT_NE(r.messages[0].find("non-finite position"), std::string::npos) << r.messages[0];
+  }
+}
+
+TEST(PoseCheck, NonFiniteHeadingFails) {
+  PoseCheckOptions o;
+  const auto r = runWithBadPose(Pose2(0.8325, 0, kNan), kCov, o);
+  EXPECT_EQ(r.invalid_estimates, 1u);
+  EXPECT_FALSE(r.ok(o));
+  EXPECT_NE(r.messages[0].find("non-finite heading"), std::string::npos) << r.messages[0];
+}
+
+TEST(PoseCheck, NonFiniteOrIndefiniteCovarianceFails) {
+  PoseCheckOptions o;
+  const Pose2 good(0.8325, 0, 0);  // exact truth at 5.55 s
+  Eigen::Matrix3d nan_cov = kCov;
+  nan_cov(0, 0) = kNan;
+  Eigen::Matrix3d neg = kCov;
+  neg(1, 1) = -0.01;  // a negative variance
+  Eigen::Matrix3d neg_heading = kCov;
+  neg_heading(2, 2) = -1e-4;
+  Eigen::Matrix3d indefinite = kCov;  // correlation > 1: not positive definite
+  indefinite(0, 1) = indefinite(1, 0) = 0.01;
+  Eigen::Matrix3d asym = kCov;
+  asym(0, 1) = 1e-4;
+  for (const auto& cov :
+       {nan_cov, neg, neg_heading, indefinite, asym, Eigen::Matrix3d(Eigen::Matrix3d::Zero()),
+        Eigen::Matrix3d(Eigen::Matrix3d::Constant(kInf))}) {
+    const auto r = runWithBadPose(good, cov, o);
+    EXPECT_EQ(r.invalid_estimates, 1u) << cov;
+    EXPECT_EQ(r.position_failures, 0u);
+    EXPECT_FALSE(r.ok(o)) << cov;
+  }
+  // The same pose with an honest covariance passes.
+  EXPECT_TRUE(runWithBadPose(good, kCov, o).ok(o));
+  EXPECT_EQ(covarianceProblem(kCov), "");
+  EXPECT_NE(covarianceProblem(neg).find("not positive definite"), std::string::npos);
+}
+
+TEST(PoseCheck, InvalidPoseIsNeverExcused) {
+  PoseCheckOptions o;
+  o.excuse_start = 5.0;
+  o.excuse_duration = 1.0;  // 5.55 s lies in the window
+  EXPECT_EQ(runWithBadPose(Pose2(kNan, kNan, kNan), kCov, o).invalid_estimates, 1u);
+  PoseCheckOptions s;
+  s.settle_time = 100;  // nothing is checked for error, yet a NaN still fails
+  const auto r = runWithBadPose(Pose2(kNan, 0, 0), kCov, s);
+  EXPECT_EQ(r.invalid_estimates, 1u);
+  // Outside the truth's time span too.
+  PoseChecker c = makeRun(o, 0.0, 0.02);
+  c.addEstimate(50.0, Pose2(kNan, 0, 0), kCov);
+  EXPECT_EQ(c.check().invalid_estimates, 1u);
+}
+
+TEST(PoseCheck, NonFiniteTruthFails) {
+  PoseCheckOptions o;
+  PoseChecker c = makeRun(o, 0.0, 0.02);
+  c.addTruth(5.52, Pose2(kNan, 0, 0));
+  const auto r = c.check();
+  EXPECT_EQ(r.invalid_truth, 1u);
+  EXPECT_EQ(r.position_failures, 0u);  // the NaN sample is not interpolated into the others
+  EXPECT_FALSE(r.ok(o));
 }

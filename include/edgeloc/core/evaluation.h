@@ -4,6 +4,7 @@
 // `rosrun edgeloc evaluate` reads bags or CSV files and prints the results.
 #pragma once
 
+#include <Eigen/Core>
 #include <limits>
 #include <string>
 #include <vector>
@@ -16,6 +17,8 @@ namespace edgeloc {
 struct StampedPose2 {
   double t = 0.0;
   Pose2 pose;
+  bool has_covariance = false;  ///< covariance is set (an estimate with its own uncertainty)
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< x, y, theta [m^2, rad^2]
 };
 using Trajectory2 = std::vector<StampedPose2>;
 
@@ -43,8 +46,12 @@ struct EvaluationRow {
 };
 
 struct EvaluationSummary {
-  std::size_t cycles = 0;            ///< estimates compared
-  std::size_t skipped = 0;           ///< estimates outside the truth's time span or in a gap
+  std::size_t cycles = 0;   ///< estimates compared
+  std::size_t skipped = 0;  ///< estimates outside the truth's time span or in a gap
+  /// Estimates with a non-finite stamp, position or heading, or (when given) a non-finite or
+  /// non-positive-definite covariance: failures, never compared, never averaged.
+  std::size_t invalid_estimates = 0;
+  std::string first_invalid;         ///< what was wrong with the first of them (empty: none)
   double mean_position_error = 0.0;  ///< [m]
   double rms_position_error = 0.0;   ///< [m]
   double max_position_error = 0.0;   ///< [m]
@@ -66,6 +73,8 @@ struct EvaluationResult {
   std::vector<EvaluationRow> rows;   ///< one per compared estimate, in time order
   std::vector<EvaluationRow> table;  ///< the first row at or past every table_spacing of travel
   EvaluationSummary summary;
+  /// No invalid estimate (a run that published a NaN or an impossible covariance fails).
+  bool ok() const { return summary.invalid_estimates == 0; }
 };
 
 /// Sorts by time and checks a trajectory (finite values, no duplicate stamps); throws
@@ -85,7 +94,9 @@ Trajectory2 alignOdometry(const Trajectory2& truth, const Trajectory2& odometry,
 
 /// Compares `estimates` (map -> base_link) with `truth` (map -> base_link); `odometry`
 /// (odom -> base_link, may be empty) is aligned with alignOdometry and reported side by side.
-/// All three are sorted first. Throws std::invalid_argument when truth has fewer than 2 poses.
+/// All three are sorted first. Throws std::invalid_argument when truth has fewer than 2 poses or
+/// truth or odometry hold a non-finite value; non-finite estimates (and estimates whose
+/// covariance is not finite and positive definite) are counted in summary.invalid_estimates.
 EvaluationResult evaluateTrajectory(const Trajectory2& truth, const Trajectory2& odometry,
                                     const Trajectory2& estimates,
                                     const EvaluationOptions& options = {});

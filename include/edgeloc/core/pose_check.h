@@ -33,15 +33,27 @@ struct PoseCheckResult {
   unsigned position_failures = 0;
   unsigned heading_failures = 0;
   unsigned covariance_failures = 0;
+  /// Estimates with a non-finite position or heading, or a covariance that is non-finite, not
+  /// symmetric or not positive definite. Always checked (also in the settle time, the excused
+  /// window and outside the truth's span): such a pose must never be published.
+  unsigned invalid_estimates = 0;
+  unsigned invalid_truth = 0;         ///< ground-truth samples with a non-finite stamp or pose
   double mean_position_error = 0.0;   ///< [m]
   double max_position_error = 0.0;    ///< [m]
   double max_heading_error = 0.0;     ///< [rad]
   std::vector<std::string> messages;  ///< one line per failing pose (first 20)
   bool ok(const PoseCheckOptions& o) const {
     return checked >= o.min_poses && position_failures == 0 && heading_failures == 0 &&
-           covariance_failures == 0;
+           covariance_failures == 0 && invalid_estimates == 0 && invalid_truth == 0;
   }
 };
+
+/// Empty when `pose` and `cov` (x, y, theta) are usable: finite values, a symmetric and positive
+/// definite covariance. Otherwise what is wrong ("non-finite heading", "covariance not positive
+/// definite (smallest eigenvalue -0.01)").
+std::string poseProblem(const Pose2& pose, const Eigen::Matrix3d& cov);
+/// The same for a covariance alone.
+std::string covarianceProblem(const Eigen::Matrix3d& cov);
 
 class PoseChecker {
  public:
@@ -64,6 +76,7 @@ class PoseChecker {
   mutable std::vector<std::pair<double, Pose2>> truth_;
   mutable bool sorted_ = true;
   std::vector<Est> est_;
+  std::vector<std::string> invalid_truth_;  ///< one message per non-finite truth sample
 };
 
 }  // namespace edgeloc
