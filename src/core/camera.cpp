@@ -20,6 +20,16 @@ bool CameraInfo::hasDistortion() const {
 
 void CameraInfo::validate() const {
   if (width <= 0 || height <= 0) throw std::invalid_argument("camera_info: image size must be > 0");
+  if (width > 100000 || height > 100000)
+    throw std::invalid_argument("camera_info: image size " + std::to_string(width) + "x" +
+                                std::to_string(height) + " is impossible");
+  if (!K.allFinite()) throw std::invalid_argument("camera_info: camera_matrix is not finite");
+  if (!P.allFinite()) throw std::invalid_argument("camera_info: projection_matrix is not finite");
+  if (!R.allFinite())
+    throw std::invalid_argument("camera_info: rectification_matrix is not finite");
+  for (double d : D)
+    if (!std::isfinite(d))
+      throw std::invalid_argument("camera_info: distortion_coefficients are not finite");
   if (!isCalibrated())
     throw std::invalid_argument("camera_info: camera_matrix is zero (uncalibrated)");
   if (P(0, 0) <= 0.0 || P(1, 1) <= 0.0)

@@ -3,6 +3,8 @@
 #include <cv_bridge/cv_bridge.h>
 #include <sensor_msgs/image_encodings.h>
 
+#include <cmath>
+#include <cstdint>
 #include <opencv2/imgproc.hpp>
 
 namespace edgeloc {
@@ -45,9 +47,43 @@ sensor_msgs::CameraInfo toMsg(const CameraInfo& c) {
 bool toMono8(const sensor_msgs::ImageConstPtr& img, cv::Mat* out, std::string* error) {
   namespace enc = sensor_msgs::image_encodings;
   const std::string& e = img->encoding;
+  // Sizes first: cv_bridge wraps the buffer as it is, so a short buffer would be read past.
+  if (img->width == 0 || img->height == 0) {
+    *error = "empty image (" + std::to_string(img->width) + "x" + std::to_string(img->height) + ")";
+    return false;
+  }
+  if (img->width > 100000 || img->height > 100000) {
+    *error =
+        "impossible image size " + std::to_string(img->width) + "x" + std::to_string(img->height);
+    return false;
+  }
+  int bytes_per_pixel = 0;
   try {
-    if (e == enc::MONO8 || e == "8UC1") {
+    if (enc::isColor(e) || enc::isMono(e) || enc::hasAlpha(e) || e == "8UC1")
+      bytes_per_pixel = enc::numChannels(e) * (enc::bitDepth(e) / 8);
+  } catch (const std::exception&) {
+    bytes_per_pixel = 0;  // unknown encoding: refused below
+  }
+  if (bytes_per_pixel > 0) {
+    const std::uint64_t row = static_cast<std::uint64_t>(img->width) * bytes_per_pixel;
+    if (img->step < row || img->data.size() < static_cast<std::uint64_t>(img->step) * img->height) {
+      *error = "image data do not match its size: " + std::to_string(img->width) + "x" +
+               std::to_string(img->height) + " " + e + " needs step >= " + std::to_string(row) +
+               " and " + std::to_string(static_cast<std::uint64_t>(img->step) * img->height) +
+               " bytes, got step " + std::to_string(img->step) + " and " +
+               std::to_string(img->data.size()) + " bytes (a truncated or corrupt message)";
+      return false;
+    }
+  }
+  try {
+    if (e == enc::MONO8) {
       *out = cv_bridge::toCvShare(img, enc::MONO8)->image;  // shares the message's buffer
+      return true;
+    }
+    if (e == "8UC1") {
+      // A single-channel 8-bit image without a colour meaning: used as mono8 as it is
+      // (cv_bridge refuses to "convert" 8UC1 to mono8).
+      *out = cv_bridge::toCvShare(img)->image;
       return true;
     }
     if (e == enc::BGR8 || e == enc::RGB8 || e == enc::BGRA8 || e == enc::RGBA8 ||
@@ -60,7 +96,8 @@ bool toMono8(const sensor_msgs::ImageConstPtr& img, cv::Mat* out, std::string* e
     return false;
   }
   *error = "unsupported image encoding '" + e +
-           "': edgeloc needs mono8, bgr8 or rgb8 (for Bayer images run image_proc/debayer first)";
+           "': edgeloc needs mono8, 8UC1, mono16, bgr8, rgb8, bgra8 or rgba8 (for Bayer images "
+           "run image_proc/debayer first)";
   return false;
 }
 
@@ -75,6 +112,12 @@ std::string prepareStereoInput(const sensor_msgs::ImageConstPtr& left,
   for (const auto* side : {"left", "right"}) {
     const CameraInfo& c = std::string(side) == "left" ? li : ri;
     const sensor_msgs::Image& im = std::string(side) == "left" ? *left : *right;
+    bool finite = c.K.allFinite() && c.P.allFinite() && c.R.allFinite();
+    for (double d : c.D) finite = finite && std::isfinite(d);
+    if (!finite)
+      return std::string(side) +
+             " camera_info has non-finite values in K, D, R or P: check the calibration file "
+             "the camera driver loads";
     if (!c.isCalibrated() || c.P(0, 0) <= 0.0)
       return std::string(side) +
              " camera_info is uncalibrated (K or P is zero): load a calibration (calib/*.yaml, "

@@ -3,6 +3,8 @@
 
 #include <sensor_msgs/image_encodings.h>
 
+#include <limits>
+
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/ros/image_input.h"
 
@@ -78,4 +80,48 @@ TEST(ImageInput, BadInputsAreNamed) {
                                image(64, 48, "mono8", 1), info(rectified(0)), &in)
                 .find("baseline"),
             std::string::npos);
+}
+
+// 8UC1 was listed as accepted and always failed (cv_bridge refuses to convert it to mono8).
+TEST(ImageInput, Encoding8UC1IsAccepted) {
+  cv::Mat out;
+  std::string err;
+  ASSERT_TRUE(ros_conv::toMono8(image(64, 48, "8UC1", 1), &out, &err)) << err;
+  EXPECT_EQ(out.type(), CV_8UC1);
+  EXPECT_EQ(out.cols, 64);
+  StereoInput in;
+  EXPECT_EQ(prepareStereoInput(image(64, 48, "8UC1", 1), info(rectified(0)),
+                               image(64, 48, "8UC1", 1), info(rectified(-8.4)), &in),
+            "");
+}
+
+// cv_bridge wraps the buffer as it is: a message whose data is shorter than step * height was
+// read past its end.
+TEST(ImageInput, ShortOrEmptyImageDataIsRefused) {
+  cv::Mat out;
+  std::string err;
+  auto shortimg = image(64, 48, "mono8", 1);
+  shortimg->data.resize(100);
+  EXPECT_FALSE(ros_conv::toMono8(shortimg, &out, &err));
+  EXPECT_NE(err.find("do not match its size"), std::string::npos) << err;
+  auto badstep = image(64, 48, "bgr8", 3);
+  badstep->step = 64;  // less than 64 * 3
+  EXPECT_FALSE(ros_conv::toMono8(badstep, &out, &err));
+  EXPECT_NE(err.find("step"), std::string::npos) << err;
+  auto empty = image(0, 0, "mono8", 1);
+  EXPECT_FALSE(ros_conv::toMono8(empty, &out, &err));
+  EXPECT_NE(err.find("empty image"), std::string::npos) << err;
+}
+
+TEST(ImageInput, NonFiniteCameraInfoIsRefused) {
+  StereoInput in;
+  CameraInfo l = rectified(0);
+  l.K(0, 2) = std::numeric_limits<double>::quiet_NaN();
+  const std::string m = prepareStereoInput(image(64, 48, "mono8", 1), info(l),
+                                           image(64, 48, "mono8", 1), info(rectified(-8.4)), &in);
+  EXPECT_NE(m.find("non-finite"), std::string::npos) << m;
+  CameraInfo r = rectified(-std::numeric_limits<double>::infinity());
+  const std::string m2 = prepareStereoInput(image(64, 48, "mono8", 1), info(rectified(0)),
+                                            image(64, 48, "mono8", 1), info(r), &in);
+  EXPECT_NE(m2.find("right camera_info has non-finite"), std::string::npos) << m2;
 }

@@ -18,8 +18,8 @@ namespace ros_conv {
 CameraInfo fromMsg(const sensor_msgs::CameraInfo& m);
 sensor_msgs::CameraInfo toMsg(const CameraInfo& c);
 
-/// Converts an image to mono8: mono8 is shared without a copy, bgr8/rgb8/bgra8/rgba8 and mono16
-/// are converted. Returns false with a message for other encodings (e.g. Bayer: run
+/// Converts an image to mono8: mono8 and 8UC1 are shared without a copy, bgr8/rgb8/bgra8/rgba8 and
+/// mono16 are converted. Returns false with a message for other encodings (e.g. Bayer: run
 /// image_proc's debayer, or 32FC1 depth images on the wrong topic).
 bool toMono8(const sensor_msgs::ImageConstPtr& img, cv::Mat* out, std::string* error);
 
