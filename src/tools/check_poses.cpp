@@ -13,6 +13,7 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -20,6 +21,7 @@
 
 #include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/pose_check.h"
+#include "edgeloc/ros/bag_reader.h"
 #include "edgeloc/ros/conversions.h"
 
 namespace {
@@ -86,7 +88,7 @@ int main(int argc, char** argv) {
       } else if (a == "--excuse-duration") {
         o.excuse_duration = parseNumber(a, next());
       } else if (a == "--min-poses") {
-        o.min_poses = static_cast<unsigned>(parseNumber(a, next()));
+        o.min_poses = static_cast<unsigned>(edgeloc::parseCount(a, next(), 1e9));
       } else if (a == "--name") {
         name = next();
       } else if (a == "--xml") {
@@ -104,44 +106,85 @@ int main(int argc, char** argv) {
   }
 
   edgeloc::PoseChecker checker(o);
-  unsigned truths = 0, poses = 0;
+  unsigned truths = 0, poses = 0, bad_msgs = 0;
+  std::vector<std::string> bad_notes;
+  std::string read_error;
+  std::vector<std::string> type_notes;
+  // A message's quaternion must be finite and of unit length, or the heading is meaningless.
+  auto quaternionProblem = [](const geometry_msgs::Quaternion& q) -> std::string {
+    const double n = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    if (!std::isfinite(n)) return "non-finite orientation";
+    if (std::abs(n - 1.0) > 1e-3)
+      return "orientation quaternion not unit (norm " + std::to_string(n) + ")";
+    return "";
+  };
   try {
-    rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
-    for (const rosbag::MessageInstance& m :
-         rosbag::View(bag, rosbag::TopicQuery({truth_topic, est_topic}))) {
+    edgeloc::BagReader bag(bag_path);
+    const std::vector<edgeloc::ExpectedTopic> expected = {
+        {truth_topic, "geometry_msgs/PoseStamped"},
+        {est_topic, "geometry_msgs/PoseWithCovarianceStamped"}};
+    if (!bag.topic(truth_topic) && !bag.topic(est_topic))
+      throw edgeloc::BagReadError(bag_path + ": neither " + truth_topic + " nor " + est_topic +
+                                  " (" + bag.topicReport(expected) + ")");
+    bag.forEach({truth_topic, est_topic}, [&](const rosbag::MessageInstance& m) {
       if (m.getTopic() == truth_topic) {
-        if (auto p = m.instantiate<geometry_msgs::PoseStamped>()) {
-          checker.addTruth(p->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(p->pose));
+        if (auto p = bag.as<geometry_msgs::PoseStamped>(m)) {
+          const std::string q = quaternionProblem(p->pose.orientation);
+          checker.addTruth(
+              p->header.stamp.toSec(),
+              q.empty() ? edgeloc::ros_conv::pose2FromPose(p->pose)
+                        : edgeloc::Pose2(p->pose.position.x, p->pose.position.y, std::nan("")));
           ++truths;
         }
-      } else if (auto p = m.instantiate<geometry_msgs::PoseWithCovarianceStamped>()) {
+      } else if (auto p = bag.as<geometry_msgs::PoseWithCovarianceStamped>(m)) {
+        const std::string q = quaternionProblem(p->pose.pose.orientation);
+        if (!q.empty()) {
+          ++bad_msgs;
+          if (bad_notes.size() < 5)
+            bad_notes.push_back("t=" + std::to_string(p->header.stamp.toSec()) +
+                                ": invalid estimate: " + q);
+          ++poses;
+          return;
+        }
         checker.addEstimate(p->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(p->pose.pose),
                             edgeloc::ros_conv::planarCovariance(p->pose));
         ++poses;
       }
+    });
+    type_notes = bag.typeProblems();
+    for (const auto& t : type_notes) std::fprintf(stderr, "check_poses: %s\n", t.c_str());
+    if (truths == 0 || poses == 0) {
+      read_error = bag_path + ": no " +
+                   (truths == 0 ? "geometry_msgs/PoseStamped on " + truth_topic
+                                : "geometry_msgs/PoseWithCovarianceStamped on " + est_topic) +
+                   " (" + bag.topicReport(expected) + ")";
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "check_poses: cannot read %s: %s\n", bag_path.c_str(), e.what());
-    return 1;
+    read_error = e.what();
   }
   std::string failure;
   edgeloc::PoseCheckResult r;
-  if (truths == 0) {
-    failure = "no geometry_msgs/PoseStamped on " + truth_topic + " in " + bag_path;
-  } else if (poses == 0) {
-    failure = "no geometry_msgs/PoseWithCovarianceStamped on " + est_topic + " in " + bag_path;
+  if (!read_error.empty()) {
+    failure = read_error;
   } else {
     r = checker.check();
+    r.invalid_estimates += bad_msgs;
     std::printf(
         "check_poses: %u truth, %u poses, %u checked, %u excused, mean %.3f m, max %.3f m, max "
-        "heading %.2f deg, failures: position %u heading %u covariance %u\n",
+        "heading %.2f deg, failures: position %u heading %u covariance %u invalid %u (truth %u)\n",
         truths, poses, r.checked, r.excused, r.mean_position_error, r.max_position_error,
         edgeloc::rad2deg(r.max_heading_error), r.position_failures, r.heading_failures,
-        r.covariance_failures);
+        r.covariance_failures, r.invalid_estimates, r.invalid_truth);
     if (!r.ok(o)) {
       failure = r.checked < o.min_poses ? "only " + std::to_string(r.checked) +
                                               " poses checked, need " + std::to_string(o.min_poses)
                                         : "";
+      if (r.invalid_estimates > 0)
+        failure += std::string(failure.empty() ? "" : "\n") + std::to_string(r.invalid_estimates) +
+                   " invalid estimate(s) (non-finite values or a covariance that is not "
+                   "positive definite) in " +
+                   bag_path;
+      for (const auto& s : bad_notes) failure += (failure.empty() ? "" : "\n") + s;
       for (const auto& s : r.messages) failure += (failure.empty() ? "" : "\n") + s;
     }
   }

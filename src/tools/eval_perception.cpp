@@ -28,6 +28,7 @@
 #include "edgeloc/core/perception_eval.h"
 #include "edgeloc/core/pose_check.h"
 #include "edgeloc/core/world.h"
+#include "edgeloc/ros/bag_reader.h"
 #include "edgeloc/ros/conversions.h"
 #include "edgeloc/ros/msg_conversions.h"
 
@@ -88,9 +89,13 @@ bool parse(int argc, char** argv, Args* a) {
   }
   if (a->bag.empty() || a->world.empty())
     throw std::invalid_argument("--bag and --world are required (see --help)");
-  if (a->calib.empty())  // <repo>/maps/<site>/world.yaml -> <repo>/calib/b21, as simulate does
+  if (a->calib.empty()) {  // <repo>/maps/<site>/world.yaml -> <repo>/calib/b21, as simulate does
     a->calib = (fs::absolute(a->world).parent_path().parent_path().parent_path() / "calib" / "b21")
                    .string();
+    std::error_code ec;
+    const std::string pkg = packageDir(argv[0]);
+    if (!fs::exists(a->calib + "/head.yaml", ec) && !pkg.empty()) a->calib = pkg + "/calib/b21";
+  }
   a->o.validate();
   return true;
 }
@@ -124,6 +129,14 @@ std::string jnum(double v, int prec = 4) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  bool want_json = false;
+  for (int i = 1; i < argc; ++i) want_json |= std::string(argv[i]) == "--json";
+  JsonStdout jout(want_json);
+  auto fail = [&](int code, const std::string& msg) {
+    std::fprintf(stderr, "eval_perception: %s\n", msg.c_str());
+    if (want_json) jout.print(jsonError("eval_perception", msg));
+    return code;
+  };
   Args a;
   try {
     if (!parse(argc, argv, &a)) {
@@ -131,8 +144,7 @@ int main(int argc, char** argv) {
       return 0;
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "eval_perception: %s\n", e.what());
-    return 2;
+    return fail(2, e.what());
   }
   try {
     World world;
@@ -145,59 +157,71 @@ int main(int argc, char** argv) {
     const HeadGeometry head = loadHeadYaml(a.calib + "/head.yaml");
     const CameraInfo left = loadCameraInfoYaml(a.calib + "/left.yaml");
 
-    rosbag::Bag bag;
-    try {
-      bag.open(a.bag, rosbag::bagmode::Read);
-    } catch (const std::exception& e) {
-      throw std::runtime_error("cannot read the bag " + a.bag + ": " + e.what());
-    }
+    BagReader bag(a.bag);
     PoseChecker truth_poses(PoseCheckOptions{});
     JointTrack joints;
     std::vector<edgeloc::LocalEdgeMap::ConstPtr> maps;
-    long n_truth = 0, n_joint = 0;
+    long n_truth = 0, n_joint = 0, bad_joints = 0, bad_points = 0;
     std::string bag_world;
-    for (const rosbag::MessageInstance& m :
-         rosbag::View(bag, rosbag::TopicQuery({"/ground_truth/pose", "/ptu/state",
-                                               "/ground_truth/world", a.local_map_topic}))) {
-      if (m.getTopic() == "/ground_truth/pose") {
-        auto p = m.instantiate<geometry_msgs::PoseStamped>();
-        if (!p) continue;
-        truth_poses.addTruth(p->header.stamp.toSec(), ros_conv::pose2FromPose(p->pose));
-        ++n_truth;
-      } else if (m.getTopic() == "/ptu/state") {
-        auto js = m.instantiate<sensor_msgs::JointState>();
-        if (!js) continue;
-        double pan = 0, tilt = 0;
-        for (size_t i = 0; i < js->name.size() && i < js->position.size(); ++i) {
-          if (js->name[i] == "ptu_pan") pan = js->position[i];
-          if (js->name[i] == "ptu_tilt") tilt = js->position[i];
-        }
-        const double t = js->header.stamp.toSec();
-        if (!joints.t.empty() && t <= joints.t.back()) continue;  // duplicate or out of order
-        joints.t.push_back(t);
-        joints.pan.push_back(pan);
-        joints.tilt.push_back(tilt);
-        ++n_joint;
-      } else if (m.getTopic() == "/ground_truth/world") {
-        if (auto s = m.instantiate<std_msgs::String>()) bag_world = s->data;
-      } else if (auto lm = m.instantiate<edgeloc::LocalEdgeMap>()) {
-        maps.push_back(lm);
-      } else if (auto mm = m.instantiate<edgeloc::MatureLocalMap>()) {
-        // A mature map (--topic /edgeloc/mature_map) is scored like a local map of its newest
-        // frame: its points are in base_link at its stamp.
-        auto as_local = boost::make_shared<edgeloc::LocalEdgeMap>();
-        as_local->header = mm->header;
-        as_local->points = mm->points;
-        maps.push_back(as_local);
-      }
-    }
+    const std::string map_type = bag.count(a.local_map_topic, "edgeloc/MatureLocalMap")
+                                     ? "edgeloc/MatureLocalMap"
+                                     : "edgeloc/LocalEdgeMap";
+    bag.forEach({"/ground_truth/pose", "/ptu/state", "/ground_truth/world", a.local_map_topic},
+                [&](const rosbag::MessageInstance& m) {
+                  if (m.getTopic() == "/ground_truth/pose") {
+                    auto p = bag.as<geometry_msgs::PoseStamped>(m);
+                    if (!p) return;
+                    truth_poses.addTruth(p->header.stamp.toSec(), ros_conv::pose2FromPose(p->pose));
+                    ++n_truth;
+                  } else if (m.getTopic() == "/ptu/state") {
+                    auto js = bag.as<sensor_msgs::JointState>(m);
+                    if (!js) return;
+                    double pan = 0, tilt = 0;
+                    for (size_t i = 0; i < js->name.size() && i < js->position.size(); ++i) {
+                      if (js->name[i] == "ptu_pan") pan = js->position[i];
+                      if (js->name[i] == "ptu_tilt") tilt = js->position[i];
+                    }
+                    if (!std::isfinite(pan) || !std::isfinite(tilt)) {
+                      ++bad_joints;
+                      return;
+                    }
+                    const double t = js->header.stamp.toSec();
+                    if (!joints.t.empty() && t <= joints.t.back())
+                      return;  // duplicate or out of order
+                    joints.t.push_back(t);
+                    joints.pan.push_back(pan);
+                    joints.tilt.push_back(tilt);
+                    ++n_joint;
+                  } else if (m.getTopic() == "/ground_truth/world") {
+                    if (auto s = bag.as<std_msgs::String>(m)) bag_world = s->data;
+                  } else if (map_type == "edgeloc/LocalEdgeMap") {
+                    if (auto lm = bag.as<edgeloc::LocalEdgeMap>(m)) maps.push_back(lm);
+                  } else if (auto mm = bag.as<edgeloc::MatureLocalMap>(m)) {
+                    // A mature map (--topic /edgeloc/mature_map) is scored like a local map of its
+                    // newest frame: its points are in base_link at its stamp.
+                    auto as_local = boost::make_shared<edgeloc::LocalEdgeMap>();
+                    as_local->header = mm->header;
+                    as_local->points = mm->points;
+                    maps.push_back(as_local);
+                  }
+                });
+    for (const auto& t : bag.typeProblems())
+      std::fprintf(stderr, "eval_perception: %s\n", t.c_str());
+    if (bad_joints)
+      std::fprintf(stderr, "eval_perception: %ld joint states with non-finite pan/tilt skipped\n",
+                   bad_joints);
     std::string missing;
     if (maps.empty()) missing += " " + a.local_map_topic;
     if (n_truth == 0) missing += " /ground_truth/pose";
     if (n_joint == 0) missing += " /ptu/state";
     if (!missing.empty())
-      throw std::runtime_error(a.bag + " has no messages on" + missing +
-                               " (expected a result bag of localize_bag run on a simulated bag)");
+      throw std::runtime_error(a.bag + " has no usable messages on" + missing +
+                               " (expected a result bag of localize_bag run on a simulated bag; " +
+                               bag.topicReport({{a.local_map_topic, "edgeloc/LocalEdgeMap"},
+                                                {a.local_map_topic, "edgeloc/MatureLocalMap"},
+                                                {"/ground_truth/pose", "geometry_msgs/PoseStamped"},
+                                                {"/ptu/state", "sensor_msgs/JointState"}}) +
+                               ")");
     if (!bag_world.empty()) {
       const std::string site = bag_world.substr(0, bag_world.find(' '));
       if (site != world.name)
@@ -227,7 +251,17 @@ int main(int argc, char** argv) {
       v.base_to_left_optical = head.baseToLeftOptical(pan, tilt);
       v.baseline = head.baseline;
       std::vector<Eigen::Vector2d> pts;
-      for (const auto& p : lm->points) pts.emplace_back(p.x, p.y);
+      bool finite = true;
+      for (const auto& p : lm->points) {
+        finite = finite && std::isfinite(p.x) && std::isfinite(p.y);
+        pts.emplace_back(p.x, p.y);
+      }
+      if (!finite) {
+        // A local map with a non-finite point is a perception failure, never scored.
+        ++bad_points;
+        ++skipped;
+        continue;
+      }
       const PerceptionFrameResult f = evaluatePerceptionFrame(truth, v, pts, a.o);
       score.add(f);
       if (csv.is_open()) {
@@ -265,24 +299,34 @@ int main(int argc, char** argv) {
     const double bias_band = score.medianRangeErrorInRange(a.o.band_min, a.o.band_max);
     const double r12 = score.recallInRange(1, 2), r23 = score.recallInRange(2, 3),
                  r34 = score.recallInRange(3, 4);
+    const std::string invalid =
+        bad_points ? a.bag + ": " + std::to_string(bad_points) +
+                         " local map(s) with non-finite points (a perception failure)"
+                   : "";
+    if (!invalid.empty()) std::fprintf(stderr, "eval_perception: FAILED: %s\n", invalid.c_str());
     if (a.json) {
-      std::printf(
-          "{\"bag\": \"%s\", \"world\": \"%s\", \"frames\": %d, \"skipped\": %ld, \"points\": %ld, "
+      char buf[4096];
+      std::snprintf(
+          buf, sizeof buf,
+          "{\"bag\": %s, \"world\": %s, \"frames\": %d, \"skipped\": %ld, \"points\": %ld, "
           "\"matched_points\": %ld, \"visible_edges\": %ld, \"matched_visible_edges\": %ld, "
           "\"precision\": %s, \"recall\": %s, \"recall_1_2m\": %s, \"recall_2_3m\": %s, "
           "\"recall_3_4m\": %s, \"recall_isolated\": %s, \"isolated_edges\": %ld, "
           "\"median_error_m\": %s, \"median_error_2m_m\": %s, "
           "\"matches_2m\": %ld, \"median_range_error_2m_m\": %s, \"gate_m\": %s, \"min_range_m\": "
           "%s, \"max_range_m\": %s, "
-          "\"unmapped_optional\": %s}\n",
-          a.bag.c_str(), world.name.c_str(), score.frames(), skipped, score.points(),
-          score.matchedPoints(), score.visibleEdges(), score.matchedVisible(),
+          "\"unmapped_optional\": %s, \"invalid_maps\": %ld",
+          jsonString(a.bag).c_str(), jsonString(world.name).c_str(), score.frames(), skipped,
+          score.points(), score.matchedPoints(), score.visibleEdges(), score.matchedVisible(),
           jnum(score.precision()).c_str(), jnum(score.recall()).c_str(), jnum(r12).c_str(),
           jnum(r23).c_str(), jnum(r34).c_str(), jnum(score.recallIsolated()).c_str(),
           score.isolatedVisibleEdges(), jnum(med, 5).c_str(), jnum(med_band, 5).c_str(), n_band,
           jnum(bias_band, 5).c_str(), jnum(a.o.match_gate, 3).c_str(),
           jnum(a.o.min_range, 2).c_str(), jnum(a.o.max_range, 2).c_str(),
-          a.unmapped_optional ? "true" : "false");
+          a.unmapped_optional ? "true" : "false", bad_points);
+      std::string j = buf;
+      if (!invalid.empty()) j += ", \"error\": " + jsonString("eval_perception: " + invalid);
+      jout.print(j + "}");
     } else {
       std::printf("eval_perception: %s against the true vertical edges of %s\n", a.bag.c_str(),
                   world.name.c_str());
@@ -306,9 +350,8 @@ int main(int argc, char** argv) {
           "error there %+.2f cm)\n",
           100 * med, 100 * med_band, a.o.band_min, a.o.band_max, n_band, 100 * bias_band);
     }
-    return 0;
+    return invalid.empty() ? 0 : 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "eval_perception: %s\n", e.what());
-    return 1;
+    return fail(1, e.what());
   }
 }

@@ -8,6 +8,7 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -18,6 +19,7 @@
 
 #include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/evaluation.h"
+#include "edgeloc/ros/bag_reader.h"
 #include "edgeloc/ros/conversions.h"
 
 using edgeloc::EvaluationOptions;
@@ -77,6 +79,8 @@ Trajectory2 readCsv(const std::string& path) {
       try {
         std::size_t used = 0;
         v[n] = std::stod(cell, &used);
+        if (cell.find_first_not_of(" \t\r", used) != std::string::npos)
+          throw std::invalid_argument("trailing characters");
       } catch (const std::exception&) {
         numeric = false;
         break;
@@ -92,17 +96,28 @@ Trajectory2 readCsv(const std::string& path) {
   return out;
 }
 
+// A non-unit or non-finite quaternion has no heading: the pose is made invalid (NaN heading).
+edgeloc::Pose2 checkedPose(const geometry_msgs::Pose& p) {
+  const auto& q = p.orientation;
+  const double n = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  if (!std::isfinite(n) || std::abs(n - 1.0) > 1e-3)
+    return edgeloc::Pose2(p.position.x, p.position.y, std::nan(""));
+  return edgeloc::ros_conv::pose2FromPose(p);
+}
+
 bool poseOf(const rosbag::MessageInstance& m, edgeloc::StampedPose2* out) {
   if (auto p = m.instantiate<geometry_msgs::PoseStamped>()) {
-    *out = {p->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(p->pose)};
+    *out = {p->header.stamp.toSec(), checkedPose(p->pose)};
     return true;
   }
   if (auto p = m.instantiate<geometry_msgs::PoseWithCovarianceStamped>()) {
-    *out = {p->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(p->pose.pose)};
+    *out = {p->header.stamp.toSec(), checkedPose(p->pose.pose)};
+    out->has_covariance = true;
+    out->covariance = edgeloc::ros_conv::planarCovariance(p->pose);
     return true;
   }
   if (auto p = m.instantiate<nav_msgs::Odometry>()) {
-    *out = {p->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(p->pose.pose)};
+    *out = {p->header.stamp.toSec(), checkedPose(p->pose.pose)};
     return true;
   }
   return false;
@@ -115,6 +130,13 @@ int main(int argc, char** argv) {
   std::string truth_topic = "/ground_truth/pose", odom_topic = "/b21/odom",
               est_topic = "/edgeloc/pose";
   bool odometry_only = false, json = false, per_cycle = false;
+  for (int i = 1; i < argc; ++i) json |= std::string(argv[i]) == "--json";
+  edgeloc::JsonStdout jout(json);
+  auto fail = [&](int code, const std::string& msg) {
+    std::cerr << "evaluate: " << msg << "\n";
+    if (json) jout.print(edgeloc::jsonError("evaluate", msg));
+    return code;
+  };
   EvaluationOptions opts;
   try {
     for (int i = 1; i < argc; ++i) {
@@ -168,37 +190,49 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("give either --bag or --truth-csv");
     opts.validate();
   } catch (const std::exception& e) {
-    std::cerr << "evaluate: " << e.what() << "\n\n";
     usage(std::cerr);
-    return 2;
+    return fail(2, e.what());
   }
 
   try {
     Trajectory2 truth, odom, est;
     std::string source;
     if (!bag_path.empty()) {
-      rosbag::Bag bag;
-      try {
-        bag.open(bag_path, rosbag::bagmode::Read);
-      } catch (const rosbag::BagException& e) {
-        throw std::runtime_error(bag_path + ": cannot open the bag: " + e.what());
-      }
-      rosbag::View view(bag, rosbag::TopicQuery({truth_topic, odom_topic, est_topic}));
+      edgeloc::BagReader bag(bag_path);
+      const std::vector<edgeloc::ExpectedTopic> expected = {
+          {truth_topic, "geometry_msgs/PoseStamped"},
+          {odom_topic, "nav_msgs/Odometry"},
+          {est_topic, "geometry_msgs/PoseWithCovarianceStamped"}};
       std::map<std::string, std::size_t> unusable;
-      for (const rosbag::MessageInstance& m : view) {
+      bag.forEach({truth_topic, odom_topic, est_topic}, [&](const rosbag::MessageInstance& m) {
         edgeloc::StampedPose2 s;
-        if (!poseOf(m, &s)) {
+        bool ok = false;
+        try {
+          ok = poseOf(m, &s);
+        } catch (const std::exception& e) {
+          throw edgeloc::BagReadError(
+              bag.readError("message on " + m.getTopic() + " cannot be read: " + e.what()));
+        }
+        if (!ok) {
           ++unusable[m.getTopic() + " (" + m.getDataType() + ")"];
-          continue;
+          return;
         }
         if (m.getTopic() == truth_topic) truth.push_back(s);
         if (m.getTopic() == odom_topic) odom.push_back(s);
         if (m.getTopic() == est_topic) est.push_back(s);
-      }
-      bag.close();
+      });
       for (const auto& [topic, n] : unusable)
         std::cerr << "evaluate: skipped " << n << " messages of unsupported type on " << topic
                   << "\n";
+      if (truth.size() < 2)
+        throw std::runtime_error(bag_path + ": " + std::to_string(truth.size()) +
+                                 " ground truth poses (need 2 or more; check --truth-topic; " +
+                                 bag.topicReport(expected) + ")");
+      if (est.empty() && !odometry_only)
+        throw std::runtime_error(bag_path +
+                                 ": no estimates (check --estimate-topic, or use "
+                                 "--odometry; " +
+                                 bag.topicReport(expected) + ")");
       source = bag_path;
     } else {
       truth = readCsv(truth_csv);
@@ -214,14 +248,23 @@ int main(int argc, char** argv) {
       if (odom.empty())
         throw std::runtime_error(source + ": --odometry but no odometry (check --odom-topic " +
                                  odom_topic + " / --odom-csv)");
-      est = edgeloc::alignOdometry(edgeloc::sortedTrajectory(truth, "truth"),
-                                   edgeloc::sortedTrajectory(odom, "odometry"),
-                                   opts.max_interpolation_gap);
+      try {
+        est = edgeloc::alignOdometry(edgeloc::sortedTrajectory(truth, "truth"),
+                                     edgeloc::sortedTrajectory(odom, "odometry"),
+                                     opts.max_interpolation_gap);
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(source + ": " + e.what());
+      }
     }
     if (est.empty())
       throw std::runtime_error(source + ": no estimates (check --estimate-topic " + est_topic +
                                " / --estimate-csv, or use --odometry)");
-    const edgeloc::EvaluationResult r = edgeloc::evaluateTrajectory(truth, odom, est, opts);
+    edgeloc::EvaluationResult r;
+    try {
+      r = edgeloc::evaluateTrajectory(truth, odom, est, opts);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(source + ": " + e.what());
+    }
     if (r.summary.cycles == 0)
       throw std::runtime_error(source + ": no estimate falls within the ground truth's time span");
     if (!csv_out.empty()) {
@@ -229,14 +272,28 @@ int main(int argc, char** argv) {
       if (!out) throw std::runtime_error(csv_out + ": cannot write");
       out << edgeloc::evaluationCsv(r);
     }
-    if (json)
-      std::cout << edgeloc::evaluationJson(r) << "\n";
-    else
+    std::string invalid;
+    if (!r.ok())
+      invalid = source + ": " + std::to_string(r.summary.invalid_estimates) +
+                " invalid estimate(s) (non-finite values or a covariance that is not positive "
+                "definite; first: " +
+                r.summary.first_invalid + ")";
+    if (json) {
+      std::string j = edgeloc::evaluationJson(r);
+      if (!invalid.empty())
+        j = j.substr(0, j.size() - 1) +
+            ", \"error\": " + edgeloc::jsonString("evaluate: " + invalid) + "}";
+      jout.print(j);
+    } else {
       std::cout << (odometry_only ? "odometry alone\n" : "")
                 << edgeloc::formatEvaluationTable(r, per_cycle);
+    }
+    if (!invalid.empty()) {
+      std::cerr << "evaluate: FAILED: " << invalid << "\n";
+      return 1;
+    }
   } catch (const std::exception& e) {
-    std::cerr << "evaluate: " << e.what() << "\n";
-    return 1;
+    return fail(1, e.what());
   }
   return 0;
 }
