@@ -84,9 +84,17 @@ HeadGeometry loadHeadYaml(const std::string& path) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
   HeadGeometry h;
-  h.base_to_ptu = readXyzRpy(root, "base_to_ptu", path);
-  h.pan_to_tilt = readXyzRpy(root, "pan_to_tilt", path);
-  h.tilt_to_left_optical = readXyzRpy(root, "tilt_to_left_optical", path);
+  if (!root.IsMap())
+    throw std::runtime_error(path +
+                             ": expected a map with base_to_ptu, pan_to_tilt, "
+                             "tilt_to_left_optical and baseline");
+  try {
+    h.base_to_ptu = readXyzRpy(root, "base_to_ptu", path);
+    h.pan_to_tilt = readXyzRpy(root, "pan_to_tilt", path);
+    h.tilt_to_left_optical = readXyzRpy(root, "tilt_to_left_optical", path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
   try {
     h.baseline = root["baseline"].as<double>();
   } catch (const YAML::Exception&) {

@@ -93,6 +93,12 @@ int main(int argc, char** argv) {
     }
     std::cerr << "calibrating " << lv.size() << " pairs...\n";
     const StereoResult r = calibrateStereo(lv, rv, opts);
+    const auto problems = stereoSanityProblems(r, lv, rv);
+    if (!problems.empty()) {
+      std::string msg = "refusing to write " + out_dir + "/left.yaml and right.yaml:";
+      for (const auto& p : problems) msg += "\n  " + p;
+      throw std::runtime_error(msg);
+    }
     ::mkdir(out_dir.c_str(), 0755);
     saveCameraInfoYaml(out_dir + "/left.yaml", r.left);
     saveCameraInfoYaml(out_dir + "/right.yaml", r.right);
@@ -150,6 +156,9 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "calibrate_stereo: " << e.what() << "\n";
+    if (json)
+      std::cout << "{\"error\": " << Json::quote(std::string("calibrate_stereo: ") + e.what())
+                << "}\n";
     return 1;
   }
 }

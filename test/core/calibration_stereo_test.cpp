@@ -66,6 +66,8 @@ TEST(CalibrationStereo, OpenCvPairsMeetTargetsAndRectify) {
   // The right camera is to the right: x of the left camera centre in the right frame is < 0.
   EXPECT_LT(r.right_T_left.translation().x(), 0.0);
   EXPECT_LT(r.spread_rot_deg, 1.0);
+  // A sane calibration passes the checks made before it is written.
+  EXPECT_TRUE(stereoSanityProblems(r, lv, rv).empty());
 
   // Files as image_proc reads them; a rectified stereo model comes out of them.
   char tmpl[] = "/tmp/edgeloc_stereo_XXXXXX";
@@ -103,4 +105,44 @@ TEST(CalibrationStereo, OpenCvPairsMeetTargetsAndRectify) {
     }
   }
   EXPECT_LT(dy / n, 0.5) << "rectified rows differ";
+}
+
+// calibrate_stereo used to write a calibration (exit 0) with left and right swapped (right
+// P[0][3] > 0) or with the same images for both cameras (baseline 1e-17 m).
+TEST(CalibrationStereo, SwappedOrSameImagesAreRefused) {
+  struct stat st;
+  const std::string dir = dataDir() + "/calib/opencv_chessboard_stereo";
+  if (::stat(dir.c_str(), &st) != 0) FAIL() << "data directory missing: " << dir;
+  PatternOptions p;
+  p.cols = 9;
+  p.rows = 6;
+  p.square = 0.025;
+  std::vector<std::string> fl, fr;
+  auto lfiles = expandImages(dir + "/left*.jpg"), rfiles = expandImages(dir + "/right*.jpg");
+  lfiles.resize(6);
+  rfiles.resize(6);
+  const auto lv = detectViews(lfiles, p, &fl);
+  const auto rv = detectViews(rfiles, p, &fr);
+  ASSERT_EQ(lv.size(), 6u);
+  ASSERT_EQ(rv.size(), 6u);
+  StereoOptions o;
+  o.joint_refine = false;
+
+  const StereoResult swapped = calibrateStereo(rv, lv, o);
+  const auto sp = stereoSanityProblems(swapped, rv, lv);
+  ASSERT_EQ(sp.size(), 1u);
+  EXPECT_NE(sp[0].find("swapped"), std::string::npos) << sp[0];
+  EXPECT_GT(swapped.right.P(0, 3), 0.0);
+
+  std::vector<std::string> problems;
+  try {
+    const StereoResult same = calibrateStereo(lv, lv, o);
+    problems = stereoSanityProblems(same, lv, lv);
+  } catch (const std::runtime_error& e) {
+    problems.push_back(e.what());  // refusing in calibrateStereo itself is as good
+  }
+  ASSERT_FALSE(problems.empty());
+  bool named = false;
+  for (const auto& s : problems) named |= s.find("same") != std::string::npos;
+  EXPECT_TRUE(named) << problems[0];
 }

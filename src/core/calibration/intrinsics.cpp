@@ -343,6 +343,13 @@ CameraInfo loadIntrinsics(const std::string& path) {
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(path + ": " + e.what());
     }
+    // The calibration tools undistort with OpenCV's pinhole model (plumb_bob, and
+    // rational_polynomial with 8 coefficients); a fisheye model would be silently misread.
+    if (c.distortion_model != "plumb_bob" && c.distortion_model != "rational_polynomial")
+      throw std::runtime_error(path + ": distortion_model '" + c.distortion_model +
+                               "' is not supported by the calibration tools (plumb_bob or "
+                               "rational_polynomial; calibrate the camera with "
+                               "calibrate_intrinsics, which writes plumb_bob)");
     return c;
   }
   if (ext != "xml")

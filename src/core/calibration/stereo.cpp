@@ -236,5 +236,47 @@ StereoResult calibrateStereo(const std::vector<View>& left_in, const std::vector
   return r;
 }
 
+std::vector<std::string> stereoSanityProblems(const StereoResult& r, const std::vector<View>& left,
+                                              const std::vector<View>& right,
+                                              double min_baseline_m) {
+  std::vector<std::string> out;
+  // The same detections on both sides: the same images (or files) given for both cameras.
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < left.size() && i < right.size(); ++i) {
+    const View &l = left[i], &rv = right[i];
+    bool identical = l.name == rv.name && !l.name.empty();
+    if (!identical && l.image_points.size() == rv.image_points.size() && !l.image_points.empty()) {
+      double d = 0;
+      for (std::size_t k = 0; k < l.image_points.size(); ++k)
+        d = std::max(d, (l.image_points[k] - rv.image_points[k]).norm());
+      identical = d < 0.05;
+    }
+    if (identical) ++same;
+  }
+  if (same > 0 && same * 2 >= std::min(left.size(), right.size()))
+    out.push_back(std::to_string(same) + " of " + std::to_string(left.size()) +
+                  " pairs have the same pattern detections in the left and right image: the "
+                  "same images were given for both cameras (check --left and --right)");
+  if (!r.left.P.allFinite() || !r.right.P.allFinite() || !r.right_T_left.matrix().allFinite())
+    out.push_back("the calibration is not finite (degenerate views?): nothing written");
+  char buf[320];
+  if (!(r.baseline_m >= min_baseline_m)) {
+    std::snprintf(buf, sizeof buf,
+                  "baseline %.3g m is below %.3g m: a stereo pair needs two cameras apart (the "
+                  "same images for both cameras give 0; check --left and --right)",
+                  r.baseline_m, min_baseline_m);
+    out.push_back(buf);
+  }
+  const double tx = r.right.P(0, 3);
+  if (std::isfinite(tx) && tx >= 0 && r.baseline_m >= min_baseline_m) {
+    std::snprintf(buf, sizeof buf,
+                  "the right camera is left of the left camera (right P[0][3] = %.4g >= 0, "
+                  "right_T_left x = %.4g m): left and right are swapped (swap --left and --right)",
+                  tx, r.right_T_left.translation().x());
+    out.push_back(buf);
+  }
+  return out;
+}
+
 }  // namespace calib
 }  // namespace edgeloc

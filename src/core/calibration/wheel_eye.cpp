@@ -340,18 +340,25 @@ Eigen::Isometry3d loadVispPoseYaml(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
-  const YAML::Node data = root["data"];
-  if (!data || !data.IsSequence() || data.size() != 6)
-    throw std::runtime_error(path +
-                             ": expected a vpPoseVector (rows: 6, cols: 1, data: 6 values: t [m] "
-                             "then theta-u [rad])");
+  const std::string expected =
+      ": expected a vpPoseVector (rows: 6, cols: 1, data: 6 values: t [m] then theta-u [rad])";
   double v[6];
   try {
-    for (int i = 0; i < 6; ++i)
-      v[i] = data[i].IsSequence() ? data[i][0].as<double>() : data[i].as<double>();
-  } catch (const YAML::Exception&) {
-    throw std::runtime_error(path + ": 'data' values must be numbers");
+    const YAML::Node data = root.IsMap() ? root["data"] : YAML::Node();
+    if (!data || !data.IsSequence() || data.size() != 6) throw std::runtime_error(path + expected);
+    try {
+      for (int i = 0; i < 6; ++i)
+        v[i] = data[i].IsSequence() ? data[i][0].as<double>() : data[i].as<double>();
+    } catch (const YAML::Exception&) {
+      throw std::runtime_error(path + ": 'data' values must be numbers");
+    }
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + expected + ": " + e.what());
   }
+  for (int i = 0; i < 6; ++i)
+    if (!std::isfinite(v[i]) || std::abs(v[i]) > 1e6)
+      throw std::runtime_error(path + ": data[" + std::to_string(i) + "] = " +
+                               std::to_string(v[i]) + " is not a finite pose value" + expected);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   const Eigen::Vector3d tu(v[3], v[4], v[5]);
   if (tu.norm() > 1e-15) T.linear() = Eigen::AngleAxisd(tu.norm(), tu.normalized()).matrix();

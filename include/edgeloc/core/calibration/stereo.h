@@ -55,6 +55,15 @@ struct StereoResult {
 StereoResult calibrateStereo(const std::vector<View>& left, const std::vector<View>& right,
                              const StereoOptions& opts);
 
+/// Checks made before a stereo calibration is written: a baseline of at least min_baseline_m
+/// (the same images given for both cameras give ~0), the right camera on the right (right P(0,3)
+/// = -fx * baseline < 0; left and right swapped give > 0), finite matrices, and left and right
+/// views that are not the same detections. Returns one message per problem (empty: sane), each
+/// saying what to check.
+std::vector<std::string> stereoSanityProblems(const StereoResult& r, const std::vector<View>& left,
+                                              const std::vector<View>& right,
+                                              double min_baseline_m = 0.005);
+
 /// Mean rotation (chordal L2: SVD projection of the sum) of rotation matrices.
 Eigen::Matrix3d meanRotation(const std::vector<Eigen::Matrix3d>& Rs);
 /// Angle [rad] of R_a^T R_b.
