@@ -134,3 +134,9 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   include(test/rostest/rostests.cmake OPTIONAL)
 endif()
+
+# ---------------------------------------------------------------------------------------------
+# Hardening (issue 13): the bad-input suite of the offline tools and calibration tools.
+if(CATKIN_ENABLE_TESTING)
+  include(test/bad_inputs/bad_inputs.cmake)
+endif()

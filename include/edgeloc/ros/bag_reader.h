@@ -72,8 +72,9 @@ class BagReader {
   void forEach(const std::vector<std::string>& topics,
                const std::function<void(const rosbag::MessageInstance&)>& f);
 
-  /// The message as M, or null when it was recorded as another type; each such message is
-  /// counted for typeProblems(). Deserialisation errors throw BagReadError.
+  /// The message as M, or null when it was recorded as another type or its bytes do not decode
+  /// (each such message is counted for typeProblems()). Errors reading the file throw
+  /// BagReadError.
   template <class M>
   boost::shared_ptr<M> as(const rosbag::MessageInstance& m) {
     if (!m.isType<M>()) {
@@ -83,9 +84,13 @@ class BagReader {
     }
     try {
       return m.instantiate<M>();
-    } catch (const std::exception& e) {
+    } catch (const rosbag::BagException& e) {  // the file itself: fatal
       throw BagReadError(readError(std::string("message on ") + m.getTopic() + " (" +
                                    m.getDataType() + ") cannot be read: " + e.what()));
+    } catch (const std::exception& e) {  // one message's bytes: counted and skipped
+      ++wrong_type_[m.getTopic() + " (" + m.getDataType() +
+                    ") could not be decoded (corrupt message: " + e.what() + ")"];
+      return {};
     }
   }
   /// "N message(s) skipped: /t is X, expected Y" for every topic with messages of a wrong type.

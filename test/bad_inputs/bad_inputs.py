@@ -1,0 +1,678 @@
+#!/usr/bin/env python3
+"""The bad-input suite of the offline tools (issue 13): bad bags and files are written here, at
+test time, from one small simulated bag, and every tool is run on them with a timeout.
+
+Each case asserts that the tool
+  - ends (no hang) without a crash (no signal, no 134 / 139), with the expected exit status
+    (non-zero for refused input; 0 or 1 for input that is handled, e.g. stamps going back),
+  - prints a message that names the source (the file, topic, option or key) and what is wrong,
+  - with --json, prints exactly one JSON object on stdout (with "error" on failure),
+  - writes no non-finite pose into a result bag.
+One JUnit testcase per case, so scripts/test_summary.py counts them in `N passed, N failed`.
+
+usage: bad_inputs.py --bin DIR --src DIR --work DIR --xml FILE [--data DIR] [--only SUBSTR]
+Run with /usr/bin/python3 (python3-rosbag).
+"""
+import argparse
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+import xml.sax.saxutils as sx
+
+import rosbag
+from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
+from sensor_msgs.msg import CompressedImage, Image
+from std_msgs.msg import String
+
+CRASH_CODES = {134, 136, 139, 124}  # abort, SIGFPE, SIGSEGV, timeout(1)
+
+
+class Case:
+    def __init__(self, name, cmd, expect, rc="fail", json_mode=False, cwd=None, check=None,
+                 timeout=120):
+        self.name, self.cmd, self.expect, self.rc = name, cmd, expect, rc
+        self.json_mode, self.cwd, self.check, self.timeout = json_mode, cwd, check, timeout
+
+
+def read_base(path):
+    with rosbag.Bag(path) as b:
+        return [(t, m, ts) for t, m, ts in b.read_messages()]
+
+
+def write_bag(path, msgs):
+    with rosbag.Bag(path, "w") as b:
+        for t, m, ts in msgs:
+            b.write(t, m, ts)
+    return path
+
+
+def derive(base, path, fn):
+    """fn(topic, msg, t) -> list of (topic, msg, t) (the message changed, dropped or added)."""
+    out = []
+    for i, (t, m, ts) in enumerate(base):
+        r = fn(t, m, ts, i)
+        if r is None:
+            out.append((t, m, ts))
+        else:
+            out.extend(r)
+    return write_bag(path, out)
+
+
+def copy_msg(m):
+    c = type(m)()
+    buf = __import__("io").BytesIO()
+    m.serialize(buf)
+    c.deserialize(buf.getvalue())
+    return c
+
+
+def finite_poses(bag_path, topic="/edgeloc/pose"):
+    """None when every pose on topic is finite, else a message."""
+    if not os.path.exists(bag_path):
+        return None
+    try:
+        with rosbag.Bag(bag_path) as b:
+            for _, m, _ in b.read_messages(topics=[topic]):
+                p = m.pose.pose
+                vals = [p.position.x, p.position.y, p.orientation.z, p.orientation.w] + list(
+                    m.pose.covariance)
+                if not all(math.isfinite(v) for v in vals):
+                    return f"{bag_path}: non-finite pose on {topic}"
+            for _, m, _ in b.read_messages(topics=["/tf"]):
+                for x in m.transforms:
+                    v = x.transform.translation
+                    if x.header.frame_id == "map" and not all(
+                            math.isfinite(q) for q in (v.x, v.y, v.z)):
+                        return f"{bag_path}: non-finite map -> odom"
+    except Exception as e:  # an unreadable result bag is a failure of the tool too
+        return f"{bag_path}: result bag unreadable: {e}"
+    return None
+
+
+def xml_text(s):
+    """Characters XML 1.0 allows (tool output may carry control bytes)."""
+    return "".join(ch for ch in s if ch in "\t\n\r" or ord(ch) >= 0x20)
+
+
+def run_case(c):
+    t0 = time.time()
+    try:
+        p = subprocess.run(c.cmd, cwd=c.cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           timeout=c.timeout)
+    except subprocess.TimeoutExpired:
+        return f"hang: no exit after {c.timeout} s", "", "", time.time() - t0, None
+    out = p.stdout.decode(errors="replace")
+    err = p.stderr.decode(errors="replace")
+    rc = p.returncode
+    problems = []
+    if rc < 0 or rc in CRASH_CODES:
+        problems.append(f"crashed: exit status {rc}")
+    elif c.rc == "fail" and rc == 0:
+        problems.append("exit status 0 for bad input")
+    elif c.rc == "handled" and rc not in (0, 1):
+        problems.append(f"exit status {rc} (expected 0 or 1: handled input)")
+    elif c.rc == "ok" and rc != 0:
+        problems.append(f"exit status {rc} (expected 0)")
+    elif isinstance(c.rc, int) and rc != c.rc:
+        problems.append(f"exit status {rc}, expected {c.rc}")
+    text = out + err
+    for e in c.expect:
+        alts = e if isinstance(e, (list, tuple)) else [e]
+        if not any(a in text for a in alts):
+            problems.append("message lacks " + " or ".join(repr(a) for a in alts))
+    if c.json_mode:
+        try:
+            obj = json.loads(out)
+            if not isinstance(obj, dict):
+                problems.append("--json stdout is not one JSON object")
+            elif rc != 0 and "error" not in obj:
+                problems.append("--json on failure without an \"error\" key")
+            elif rc == 0 and "error" in obj:
+                problems.append("--json has \"error\" but the exit status is 0")
+        except ValueError as e:
+            problems.append(f"--json stdout is not exactly one JSON object ({e}): {out[:300]!r}")
+    if c.check and not problems:
+        r = c.check(out, err, rc)
+        if r:
+            problems.append(r)
+    return "; ".join(problems), out, err, time.time() - t0, rc
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--bin", required=True)
+    ap.add_argument("--src", required=True)
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--xml", required=True)
+    ap.add_argument("--data", default=None)
+    ap.add_argument("--only", default=None)
+    a = ap.parse_args()
+    B, S, W = os.path.abspath(a.bin), os.path.abspath(a.src), os.path.abspath(a.work)
+    data = a.data or os.environ.get("EDGELOC_DATA_DIR") or os.path.join(S, "..", "shared", "data")
+    shutil.rmtree(W, ignore_errors=True)
+    os.makedirs(W)
+    J = lambda *p: os.path.join(W, *p)  # noqa: E731
+    tool = lambda n: os.path.join(B, n)  # noqa: E731
+    mp = os.path.join(S, "maps", "mmw4f", "map.yaml")
+    world = os.path.join(S, "maps", "mmw4f", "world.yaml")
+    calib = os.path.join(S, "calib", "b21")
+    params = os.path.join(S, "launch", "params")
+    common = ["--map", mp, "--calib", calib, "--params", params, "--quiet"]
+
+    # The one good input everything is derived from: 30 simulated stereo frames (3 s).
+    base_bag = J("base.bag")
+    subprocess.run([tool("simulate"), "--world", world, "--scenario",
+                    os.path.join(S, "maps", "mmw4f", "scenarios", "short.yaml"), "--calib", calib,
+                    "--out", base_bag, "--max-frames", "30", "--quiet"], check=True,
+                   stdout=subprocess.DEVNULL)
+    base = read_base(base_bag)
+    L, R = "/stereo/left", "/stereo/right"
+
+    def lb(name, bag, expect, extra=None, rc="fail", json_mode=True, check=None, cwd=None,
+           args=None):
+        out = J(name + "_out.bag")
+        cmd = [tool("localize_bag"), "--bag", bag, "--out", out] + (
+            common if args is None else args) + (extra or []) + (["--json"] if json_mode else [])
+
+        def chk(o, e, r):
+            bad = finite_poses(out)
+            if bad:
+                return bad
+            return check(o, e, r) if check else None
+        return Case(name, cmd, expect, rc=rc, json_mode=json_mode, check=chk, cwd=cwd)
+
+    def json_key(key, pred, what):
+        def f(o, e, r):
+            try:
+                v = json.loads(o).get(key)
+            except ValueError:
+                return "no JSON"
+            return None if pred(v) else f"JSON {key} = {v!r}, expected {what}"
+        return f
+
+    cases = []
+    # --- wrong message types --------------------------------------------------------------
+    def compressed(t, m, ts, i):
+        if t == L + "/image_raw":
+            c = CompressedImage(header=m.header, format="png", data=b"\x89PNG not really")
+            return [(t, c, ts)]
+    cases.append(lb("lb_compressed_image_on_image_raw", derive(base, J("compressed.bag"), compressed),
+                    ["wrong message type", L + "/image_raw", "sensor_msgs/CompressedImage",
+                     "compressed.bag"]))
+
+    nleft = [0]
+
+    def corrupt(t, m, ts, i):
+        # Bytes of another type under the Image connection: undecodable messages.
+        if t == L + "/image_raw":
+            nleft[0] += 1
+            if nleft[0] % 3 == 0:
+                return [(t, CompressedImage(header=m.header, format="png", data=b"x"), ts)]
+    cases.append(lb("lb_corrupt_image_messages", derive(base, J("corrupt.bag"), corrupt),
+                    ["could not be decoded", L + "/image_raw"], extra=["--initial", "1.0,1.0,0"],
+                    rc="handled"))
+
+    def info_as_image(t, m, ts, i):
+        if t == R + "/camera_info":
+            return [(t, Image(header=m.header, height=1, width=1, encoding="mono8", step=1,
+                              data=b"\x00"), ts)]
+    cases.append(lb("lb_image_on_camera_info", derive(base, J("info_as_image.bag"), info_as_image),
+                    ["wrong message type", R + "/camera_info", "sensor_msgs/CameraInfo"]))
+
+    def tf_as_string(t, m, ts, i):
+        if t == "/tf":
+            return [(t, String(data="odom base_link"), ts)]
+    cases.append(lb("lb_string_on_tf", derive(base, J("tf_string.bag"), tf_as_string),
+                    ["/tf", "tf2_msgs/TFMessage", "tf_string.bag"]))
+
+    # --- wrong topic names ------------------------------------------------------------------
+    def renamed(t, m, ts, i):
+        if t.startswith("/stereo/"):
+            return [(t.replace("/stereo/", "/cam/"), m, ts)]
+    ren = derive(base, J("renamed.bag"), renamed)
+    cases.append(lb("lb_wrong_topic_names", ren,
+                    ["missing topics", L + "/image_raw", "expected:", "/cam/left/image_raw",
+                     "renamed.bag", "--left"]))
+    cases.append(lb("lb_wrong_namespace_option", base_bag,
+                    ["missing topics", "/nowhere/image_raw", "/stereo/left/image_raw"],
+                    extra=["--left", "/nowhere"]))
+    cases.append(lb("lb_no_images", derive(base, J("no_images.bag"),
+                                           lambda t, m, ts, i: [] if "image_raw" in t else None),
+                    ["missing topics", "image_raw", "no_images.bag"]))
+    cases.append(lb("lb_missing_camera_info", derive(
+        base, J("no_info.bag"), lambda t, m, ts, i: [] if t == R + "/camera_info" else None),
+        ["missing topic", R + "/camera_info"]))
+
+    # --- empty, truncated and non-bag files -------------------------------------------------
+    write_bag(J("empty.bag"), [])
+    cases.append(lb("lb_empty_bag", J("empty.bag"), ["empty.bag", "holds no messages"]))
+    open(J("zero.bag"), "wb").close()
+    cases.append(lb("lb_zero_byte_file", J("zero.bag"), ["zero.bag", "empty file"]))
+    with open(J("text.bag"), "w") as f:
+        f.write("this is not a bag\n")
+    cases.append(lb("lb_not_a_bag", J("text.bag"), ["text.bag", "not a ROS bag"]))
+    size = os.path.getsize(base_bag)
+    with open(base_bag, "rb") as f, open(J("truncated.bag"), "wb") as g:
+        g.write(f.read(int(size * 0.6)))
+    cases.append(lb("lb_truncated_bag", J("truncated.bag"), ["truncated.bag", "rosbag reindex"]))
+    cases.append(lb("lb_missing_file", J("nothing_here.bag"), ["nothing_here.bag", "no such file"]))
+    os.makedirs(J("adir.bag"))
+    cases.append(lb("lb_directory_as_bag", J("adir.bag"), ["adir.bag", "directory"]))
+
+    # --- wrong encodings and sizes ----------------------------------------------------------
+    def encoding(enc, bpp=1):
+        def f(t, m, ts, i):
+            if t.endswith("image_raw"):
+                c = copy_msg(m)
+                c.encoding = enc
+                if bpp != 1:
+                    c.step = c.width * bpp
+                    c.data = bytes(c.step * c.height)
+                return [(t, c, ts)]
+        return f
+    cases.append(lb("lb_bayer_encoding", derive(base, J("bayer.bag"), encoding("bayer_rggb8")),
+                    ["unsupported image encoding 'bayer_rggb8'", "debayer"]))
+    cases.append(lb("lb_32fc1_encoding", derive(base, J("float.bag"), encoding("32FC1", 4)),
+                    ["unsupported image encoding '32FC1'"]))
+    cases.append(lb("lb_8uc1_encoding_is_accepted", derive(base, J("8uc1.bag"), encoding("8UC1")),
+                    [], rc="ok", extra=["--initial", "1.0,1.0,0"],
+                    check=json_key("poses", lambda v: v and v > 0, "> 0")))
+
+    def short_data(t, m, ts, i):
+        if t == L + "/image_raw":
+            c = copy_msg(m)
+            c.data = c.data[: len(c.data) // 2]
+            return [(t, c, ts)]
+    cases.append(lb("lb_image_data_too_short", derive(base, J("short.bag"), short_data),
+                    ["do not match its size", "left"]))
+
+    def info_size(t, m, ts, i):
+        if t == L + "/camera_info":
+            c = copy_msg(m)
+            c.width, c.height = 320, 240
+            return [(t, c, ts)]
+    cases.append(lb("lb_camera_info_size_mismatch", derive(base, J("info_size.bag"), info_size),
+                    ["but its camera_info says 320x240"]))
+
+    def zero_size(t, m, ts, i):
+        if t == R + "/image_raw":
+            c = copy_msg(m)
+            c.width = c.height = c.step = 0
+            c.data = b""
+            return [(t, c, ts)]
+    cases.append(lb("lb_zero_size_image", derive(base, J("zero_size.bag"), zero_size),
+                    [["empty image", "image is 0x0"]]))
+
+    # --- missing / uncalibrated / non-finite camera_info ------------------------------------
+    def info_edit(edit):
+        def f(t, m, ts, i):
+            if t == L + "/camera_info":
+                c = copy_msg(m)
+                edit(c)
+                return [(t, c, ts)]
+        return f
+
+    def uncal(c):
+        c.K = [0.0] * 9
+        c.P = [0.0] * 12
+    cases.append(lb("lb_uncalibrated_camera_info", derive(base, J("uncal.bag"), info_edit(uncal)),
+                    ["left camera_info is uncalibrated"]))
+
+    def nan_k(c):
+        k = list(c.K)
+        k[2] = float("nan")
+        c.K = k
+    cases.append(lb("lb_nan_camera_info", derive(base, J("nan_info.bag"), info_edit(nan_k)),
+                    ["left camera_info has non-finite values"]))
+
+    def unknown_model(c):
+        c.distortion_model = "kannala_brandt"
+        c.D = [0.1, 0.0, 0.0, 0.0]
+    cases.append(lb("lb_unknown_distortion_model", derive(base, J("kb.bag"), info_edit(unknown_model)),
+                    ["distortion_model 'kannala_brandt' is not supported"]))
+
+    def equi5(c):
+        c.distortion_model = "equidistant"
+        c.D = [0.1, 0.01, 0.0, 0.0, 0.0]
+    cases.append(lb("lb_equidistant_wrong_coefficients", derive(base, J("equi5.bag"), info_edit(equi5)),
+                    ["equidistant needs 4 coefficients"]))
+
+    # --- NaN / inf values in tf and joint states --------------------------------------------
+    def tf_edit(pred, value):
+        def f(t, m, ts, i):
+            if t == "/tf":
+                c = copy_msg(m)
+                for x in c.transforms:
+                    if x.child_frame_id == "base_link" and pred(x):
+                        x.transform.translation.y = value
+                return [(t, c, ts)]
+        return f
+    t_mid = base[0][2].to_sec() + 1.0
+    cases.append(lb("lb_inf_odometry_for_a_while", derive(
+        base, J("inf_odom.bag"),
+        tf_edit(lambda x: t_mid <= x.header.stamp.to_sec() < t_mid + 0.5, float("inf"))),
+        ["/tf: transform odom -> base_link dropped: translation is not finite"],
+        extra=["--initial", "1.0,1.0,0"], rc="handled",
+        check=json_key("dropped_transforms", lambda v: v and v > 0, "> 0")))
+    cases.append(lb("lb_nan_odometry_always", derive(
+        base, J("nan_odom.bag"), tf_edit(lambda x: True, float("nan"))),
+        ["translation is not finite", "no pose written"], extra=["--initial", "1.0,1.0,0"]))
+
+    def ptu_nan(t, m, ts, i):
+        if t == "/ptu/state":
+            c = copy_msg(m)
+            c.position = [float("nan")] * len(c.position)
+            return [(t, c, ts)]
+    cases.append(lb("lb_nan_pan_tilt", derive(base, J("ptu_nan.bag"), ptu_nan),
+                    ["/ptu/state", "no pose written"], extra=["--initial", "1.0,1.0,0"]))
+
+    # --- stamps backwards, out of order, zero ---------------------------------------------
+    # The bag played twice (a loop under sim time): the same stamps again, later in the bag.
+    span = base[-1][2] - base[0][2]
+    twice = list(base) + [(t, m, ts + span + __import__("rospy").Duration(0.5))
+                          for t, m, ts in base if t != "/tf_static" and t != "/ground_truth/world"]
+    write_bag(J("twice.bag"), twice)
+    cases.append(lb("lb_bag_played_twice", J("twice.bag"),
+                    ["time jumped back", "fusion reset, searching globally"],
+                    extra=["--initial", "1.0,1.0,0"], rc="handled",
+                    check=json_key("time_jumps", lambda v: v == 1, "1")))
+
+    # Two stereo frames recorded in the wrong order (a driver's queue).
+    frames = sorted({m.header.stamp for t, m, ts in base if t == L + "/image_raw"})
+    s5, s6 = frames[5], frames[6]
+    swapped = []
+    for t, m, ts in base:
+        if t.startswith("/stereo/") and m.header.stamp in (s5, s6):
+            c = copy_msg(m)
+            c.header.stamp = s6 if m.header.stamp == s5 else s5
+            swapped.append((t, c, ts))
+        else:
+            swapped.append((t, m, ts))
+    write_bag(J("out_of_order.bag"), swapped)
+    cases.append(lb("lb_frames_out_of_order", J("out_of_order.bag"),
+                    ["out of order"], extra=["--initial", "1.0,1.0,0"], rc="handled"))
+
+    def zero_stamp(t, m, ts, i):
+        if t == L + "/image_raw":
+            c = copy_msg(m)
+            c.header.stamp = __import__("rospy").Time(0)
+            return [(t, c, ts)]
+    cases.append(lb("lb_zero_stamps", derive(base, J("zero_stamp.bag"), zero_stamp),
+                    [L + "/image_raw: message with a zero stamp"]))
+
+    # --- frames named as another robot names them -------------------------------------------
+    def reframe(t, m, ts, i):
+        if t in ("/tf", "/tf_static"):
+            c = copy_msg(m)
+            for x in c.transforms:
+                x.header.frame_id = {"odom": "odom_combined", "base_link": "base_footprint"}.get(
+                    x.header.frame_id, x.header.frame_id)
+                x.child_frame_id = {"odom": "odom_combined", "base_link": "base_footprint"}.get(
+                    x.child_frame_id, x.child_frame_id)
+            return [(t, c, ts)]
+    refr = derive(base, J("odom_combined.bag"), reframe)
+    cases.append(lb("lb_other_frame_names_with_options", refr, [], rc="ok",
+                    extra=["--initial", "1.0,1.0,0", "--odom-frame", "odom_combined",
+                           "--base-frame", "base_footprint"],
+                    check=json_key("poses", lambda v: v and v > 0, "> 0")))
+    cases.append(lb("lb_other_frame_names_without_options", refr,
+                    ["no pose written", "--odom-frame odom"], extra=["--initial", "1.0,1.0,0"]))
+
+    # --- bad command-line values -----------------------------------------------------------
+    for nm, val, exp in [("nan", "nan,nan,nan", "--initial expects X,Y,YAW"),
+                         ("inf", "inf,0,0", "--initial expects X,Y,YAW"),
+                         ("two_numbers", "1,2", "--initial expects X,Y,YAW"),
+                         ("text", "one,two,three", "--initial expects X,Y,YAW"),
+                         ("far_away", "10000,0,0", "outside the map"),
+                         ("degrees", "1,1,90", "radians, not degrees")]:
+        cases.append(lb("lb_initial_" + nm, base_bag, [exp], extra=["--initial", val], rc=2))
+    cases.append(lb("lb_max_frames_negative", base_bag, ["--max-frames expects a whole number"],
+                    extra=["--max-frames", "-3"], rc=2))
+    cases.append(lb("lb_max_frames_nan", base_bag, ["--max-frames expects a finite number"],
+                    extra=["--max-frames", "nan"], rc=2))
+    cases.append(lb("lb_same_camera_twice", base_bag, ["two different camera namespaces"],
+                    extra=["--right", L], rc=2))
+    cases.append(lb("lb_unknown_option", base_bag, ["unknown option '--fast'"], extra=["--fast"],
+                    rc=2))
+    cases.append(Case("lb_out_is_the_input", [tool("localize_bag"), "--bag", base_bag, "--out",
+                                              base_bag, "--json"] + common,
+                      ["would be overwritten"], rc=2, json_mode=True))
+    cases.append(Case("lb_unwritable_output",
+                      [tool("localize_bag"), "--bag", base_bag, "--out",
+                       J("no_such_dir", "out.bag"), "--json"] + common,
+                      ["no_such_dir", "cannot write the result bag"], json_mode=True))
+    # Default map, calibration and parameters come from the package, whatever the cwd.
+    cases.append(Case("lb_defaults_found_from_the_package",
+                      [tool("localize_bag"), "--bag", base_bag, "--out", J("defaults_out.bag"),
+                       "--initial", "1.0,1.0,0", "--quiet", "--json"], [], rc="ok",
+                      json_mode=True, cwd="/"))
+
+    # --- malformed files given to localize_bag ---------------------------------------------
+    def bad_calib(name, text):
+        d = J(name)
+        os.makedirs(d, exist_ok=True)
+        with open(os.path.join(d, "head.yaml"), "w") as f:
+            f.write(text)
+        return d
+    head = open(os.path.join(calib, "head.yaml")).read()
+    cases.append(lb("lb_head_yaml_nan", base_bag, ["head.yaml", "baseline"],
+                    args=["--map", mp, "--params", params, "--quiet", "--calib",
+                          bad_calib("head_nan", head.replace("baseline:", "baseline: .nan\n#"))]))
+    cases.append(lb("lb_head_yaml_not_a_map", base_bag, ["head.yaml", "expected a map"],
+                    args=["--map", mp, "--params", params, "--quiet", "--calib",
+                          bad_calib("head_scalar", "just a string\n")]))
+    pdir = J("params_bad")
+    shutil.copytree(params, pdir)
+    es = open(os.path.join(params, "edge_stereo.yaml")).read()
+    es2 = re.sub(r"(?m)^min_length_px:.*$", "min_length_px: [not, a, number]", es)
+    assert es2 != es, "edge_stereo.yaml has no min_length_px line"
+    with open(os.path.join(pdir, "edge_stereo.yaml"), "w") as f:
+        f.write(es2)
+    cases.append(lb("lb_params_bad_value", base_bag, ["edge_stereo.yaml", "min_length_px"],
+                    args=["--map", mp, "--calib", calib, "--quiet", "--params", pdir]))
+    with open(J("map_bad.yaml"), "w") as f:
+        f.write("edges: {oops\n")
+    cases.append(lb("lb_map_not_yaml", base_bag, ["map_bad.yaml"],
+                    args=["--calib", calib, "--params", params, "--quiet", "--map",
+                          J("map_bad.yaml")]))
+
+    # --- the oracle: check_poses and evaluate on result bags with bad poses -----------------
+    truth = [(t, m, ts) for t, m, ts in base if t == "/ground_truth/pose"]
+
+    def result_bag(path, edit=None, est_type=PoseWithCovarianceStamped):
+        msgs = list(truth)
+        for k, (t, m, ts) in enumerate(truth[::2]):
+            if est_type is PoseStamped:
+                e = PoseStamped(header=copy_msg(m.header), pose=copy_msg(m.pose))
+            else:
+                e = PoseWithCovarianceStamped()
+                e.header = copy_msg(m.header)
+                e.pose.pose = copy_msg(m.pose)
+                cov = [0.0] * 36
+                cov[0] = cov[7] = 0.0004
+                cov[35] = 0.0001
+                e.pose.covariance = cov
+            if edit:
+                edit(k, e)
+            msgs.append(("/edgeloc/pose", e, ts))
+        msgs.sort(key=lambda x: x[2])
+        return write_bag(path, msgs)
+
+    def nan_x(k, e):
+        if k == 10:
+            e.pose.pose.position.x = float("nan")
+
+    def neg_var(k, e):
+        if k == 10:
+            c = list(e.pose.covariance)
+            c[7] = -0.01
+            e.pose.covariance = c
+
+    def nan_q(k, e):
+        if k == 10:
+            e.pose.pose.orientation.w = float("nan")
+
+    def nan_cov(k, e):
+        if k == 10:
+            c = list(e.pose.covariance)
+            c[35] = float("nan")
+            e.pose.covariance = c
+    good_res = result_bag(J("res_good.bag"))
+    cp = lambda bag, *x: [tool("check_poses"), "--bag", bag, "--min-poses", "5"] + list(x)  # noqa
+    cases.append(Case("cp_good_result_passes", cp(good_res), [], rc="ok"))
+    cases.append(Case("cp_nan_position", cp(result_bag(J("res_nan_x.bag"), nan_x)),
+                      ["invalid estimate", "non-finite position", "res_nan_x.bag"]))
+    cases.append(Case("cp_negative_variance", cp(result_bag(J("res_neg.bag"), neg_var)),
+                      ["not positive definite"]))
+    cases.append(Case("cp_nan_orientation", cp(result_bag(J("res_nan_q.bag"), nan_q)),
+                      ["non-finite orientation"]))
+    cases.append(Case("cp_nan_covariance", cp(result_bag(J("res_nan_cov.bag"), nan_cov)),
+                      ["non-finite covariance"]))
+    cases.append(Case("cp_estimates_of_wrong_type",
+                      cp(result_bag(J("res_type.bag"), est_type=PoseStamped)),
+                      ["/edgeloc/pose", "geometry_msgs/PoseWithCovarianceStamped",
+                       "res_type.bag"]))
+    cases.append(Case("cp_truncated_bag", cp(J("truncated.bag")), ["truncated.bag", "rosbag reindex"]))
+    cases.append(Case("cp_empty_bag", cp(J("empty.bag")), ["empty.bag", "holds no messages"]))
+    cases.append(Case("cp_bad_threshold", cp(good_res, "--max-position-error", "nan"),
+                      ["--max-position-error expects a finite number"], rc=2))
+
+    def xml_written(o, e, r):
+        try:
+            import xml.etree.ElementTree as ET
+            root = ET.parse(J("cp_missing.xml")).getroot()
+            return None if root.find(".//failure") is not None else "no <failure> in the XML"
+        except Exception as ex:
+            return f"no JUnit XML written on a read error: {ex}"
+    cases.append(Case("cp_xml_on_read_error", cp(J("nothing.bag"), "--xml", J("cp_missing.xml")),
+                      ["nothing.bag"], check=xml_written))
+
+    ev = lambda *x: [tool("evaluate")] + list(x) + ["--json"]  # noqa: E731
+    cases.append(Case("ev_nan_estimate", ev("--bag", J("res_nan_x.bag")),
+                      ["invalid estimate", "non-finite position"], json_mode=True,
+                      check=json_key("invalid_estimates", lambda v: v == 1, "1")))
+    cases.append(Case("ev_negative_variance", ev("--bag", J("res_neg.bag")),
+                      ["positive definite"], json_mode=True))
+    cases.append(Case("ev_truncated_bag", ev("--bag", J("truncated.bag")),
+                      ["truncated.bag", "rosbag reindex"], json_mode=True))
+    cases.append(Case("ev_empty_bag", ev("--bag", J("empty.bag")), ["empty.bag"], json_mode=True))
+    cases.append(Case("ev_wrong_topics", ev("--bag", J("res_good.bag"), "--truth-topic", "/gt"),
+                      ["/gt", "expected:", "/ground_truth/pose"], json_mode=True))
+    with open(J("truth_nan.csv"), "w") as f:
+        f.write("t,x,y,theta\n0,0,0,0\n1,nan,0,0\n2,2,0,0\n")
+    with open(J("est.csv"), "w") as f:
+        f.write("0.5,0.5,0,0\n1.5,1.5,0,0\n")
+    cases.append(Case("ev_csv_nan_truth", ev("--truth-csv", J("truth_nan.csv"), "--estimate-csv",
+                                             J("est.csv")),
+                      ["truth_nan.csv", "not finite"], json_mode=True))
+    with open(J("est_junk.csv"), "w") as f:
+        f.write("t,x,y,theta\n0.5,0.5abc,0,0\n")
+    cases.append(Case("ev_csv_trailing_junk", ev("--truth-csv", J("est.csv"), "--estimate-csv",
+                                                 J("est_junk.csv")),
+                      ["est_junk.csv:2", "0.5abc"], json_mode=True))
+    cases.append(Case("ev_bad_option_value", ev("--bag", good_res, "--good-fix", "inf"),
+                      ["--good-fix expects a finite number"], rc=2, json_mode=True))
+
+    ep = lambda *x: [tool("eval_perception"), "--world", world, "--calib", calib] + list(x) + [  # noqa
+        "--json"]
+    lm_string = write_bag(J("lm_string.bag"), list(truth) + [
+        ("/edgeloc/local_map", String(data="x"), truth[0][2])])
+    cases.append(Case("ep_local_map_of_wrong_type", ep("--bag", lm_string),
+                      ["/edgeloc/local_map", "std_msgs/String"], json_mode=True))
+    cases.append(Case("ep_truncated_bag", ep("--bag", J("truncated.bag")),
+                      ["truncated.bag", "rosbag reindex"], json_mode=True))
+    cases.append(Case("ep_bad_option_value", ep("--bag", good_res, "--gate", "nan"),
+                      ["--gate expects a finite number"], rc=2, json_mode=True))
+
+    # --- calibration files and tools -------------------------------------------------------
+    st = os.path.join(data, "calib", "opencv_chessboard_stereo")
+    if os.path.isdir(st):
+        cs = lambda l, r: [tool("calibrate_stereo"), "--left", l, "--right", r, "--out",  # noqa
+                           J("cs_out"), "--no-joint"]
+        cases.append(Case("cs_left_and_right_swapped",
+                          cs(os.path.join(st, "right0[1-6].jpg"), os.path.join(st, "left0[1-6].jpg")),
+                          ["swapped", "right P[0][3]"], timeout=300))
+        cases.append(Case("cs_same_images_for_both",
+                          cs(os.path.join(st, "left0[1-6].jpg"), os.path.join(st, "left0[1-6].jpg")),
+                          ["same images were given for both cameras"], timeout=300))
+    eih = os.path.join(data, "calib", "visp_eye_in_hand")
+    if os.path.isdir(eih):
+        with open(J("pose_nan.yaml"), "w") as f:
+            f.write("rows: 6\ncols: 1\ndata:\n  - [0.1]\n  - [.nan]\n  - [0.3]\n  - [0]\n  - [0]\n"
+                    "  - [0]\n")
+        we = [tool("calibrate_wheel_eye"), "--intrinsics", os.path.join(calib, "left.yaml"),
+              "--images", os.path.join(eih, "franka_image-1.png"), "--out", J("we_out")]
+        cases.append(Case("we_pose_vector_nan", we + ["--poses", J("pose_nan.yaml")],
+                          ["pose_nan.yaml", "not a finite pose value"]))
+        with open(J("pose_scalar.yaml"), "w") as f:
+            f.write("42\n")
+        cases.append(Case("we_pose_vector_not_a_map", we + ["--poses", J("pose_scalar.yaml")],
+                          ["pose_scalar.yaml", "vpPoseVector"]))
+        equi = open(os.path.join(calib, "left.yaml")).read().replace(
+            "distortion_model: plumb_bob", "distortion_model: equidistant").replace(
+            "cols: 5\n  data: [0, 0, 0, 0, 0]", "cols: 4\n  data: [0.1, 0, 0, 0]")
+        with open(J("equidistant.yaml"), "w") as f:
+            f.write(equi)
+        cases.append(Case("we_equidistant_intrinsics_refused",
+                          [tool("calibrate_wheel_eye"), "--intrinsics", J("equidistant.yaml"),
+                           "--images", os.path.join(eih, "franka_image-1.png"), "--poses",
+                           J("pose_nan.yaml"), "--out", J("we_out")],
+                          ["equidistant.yaml", "distortion_model 'equidistant' is not supported"]))
+
+    if a.only:
+        cases = [c for c in cases if a.only in c.name]
+    # --- run ---------------------------------------------------------------------------------
+    results = []
+    failed = 0
+    for c in cases:
+        problem, out, err, dt, rc = run_case(c)
+        results.append((c, problem, out, err, dt))
+        status = "FAIL" if problem else "ok"
+        failed += bool(problem)
+        name = os.path.basename(c.cmd[0]) + ":"
+        lines = [ln for ln in (err + "\n" + out).splitlines()
+                 if ln.startswith(name) or ln.startswith("{\"error")]
+        print(f"[{status}] {c.name} (exit {rc}, {dt:.1f} s){': ' + problem if problem else ''}")
+        if lines:
+            print("       " + lines[-1][:400])
+    os.makedirs(os.path.dirname(os.path.abspath(a.xml)), exist_ok=True)
+    with open(a.xml, "w") as f:
+        f.write('<?xml version="1.0" encoding="UTF-8"?>\n')
+        f.write(f'<testsuite name="bad_inputs" tests="{len(results)}" failures="{failed}" '
+                f'errors="0">\n')
+        for c, problem, out, err, dt in results:
+            f.write(f'  <testcase classname="bad_inputs" name="{sx.escape(c.name)}" '
+                    f'time="{dt:.2f}">\n')
+            if problem:
+                detail = (" ".join(c.cmd) + "\n--- stdout\n" + out[-1500:] + "\n--- stderr\n" +
+                          err[-3000:])
+                f.write(f'    <failure message={sx.quoteattr(xml_text(problem))}>'
+                        f'{sx.escape(xml_text(detail))}'
+                        f'</failure>\n')
+            f.write("  </testcase>\n")
+        f.write("</testsuite>\n")
+    print(f"bad_inputs: {len(results) - failed} passed, {failed} failed ({len(results)} cases)")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main())
+    except Exception as e:  # the suite itself could not be set up: one failing case says why
+        import traceback
+        xml = sys.argv[sys.argv.index("--xml") + 1] if "--xml" in sys.argv else None
+        if xml:
+            os.makedirs(os.path.dirname(os.path.abspath(xml)), exist_ok=True)
+            with open(xml, "w") as f:
+                f.write('<?xml version="1.0" encoding="UTF-8"?>\n<testsuite name="bad_inputs" '
+                        'tests="1" failures="1" errors="0">\n  <testcase classname="bad_inputs" '
+                        'name="setup">\n    <failure message=' +
+                        sx.quoteattr(xml_text(f"bad_inputs setup failed: {e}")) + ">" +
+                        sx.escape(xml_text(traceback.format_exc())) +
+                        "</failure>\n  </testcase>\n</testsuite>\n")
+        raise
