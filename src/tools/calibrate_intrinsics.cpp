@@ -9,6 +9,7 @@
 
 #include "edgeloc/core/calibration/cli.h"
 #include "edgeloc/core/calibration/intrinsics.h"
+#include "edgeloc/ros/bag_reader.h"
 
 using namespace edgeloc;
 using namespace edgeloc::calib;
@@ -37,6 +38,10 @@ const char* kHelp =
 }  // namespace
 
 int main(int argc, char** argv) {
+  // With --json, stdout carries only the one JSON object (ViSP and progress go to stderr).
+  bool want_json = false;
+  for (int i = 1; i < argc; ++i) want_json |= std::string(argv[i]) == "--json";
+  edgeloc::JsonStdout jout(want_json);
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
       std::cout << kHelp;
@@ -63,6 +68,7 @@ int main(int argc, char** argv) {
     opts.validate();
   } catch (const std::exception& e) {
     std::cerr << "calibrate_intrinsics: " << e.what() << "\n\n" << kHelp;
+    if (want_json) jout.print(edgeloc::jsonError("calibrate_intrinsics", e.what()));
     return 2;
   }
   try {
@@ -121,7 +127,7 @@ int main(int argc, char** argv) {
           .addRaw("per_image", jsonArray(per))
           .add("camera_info", out_dir + "/camera.yaml")
           .add("visp_xml", out_dir + "/camera.xml");
-      std::cout << j.str() << "\n";
+      jout.print(j.str());
     } else {
       std::printf("per image RMS [px] (final model / ViSP with distortion):\n");
       for (const auto& p : r.per_image)
@@ -141,6 +147,7 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "calibrate_intrinsics: " << e.what() << "\n";
+    if (want_json) jout.print(edgeloc::jsonError("calibrate_intrinsics", e.what()));
     return 1;
   }
 }

@@ -9,6 +9,7 @@
 
 #include "edgeloc/core/calibration/cli.h"
 #include "edgeloc/core/calibration/stereo.h"
+#include "edgeloc/ros/bag_reader.h"
 
 using namespace edgeloc;
 using namespace edgeloc::calib;
@@ -36,6 +37,10 @@ const char* kHelp =
 }  // namespace
 
 int main(int argc, char** argv) {
+  // With --json, stdout carries only the one JSON object (ViSP and progress go to stderr).
+  bool want_json = false;
+  for (int i = 1; i < argc; ++i) want_json |= std::string(argv[i]) == "--json";
+  edgeloc::JsonStdout jout(want_json);
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
       std::cout << kHelp;
@@ -63,6 +68,7 @@ int main(int argc, char** argv) {
     opts.validate();
   } catch (const std::exception& e) {
     std::cerr << "calibrate_stereo: " << e.what() << "\n\n" << kHelp;
+    if (want_json) jout.print(edgeloc::jsonError("calibrate_stereo", e.what()));
     return 2;
   }
   try {
@@ -135,7 +141,7 @@ int main(int argc, char** argv) {
           .addRaw("pairs", jsonArray(pairs))
           .add("left_yaml", out_dir + "/left.yaml")
           .add("right_yaml", out_dir + "/right.yaml");
-      std::cout << j.str() << "\n";
+      jout.print(j.str());
     } else {
       std::printf("per pair: deviation from the robust mean, epipolar error\n");
       for (const auto& p : r.pairs)
@@ -156,9 +162,7 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "calibrate_stereo: " << e.what() << "\n";
-    if (json)
-      std::cout << "{\"error\": " << Json::quote(std::string("calibrate_stereo: ") + e.what())
-                << "}\n";
+    if (want_json) jout.print(edgeloc::jsonError("calibrate_stereo", e.what()));
     return 1;
   }
 }

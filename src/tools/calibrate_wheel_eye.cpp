@@ -12,6 +12,7 @@
 #include "edgeloc/core/calibration/intrinsics.h"
 #include "edgeloc/core/calibration/wheel_eye.h"
 #include "edgeloc/core/geometry.h"
+#include "edgeloc/ros/bag_reader.h"
 
 using namespace edgeloc;
 using namespace edgeloc::calib;
@@ -46,6 +47,10 @@ const char* kHelp =
 }  // namespace
 
 int main(int argc, char** argv) {
+  // With --json, stdout carries only the one JSON object (ViSP and progress go to stderr).
+  bool want_json = false;
+  for (int i = 1; i < argc; ++i) want_json |= std::string(argv[i]) == "--json";
+  edgeloc::JsonStdout jout(want_json);
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
       std::cout << kHelp;
@@ -81,6 +86,7 @@ int main(int argc, char** argv) {
     opts.validate();
   } catch (const std::exception& e) {
     std::cerr << "calibrate_wheel_eye: " << e.what() << "\n\n" << kHelp;
+    if (want_json) jout.print(edgeloc::jsonError("calibrate_wheel_eye", e.what()));
     return 2;
   }
   try {
@@ -176,7 +182,7 @@ int main(int argc, char** argv) {
           .addRaw("per_station", jsonArray(per))
           .add("head_yaml", out_dir + "/head.yaml")
           .add("urdf", out_dir + "/wheel_eye_joint.urdf");
-      std::cout << j.str() << "\n";
+      jout.print(j.str());
     } else {
       std::printf("per station residual (board pose in the base frame vs the mean):\n");
       for (const auto& s : r.residuals)
@@ -198,6 +204,7 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "calibrate_wheel_eye: " << e.what() << "\n";
+    if (want_json) jout.print(edgeloc::jsonError("calibrate_wheel_eye", e.what()));
     return 1;
   }
 }

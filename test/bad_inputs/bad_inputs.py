@@ -595,8 +595,12 @@ def main():
         cs = lambda l, r: [tool("calibrate_stereo"), "--left", l, "--right", r, "--out",  # noqa
                            J("cs_out"), "--no-joint"]
         cases.append(Case("cs_left_and_right_swapped",
-                          cs(os.path.join(st, "right0[1-6].jpg"), os.path.join(st, "left0[1-6].jpg")),
-                          ["swapped", "right P[0][3]"], timeout=300))
+                          cs(os.path.join(st, "right0[1-6].jpg"), os.path.join(st, "left0[1-6].jpg"))
+                          + ["--json"], ["swapped", "right P[0][3]"], json_mode=True, timeout=300))
+        cases.append(Case("cs_bad_option_value",
+                          cs(os.path.join(st, "left0[1-6].jpg"), os.path.join(st, "right0[1-6].jpg"))
+                          + ["--alpha", "nan", "--json"], ["--alpha", "not a finite number"],
+                          rc=2, json_mode=True))
         cases.append(Case("cs_same_images_for_both",
                           cs(os.path.join(st, "left0[1-6].jpg"), os.path.join(st, "left0[1-6].jpg")),
                           ["same images were given for both cameras"], timeout=300))
@@ -623,6 +627,13 @@ def main():
                            "--images", os.path.join(eih, "franka_image-1.png"), "--poses",
                            J("pose_nan.yaml"), "--out", J("we_out")],
                           ["equidistant.yaml", "distortion_model 'equidistant' is not supported"]))
+
+    for t, extra, exp in [("calibrate_intrinsics", ["--images", "x.png", "--square", "inf"],
+                           "--square"),
+                          ("calibrate_wheel_eye", ["--intrinsics", "x.yaml", "--pan-tilt"],
+                           "--pan-tilt")]:
+        cases.append(Case(t.replace("calibrate_", "c") + "_bad_arguments_json",
+                          [tool(t)] + extra + ["--json"], [exp], rc=2, json_mode=True))
 
     if a.only:
         cases = [c for c in cases if a.only in c.name]

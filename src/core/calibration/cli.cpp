@@ -26,7 +26,9 @@ ArgParser::ArgParser(int argc, char** argv, const std::set<std::string>& with_va
       values_[a] = "1";
     } else if (with_value.count(a)) {
       if (!inline_value) {
-        if (i + 1 >= argc) throw std::invalid_argument("--" + a + " needs a value");
+        // "--pan-tilt --json": the next option is not this one's value.
+        if (i + 1 >= argc || std::string(argv[i + 1]).rfind("--", 0) == 0)
+          throw std::invalid_argument("--" + a + " needs a value");
         value = argv[++i];
       }
       values_[a] = value;
@@ -47,10 +49,10 @@ double ArgParser::getDouble(const std::string& key, double def) const {
     size_t n = 0;
     const std::string s = get(key);
     const double v = std::stod(s, &n);
-    if (n != s.size()) throw std::invalid_argument("");
+    if (n != s.size() || !std::isfinite(v)) throw std::invalid_argument("");
     return v;
   } catch (const std::exception&) {
-    throw std::invalid_argument("--" + key + ": '" + get(key) + "' is not a number");
+    throw std::invalid_argument("--" + key + ": '" + get(key) + "' is not a finite number");
   }
 }
 
