@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "yaml_util.h"
+
 #include <Eigen/LU>
 
 #include <cmath>
@@ -83,6 +85,8 @@ CameraInfo loadCameraInfoYaml(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
+  if (!root.IsMap()) throw std::runtime_error(path + ": not a camera_info file (expected a map)");
+  refuseDuplicateKeys(root, path);
   CameraInfo c;
   try {
     if (!root["image_width"] || !root["image_height"])

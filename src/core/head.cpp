@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "yaml_util.h"
+
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -88,6 +90,7 @@ HeadGeometry loadHeadYaml(const std::string& path) {
     throw std::runtime_error(path +
                              ": expected a map with base_to_ptu, pan_to_tilt, "
                              "tilt_to_left_optical and baseline");
+  refuseDuplicateKeys(root, path);
   try {
     h.base_to_ptu = readXyzRpy(root, "base_to_ptu", path);
     h.pan_to_tilt = readXyzRpy(root, "pan_to_tilt", path);

@@ -424,6 +424,7 @@ int main(int argc, char** argv) {
       sensor_msgs::ImageConstPtr l, r;
       sensor_msgs::CameraInfoConstPtr lc, rc;
       std::size_t segment = 0;
+      ros::Time bag_time;  ///< when the left image was recorded
     };
     std::map<ros::Time, Pending> pending;
     Rectifier rect_l, rect_r;
@@ -459,13 +460,19 @@ int main(int argc, char** argv) {
     double last_local = -std::numeric_limits<double>::infinity();  // newest local map given
     const double t_begin = in.beginTime().toSec();
 
-    auto lookup = [&](std::size_t seg, const std::string& target, const std::string& source,
-                      const ros::Time& t) {
+    auto lookup = [&](std::size_t seg, const ros::Time& bag_t, const std::string& target,
+                      const std::string& source, const ros::Time& t) {
       // The frame's own stretch first, then its neighbours (a jump's first frames may be
       // recorded just before the first transform of the new stretch).
       std::string err;
       for (std::size_t k : {seg, seg + 1, seg > 0 ? seg - 1 : seg}) {
         if (k >= segs.size()) continue;
+        // A neighbour only within 1 s of the boundary: its stamps may overlap this stretch's
+        // with other data (a clock jump), so it must not stand in for it elsewhere.
+        if (k != seg) {
+          const ros::Time& boundary = segs[std::max(k, seg)].bag_start;
+          if (std::abs(bag_t.toSec() - boundary.toSec()) > 1.0) continue;
+        }
         try {
           return segs[k].tf->lookupTransform(target, source, t);
         } catch (const tf2::TransformException& e) {
@@ -561,10 +568,10 @@ int main(int argc, char** argv) {
       Eigen::Isometry3d base_T_cam;
       Pose2 odom_T_base;
       try {
-        base_T_cam =
-            tf2::transformToEigen(lookup(p.segment, a.base_frame, p.l->header.frame_id, stamp));
+        base_T_cam = tf2::transformToEigen(
+            lookup(p.segment, p.bag_time, a.base_frame, p.l->header.frame_id, stamp));
         odom_T_base = ros_conv::pose2FromTransform(
-            lookup(p.segment, a.odom_frame, a.base_frame, stamp).transform);
+            lookup(p.segment, p.bag_time, a.odom_frame, a.base_frame, stamp).transform);
       } catch (const tf2::TransformException& e) {
         ++skipped;
         ++problems[std::string("tf (check --odom-frame ") + a.odom_frame + ", --base-frame " +
@@ -648,7 +655,10 @@ int main(int argc, char** argv) {
         (t == li ? p.l : p.r) = img;
       else
         (t == lci ? p.lc : p.rc) = ci;
-      if (t == li) p.segment = segmentIndexAt(m.getTime());
+      if (t == li) {
+        p.segment = segmentIndexAt(m.getTime());
+        p.bag_time = m.getTime();
+      }
       if (p.l && p.r && p.lc && p.rc) {
         process(p);
         pending.erase(stamp);

@@ -260,6 +260,13 @@ def main():
     with open(base_bag, "rb") as f, open(J("truncated.bag"), "wb") as g:
         g.write(f.read(int(size * 0.6)))
     cases.append(lb("lb_truncated_bag", J("truncated.bag"), ["truncated.bag", "rosbag reindex"]))
+    # A recording killed before it closed the bag: chunks but no index.
+    subprocess.run([sys.executable, "-c",
+                    "import os, rosbag\nfrom std_msgs.msg import String\n"
+                    f"b = rosbag.Bag({J('unindexed.bag')!r}, 'w')\n"
+                    "b.write('/x', String(data='x'))\nb.flush()\nos._exit(0)\n"], check=True)
+    cases.append(lb("lb_unindexed_bag", J("unindexed.bag"),
+                    ["unindexed.bag", "rosbag reindex"]))
     cases.append(lb("lb_missing_file", J("nothing_here.bag"), ["nothing_here.bag", "no such file"]))
     os.makedirs(J("adir.bag"))
     cases.append(lb("lb_directory_as_bag", J("adir.bag"), ["adir.bag", "directory"]))
@@ -463,6 +470,9 @@ def main():
     cases.append(lb("lb_head_yaml_nan", base_bag, ["head.yaml", "baseline"],
                     args=["--map", mp, "--params", params, "--quiet", "--calib",
                           bad_calib("head_nan", head.replace("baseline:", "baseline: .nan\n#"))]))
+    cases.append(lb("lb_head_yaml_duplicate_key", base_bag, ["head.yaml", "'baseline' is given twice"],
+                    args=["--map", mp, "--params", params, "--quiet", "--calib",
+                          bad_calib("head_dup", head + "\nbaseline: 0.5\n")]))
     cases.append(lb("lb_head_yaml_not_a_map", base_bag, ["head.yaml", "expected a map"],
                     args=["--map", mp, "--params", params, "--quiet", "--calib",
                           bad_calib("head_scalar", "just a string\n")]))
@@ -615,6 +625,17 @@ def main():
                           ["pose_nan.yaml", "not a finite pose value"]))
         with open(J("pose_scalar.yaml"), "w") as f:
             f.write("42\n")
+        with open(J("pose_dup.yaml"), "w") as f:
+            f.write("rows: 6\ncols: 1\ndata: [0, 0, 0, 0, 0, 0]\ndata: [1, 1, 1, 0, 0, 0]\n")
+        cases.append(Case("we_pose_vector_duplicate_key", we + ["--poses", J("pose_dup.yaml")],
+                          ["pose_dup.yaml", "'data' is given twice"]))
+        with open(J("intrinsics_dup.yaml"), "w") as f:
+            f.write(open(os.path.join(calib, "left.yaml")).read() + "image_width: 320\n")
+        cases.append(Case("we_intrinsics_duplicate_key",
+                          [tool("calibrate_wheel_eye"), "--intrinsics", J("intrinsics_dup.yaml"),
+                           "--images", os.path.join(eih, "franka_image-1.png"), "--poses",
+                           J("pose_nan.yaml"), "--out", J("we_out")],
+                          ["intrinsics_dup.yaml", "'image_width' is given twice"]))
         cases.append(Case("we_pose_vector_not_a_map", we + ["--poses", J("pose_scalar.yaml")],
                           ["pose_scalar.yaml", "vpPoseVector"]))
         equi = open(os.path.join(calib, "left.yaml")).read().replace(

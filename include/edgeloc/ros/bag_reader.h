@@ -52,7 +52,7 @@ class BagReader {
   /// First and last message time; both ros::Time() for an empty bag.
   ros::Time beginTime() const { return begin_; }
   ros::Time endTime() const { return end_; }
-  double duration() const { return empty() ? 0.0 : (end_ - begin_).toSec(); }
+  double duration() const { return empty() ? 0.0 : end_.toSec() - begin_.toSec(); }
   const std::vector<BagTopic>& topics() const { return topics_; }
   /// The topic's entry, or null when the bag does not have it.
   const BagTopic* topic(const std::string& name) const;

@@ -20,6 +20,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "../yaml_util.h"
 #include "edgeloc/core/calibration/intrinsics.h"
 #include "edgeloc/core/calibration/stereo.h"
 #include "edgeloc/core/geometry.h"
@@ -342,6 +343,7 @@ Eigen::Isometry3d loadVispPoseYaml(const std::string& path) {
   }
   const std::string expected =
       ": expected a vpPoseVector (rows: 6, cols: 1, data: 6 values: t [m] then theta-u [rad])";
+  refuseDuplicateKeys(root, path);
   double v[6];
   try {
     const YAML::Node data = root.IsMap() ? root["data"] : YAML::Node();
