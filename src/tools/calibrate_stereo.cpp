@@ -9,6 +9,7 @@
 
 #include "edgeloc/core/calibration/cli.h"
 #include "edgeloc/core/calibration/stereo.h"
+#include "edgeloc/ros/bag_reader.h"
 
 using namespace edgeloc;
 using namespace edgeloc::calib;
@@ -36,6 +37,10 @@ const char* kHelp =
 }  // namespace
 
 int main(int argc, char** argv) {
+  // With --json, stdout carries only the one JSON object (ViSP and progress go to stderr).
+  bool want_json = false;
+  for (int i = 1; i < argc; ++i) want_json |= std::string(argv[i]) == "--json";
+  edgeloc::JsonStdout jout(want_json);
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
       std::cout << kHelp;
@@ -63,6 +68,7 @@ int main(int argc, char** argv) {
     opts.validate();
   } catch (const std::exception& e) {
     std::cerr << "calibrate_stereo: " << e.what() << "\n\n" << kHelp;
+    if (want_json) jout.print(edgeloc::jsonError("calibrate_stereo", e.what()));
     return 2;
   }
   try {
@@ -93,6 +99,12 @@ int main(int argc, char** argv) {
     }
     std::cerr << "calibrating " << lv.size() << " pairs...\n";
     const StereoResult r = calibrateStereo(lv, rv, opts);
+    const auto problems = stereoSanityProblems(r, lv, rv);
+    if (!problems.empty()) {
+      std::string msg = "refusing to write " + out_dir + "/left.yaml and right.yaml:";
+      for (const auto& p : problems) msg += "\n  " + p;
+      throw std::runtime_error(msg);
+    }
     ::mkdir(out_dir.c_str(), 0755);
     saveCameraInfoYaml(out_dir + "/left.yaml", r.left);
     saveCameraInfoYaml(out_dir + "/right.yaml", r.right);
@@ -129,7 +141,7 @@ int main(int argc, char** argv) {
           .addRaw("pairs", jsonArray(pairs))
           .add("left_yaml", out_dir + "/left.yaml")
           .add("right_yaml", out_dir + "/right.yaml");
-      std::cout << j.str() << "\n";
+      jout.print(j.str());
     } else {
       std::printf("per pair: deviation from the robust mean, epipolar error\n");
       for (const auto& p : r.pairs)
@@ -150,6 +162,7 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "calibrate_stereo: " << e.what() << "\n";
+    if (want_json) jout.print(edgeloc::jsonError("calibrate_stereo", e.what()));
     return 1;
   }
 }
