@@ -5,6 +5,9 @@
 # Score (thesis eq. 1, 2, 6).
 sigma_global: 0.05           # Gaussian of a global map vertical edge [m]
 sigma_local: 0.05            # Gaussian of a mature local map point [m]
+max_building_size: 500.0     # a map wider or longer than this is refused, naming the stray
+                             # coordinate (a typo or a unit error) [m]. The nodelet's map loader
+                             # uses the same default (include/edgeloc/core/global_map.h)
 
 # Hill climbing (thesis: +-30 cm, 8 cm step refined to 1 cm).
 window_xy: 0.30              # [m]

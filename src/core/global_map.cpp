@@ -24,6 +24,7 @@
 #include <stdexcept>
 
 #include "edgeloc/core/world.h"
+#include "edgeloc/core/yaml_strict.h"
 
 namespace edgeloc {
 
@@ -77,6 +78,59 @@ bool segmentsIntersect(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2,
 
 }  // namespace
 
+void checkBuildingSize(const std::vector<NamedPoint>& points, double max_size,
+                       const std::string& where, const std::string& how_to_raise) {
+  if (points.empty() || !(max_size < std::numeric_limits<double>::infinity())) return;
+  double x0 = points[0].p.x(), x1 = x0, y0 = points[0].p.y(), y1 = y0;
+  for (const NamedPoint& q : points) {
+    if (!q.p.allFinite()) throw std::runtime_error(where + ": " + q.key + " is not finite");
+    x0 = std::min(x0, q.p.x());
+    x1 = std::max(x1, q.p.x());
+    y0 = std::min(y0, q.p.y());
+    y1 = std::max(y1, q.p.y());
+  }
+  if (x1 - x0 <= max_size && y1 - y0 <= max_size) return;
+  // The stray coordinate: the one farthest (in x or y) from the median of all of them.
+  std::vector<double> xs, ys;
+  for (const NamedPoint& q : points) {
+    xs.push_back(q.p.x());
+    ys.push_back(q.p.y());
+  }
+  std::nth_element(xs.begin(), xs.begin() + static_cast<long>(xs.size() / 2), xs.end());
+  std::nth_element(ys.begin(), ys.begin() + static_cast<long>(ys.size() / 2), ys.end());
+  const Eigen::Vector2d med(xs[xs.size() / 2], ys[ys.size() / 2]);
+  std::size_t worst = 0;
+  double worst_d = -1.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double d = (points[i].p - med).cwiseAbs().maxCoeff();
+    if (d > worst_d) {
+      worst_d = d;
+      worst = i;
+    }
+  }
+  std::ostringstream os;
+  os << std::setprecision(10) << where << ": " << points[worst].key << " = (" << points[worst].p.x()
+     << ", " << points[worst].p.y() << ") is " << worst_d
+     << " m from the middle of the building: it would span " << (x1 - x0) << " m x " << (y1 - y0)
+     << " m, more than the largest building accepted (" << max_size
+     << " m; a typo or a unit error? a bigger building needs " << how_to_raise << ")";
+  throw std::runtime_error(os.str());
+}
+
+void checkBuildingSize(const GlobalMap& map, double max_size, const std::string& how_to_raise) {
+  std::vector<NamedPoint> pts;
+  pts.reserve(map.edges.size() + 2 * map.walls.size());
+  for (std::size_t i = 0; i < map.edges.size(); ++i)
+    pts.push_back({"edges[" + std::to_string(i) + "].p", map.edges[i].p});
+  for (std::size_t i = 0; i < map.walls.size(); ++i) {
+    pts.push_back({"walls[" + std::to_string(i) + "].a", map.walls[i].a});
+    pts.push_back({"walls[" + std::to_string(i) + "].b", map.walls[i].b});
+  }
+  checkBuildingSize(pts, max_size,
+                    map.source_path.empty() ? "global map '" + map.name + "'" : map.source_path,
+                    how_to_raise);
+}
+
 bool GlobalMap::crossesWall(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
   for (const MapWall& w : walls)
     if (segmentsIntersect(a, b, w.a, w.b)) return true;
@@ -126,7 +180,7 @@ Eigen::Vector2d readPoint(const std::string& file, const std::string& key, const
 
 }  // namespace
 
-GlobalMap loadGlobalMapYaml(const std::string& path) {
+GlobalMap loadGlobalMapYaml(const std::string& path, double max_building_size) {
   std::ifstream in(path);
   if (!in)
     throw std::runtime_error(path +
@@ -134,13 +188,19 @@ GlobalMap loadGlobalMapYaml(const std::string& path) {
                              "made with `rosrun edgeloc make_map`)");
   std::stringstream ss;
   ss << in.rdbuf();
+  return parseGlobalMapYaml(ss.str(), path, max_building_size);
+}
+
+GlobalMap parseGlobalMapYaml(const std::string& text, const std::string& path,
+                             double max_building_size) {
   YAML::Node root;
   try {
-    root = YAML::Load(ss.str());
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": not valid YAML (line " + std::to_string(e.mark.line + 1) +
                              ", column " + std::to_string(e.mark.column + 1) + "): " + e.msg);
   }
+  rejectDuplicateKeys(root, path);
   if (!root.IsMap()) mapFail(path, "the document", "must be a mapping with name, edges, walls");
   const YAML::Node& r = root;
   checkKeys(path, "", r, {"name", "frame_id", "edges", "walls"});
@@ -184,6 +244,8 @@ GlobalMap loadGlobalMapYaml(const std::string& path) {
     if ((mw.a - mw.b).norm() < 1e-6) mapFail(path, k + ".b", "the wall has zero length (a == b)");
     m.walls.push_back(mw);
   }
+  m.source_path = path;
+  checkBuildingSize(m, max_building_size, "a larger max_building_size");
   return m;
 }
 

@@ -85,48 +85,70 @@ GlobalSearcher::GlobalSearcher(std::shared_ptr<const GlobalMap> map,
     pts.push_back(e.p);
     s.push_back(static_cast<float>(max_value_));
   }
-  const FloatGrid g = gaussianGrid(pts, s, opt_.sigma, opt_.resolution, 4.0, mapExtent(*map_),
-                                   opt_.margin + 4.0 * opt_.sigma);
-  x0_ = g.getXMin();
-  y0_ = g.getYMin();
-  w_ = static_cast<int>(g.getSizeX());
-  h_ = static_cast<int>(g.getSizeY());
-  pad_ = (1 << opt_.depth) - 1;
-  stride_ = w_ + pad_;
-  const int rows = h_ + pad_;
+  const double max_size =
+      refiner_ ? refiner_->scorer().options().max_building_size : kDefaultMaxBuildingSize;
+  checkBuildingSize(*map_, max_size, "the localization parameter max_building_size");
   levels_.resize(opt_.depth + 1);
-  levels_[0].v.assign(static_cast<std::size_t>(stride_) * rows, 0.0f);
-  for (int j = 0; j < h_; ++j)
-    for (int i = 0; i < w_; ++i)
-      levels_[0].v[(i + pad_) + static_cast<std::size_t>(j + pad_) * stride_] =
-          *g.cellByIndex(i, j);
+  levels_[0] = tiledGaussianGrid(pts, s, opt_.sigma, opt_.resolution, 4.0, mapExtent(*map_),
+                                 opt_.margin + 4.0 * opt_.sigma);
+  const TiledGrid& g = levels_[0];
+  x0_ = g.xMin();
+  y0_ = g.yMin();
+  w_ = g.sizeX();
+  h_ = g.sizeY();
+  pad_ = (1 << opt_.depth) - 1;
+  constexpr int T = TiledGrid::kTile;
+  std::vector<float> a(TiledGrid::kTileCells), b(TiledGrid::kTileCells);
   for (int d = 1; d <= opt_.depth; ++d) {
     const int off = 1 << (d - 1);
-    const auto& p = levels_[d - 1].v;
-    auto& v = levels_[d].v;
-    v.assign(p.size(), 0.0f);
-    // Level d: max over [i, i + 2^d) x [j, j + 2^d) = max of four level d-1 windows.
-    for (int jj = 0; jj < rows; ++jj)
-      for (int ii = 0; ii < stride_; ++ii) {
-        auto at = [&](int a, int b) -> float {
-          return (a < stride_ && b < rows) ? p[a + static_cast<std::size_t>(b) * stride_] : 0.0f;
-        };
-        v[ii + static_cast<std::size_t>(jj) * stride_] =
-            std::max(std::max(at(ii, jj), at(ii + off, jj)),
-                     std::max(at(ii, jj + off), at(ii + off, jj + off)));
+    const TiledGrid& p = levels_[d - 1];
+    TiledGrid& v = levels_[d];
+    v = TiledGrid(g.xMin(), g.xMin() + w_ * g.resolution(), g.yMin(),
+                  g.yMin() + h_ * g.resolution(), g.resolution());
+    // Level d: max over [i, i + 2^d) x [j, j + 2^d) = max of four level d-1 windows. A tile of
+    // level d is non-zero only if a level d-1 tile lies at it or up to `off` cells above it.
+    const int k = (off + T - 1) / T;
+    std::vector<std::pair<int, int>> dest;
+    for (const auto& [tx, ty] : p.tileCoords())
+      for (int dy = -k; dy <= 0; ++dy)
+        for (int dx = -k; dx <= 0; ++dx) dest.emplace_back(tx + dx, ty + dy);
+    std::sort(dest.begin(), dest.end());
+    dest.erase(std::unique(dest.begin(), dest.end()), dest.end());
+    const int lo_t = TiledGrid::floorTile(-pad_);
+    const int hx_t = TiledGrid::floorTile(w_ - 1), hy_t = TiledGrid::floorTile(h_ - 1);
+    for (const auto& [tx, ty] : dest) {
+      if (tx < lo_t || ty < lo_t || tx > hx_t || ty > hy_t) continue;  // never looked up
+      const int cx = tx * T, cy = ty * T;
+      p.copyWindow(cx, cy, a.data());
+      p.copyWindow(cx + off, cy, b.data());
+      for (int c = 0; c < TiledGrid::kTileCells; ++c) a[c] = std::max(a[c], b[c]);
+      p.copyWindow(cx, cy + off, b.data());
+      for (int c = 0; c < TiledGrid::kTileCells; ++c) a[c] = std::max(a[c], b[c]);
+      p.copyWindow(cx + off, cy + off, b.data());
+      bool any = false;
+      for (int c = 0; c < TiledGrid::kTileCells; ++c) {
+        a[c] = std::max(a[c], b[c]);
+        any = any || a[c] != 0.0f;
       }
+      if (any) std::copy(a.begin(), a.end(), v.writableTile(tx, ty));
+    }
   }
 }
 
 std::size_t GlobalSearcher::memoryBytes() const {
   std::size_t n = 0;
-  for (const auto& l : levels_) n += l.v.size() * sizeof(float);
+  for (const auto& l : levels_) n += l.memoryBytes();
   return n;
 }
 
 inline float GlobalSearcher::lookup(int level, int i, int j) const {
   if (i < -pad_ || j < -pad_ || i >= w_ || j >= h_) return 0.0f;
-  return levels_[level].v[(i + pad_) + static_cast<std::size_t>(j + pad_) * stride_];
+  return levels_[level].at(i, j);
+}
+
+float GlobalSearcher::maxGridValue(int level, int i, int j) const {
+  if (level < 0 || level > opt_.depth) return 0.0f;
+  return lookup(level, i, j);
 }
 
 double GlobalSearcher::leafScore(const std::vector<FloorPoint>& points, const Pose2& pose) const {
@@ -213,21 +235,28 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<FloorPoint>& points,
     ++out.nodes;
     const int* px = cx[a].data();
     const int* py = cy[a].data();
-    const std::vector<float>& v = levels_[d].v;
+    const TiledGrid& v = levels_[d];
     double sum = 0;
     for (int j = 0; j < np; ++j) {
       const int i = ox + px[j], k = oy + py[j];
       if (i < -pad_ || k < -pad_ || i >= w_ || k >= h_) continue;
-      sum += w[j] * v[(i + pad_) + static_cast<std::size_t>(k + pad_) * stride_];
+      sum += w[j] * v.at(i, k);
     }
     return static_cast<float>(sum * norm);
   };
   const int D = opt_.depth;
   std::vector<Cand> top;
+  // Candidates bounded below candidate_ratio * min_score are never descended (the threshold
+  // below never falls under it): not kept, so memory follows the places near edges, not the
+  // map's area.
+  const double floor_score = opt_.candidate_ratio * opt_.min_score;
   for (std::size_t a = 0; a < angles.size(); ++a)
     for (int oy = oy0; oy <= oy1; oy += (1 << D))
-      for (int ox = ox0; ox <= ox1; ox += (1 << D))
-        top.push_back({static_cast<int>(a), ox, oy, D, bound(static_cast<int>(a), ox, oy, D)});
+      for (int ox = ox0; ox <= ox1; ox += (1 << D)) {
+        const float sc = bound(static_cast<int>(a), ox, oy, D);
+        if (static_cast<double>(sc) >= floor_score)
+          top.push_back({static_cast<int>(a), ox, oy, D, sc});
+      }
   auto by_score = [](const Cand& a, const Cand& b) { return a.score > b.score; };
   std::sort(top.begin(), top.end(), by_score);
 

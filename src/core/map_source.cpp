@@ -5,10 +5,11 @@
 #include <stdexcept>
 
 #include "edgeloc/core/world.h"
+#include "edgeloc/core/yaml_strict.h"
 
 namespace edgeloc {
 
-GlobalMap loadMapSource(const std::string& path) {
+GlobalMap loadMapSource(const std::string& path, double max_building_size) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -19,8 +20,13 @@ GlobalMap loadMapSource(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
-  if (root.IsMap() && root["walls"] && !root["edges"]) return deriveGlobalMap(loadWorldYaml(path));
-  return loadGlobalMapYaml(path);
+  rejectDuplicateKeys(root, path);
+  if (root.IsMap() && root["walls"] && !root["edges"]) {
+    GlobalMap m = deriveGlobalMap(loadWorldYaml(path, max_building_size));
+    m.source_path = path;
+    return m;
+  }
+  return loadGlobalMapYaml(path, max_building_size);
 }
 
 }  // namespace edgeloc

@@ -45,6 +45,7 @@ void ScoreGridOptions::validate() const {
   requirePositive(max_score, "max_score");
   requirePositive(cutoff_sigmas, "cutoff_sigmas");
   requirePositive(fast_resolution, "fast_resolution");
+  requirePositive(max_building_size, "max_building_size");
   if (!(margin >= 0.0) || !std::isfinite(margin))
     throw std::invalid_argument("ScoreGridOptions.margin must be >= 0 [m], got " +
                                 std::to_string(margin));
@@ -85,6 +86,37 @@ FloatGrid gaussianGrid(const std::vector<Eigen::Vector2d>& points, const std::ve
   g.setSize(bounds[0] - margin, bounds[2] + margin, bounds[1] - margin, bounds[3] + margin,
             resolution, &zero);
   for (size_t i = 0; i < points.size(); ++i) splat(g, points[i], scores[i], sigma, cutoff_sigmas);
+  return g;
+}
+
+TiledGrid tiledGaussianGrid(const std::vector<Eigen::Vector2d>& points,
+                            const std::vector<float>& scores, double sigma, double resolution,
+                            double cutoff_sigmas, const Eigen::Vector4d& bounds, double margin) {
+  if (points.size() != scores.size())
+    throw std::invalid_argument("tiledGaussianGrid: points and scores differ in size");
+  TiledGrid g(bounds[0] - margin, bounds[2] + margin, bounds[1] - margin, bounds[3] + margin,
+              resolution);
+  for (size_t i = 0; i < points.size(); ++i)
+    g.splat(points[i].x(), points[i].y(), scores[i], sigma, cutoff_sigmas);
+  return g;
+}
+
+FloatGrid toDense(const TiledGrid& t) {
+  const float zero = 0.0f;
+  FloatGrid g;
+  const double r = t.resolution();
+  g.setSize(t.xMin(), t.xMin() + t.sizeX() * r, t.yMin(), t.yMin() + t.sizeY() * r, r, &zero);
+  for (const auto& [tx, ty] : t.tileCoords()) {
+    const float* v = t.tile(tx, ty);
+    for (int j = 0; j < TiledGrid::kTile; ++j)
+      for (int i = 0; i < TiledGrid::kTile; ++i) {
+        const int cx = tx * TiledGrid::kTile + i, cy = ty * TiledGrid::kTile + j;
+        if (cx < 0 || cy < 0 || cx >= static_cast<int>(g.getSizeX()) ||
+            cy >= static_cast<int>(g.getSizeY()))
+          continue;
+        *g.cellByIndex(cx, cy) = v[i + j * TiledGrid::kTile];
+      }
+  }
   return g;
 }
 
@@ -189,8 +221,9 @@ FastScorer::FastScorer(const GlobalMap& map, const ScoreGridOptions& opt) : opt_
     pts.push_back(e.p);
     s.push_back(static_cast<float>(opt_.max_score));
   }
-  grid_ = gaussianGrid(pts, s, opt_.combinedSigma(), opt_.fast_resolution, opt_.cutoff_sigmas,
-                       mapExtent(map), opt_.margin);
+  checkBuildingSize(map, opt_.max_building_size, "the localization parameter max_building_size");
+  grid_ = tiledGaussianGrid(pts, s, opt_.combinedSigma(), opt_.fast_resolution, opt_.cutoff_sigmas,
+                            mapExtent(map), opt_.margin);
 }
 
 double FastScorer::score(const std::vector<FloorPoint>& points, const Pose2& T) const {
@@ -199,7 +232,7 @@ double FastScorer::score(const std::vector<FloorPoint>& points, const Pose2& T) 
   for (const auto& p : points) {
     const float s = std::clamp(p.score, 0.0f, maxs);
     const Eigen::Vector2d q = T * p.p;
-    sum += s * sampleBilinear(grid_, q.x(), q.y());
+    sum += s * grid_.sampleBilinear(q.x(), q.y());
     mass += s;
   }
   return mass > 0.0 ? sum / (mass * opt_.max_score) : 0.0;

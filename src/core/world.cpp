@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "edgeloc/core/geometry.h"
+#include "edgeloc/core/yaml_strict.h"
 
 namespace edgeloc {
 
@@ -391,7 +392,8 @@ void World::validate() const {
   }
 }
 
-World parseWorldYaml(const std::string& text, const std::string& source_name) {
+World parseWorldYaml(const std::string& text, const std::string& source_name,
+                     double max_building_size) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -400,6 +402,7 @@ World parseWorldYaml(const std::string& text, const std::string& source_name) {
                              std::to_string(e.mark.line + 1) + ", column " +
                              std::to_string(e.mark.column + 1) + "): " + e.msg);
   }
+  rejectDuplicateKeys(root, source_name);
   if (!root.IsDefined() || root.IsNull())
     throw std::runtime_error(source_name + ": the file is empty (expected a world description)");
   const std::string* file = &source_name;
@@ -507,10 +510,31 @@ World parseWorldYaml(const std::string& text, const std::string& source_name) {
   }
   r.finish();
   w.validate();
+  // One stray coordinate (1e7 for 10.0) would make the derived map and every grid span it; the
+  // union of the wall solids then loses walls to round-off (issue 13).
+  std::vector<NamedPoint> pts;
+  for (std::size_t i = 0; i < w.walls.size(); ++i) {
+    pts.push_back({"walls[" + std::to_string(i) + "].from", w.walls[i].from});
+    pts.push_back({"walls[" + std::to_string(i) + "].to", w.walls[i].to});
+  }
+  auto boxes = [&pts](const std::vector<Box>& v, const std::string& name) {
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::string k = name + "[" + std::to_string(i) + "]";
+      pts.push_back({k + ".center", v[i].center});
+      for (const Eigen::Vector2d& c : v[i].corners()) pts.push_back({k + ".size", c});
+    }
+  };
+  boxes(w.objects, "objects");
+  boxes(w.unmapped, "unmapped");
+  for (std::size_t i = 0; i < w.lights.size(); ++i) {
+    pts.push_back({"lights[" + std::to_string(i) + "].from", w.lights[i].from});
+    pts.push_back({"lights[" + std::to_string(i) + "].to", w.lights[i].to});
+  }
+  checkBuildingSize(pts, max_building_size, source_name, "a larger --max-building-size");
   return w;
 }
 
-World loadWorldYaml(const std::string& path) {
+World loadWorldYaml(const std::string& path, double max_building_size) {
   std::ifstream in(path);
   if (!in)
     throw std::runtime_error(path +
@@ -518,7 +542,7 @@ World loadWorldYaml(const std::string& path) {
                              "maps/<site>/world.yaml)");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parseWorldYaml(ss.str(), path);
+  return parseWorldYaml(ss.str(), path, max_building_size);
 }
 
 void GlobalMapOptions::validate() const {

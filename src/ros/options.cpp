@@ -54,6 +54,7 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   LocalizerOptions o;
   p.get("sigma_global", o.score.sigma_global);
   p.get("sigma_local", o.score.sigma_local);
+  p.get("max_building_size", o.score.max_building_size);
   p.get("window_xy", o.registration.window_xy);
   p.get("step_initial", o.registration.step_initial);
   p.get("step_final", o.registration.step_final);

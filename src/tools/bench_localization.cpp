@@ -346,9 +346,7 @@ int main(int argc, char** argv) {
     s.side = side;
     s.area = side * side;
     s.build_ms = ms(t0, Clock::now());
-    s.mem_mb = (l.globalSearcher().memoryBytes() +
-                l.scorer().grid().getSizeX() * l.scorer().grid().getSizeY() * sizeof(float)) /
-               1e6;
+    s.mem_mb = (l.globalSearcher().memoryBytes() + l.scorer().memoryBytes()) / 1e6;
     const int n = side >= 70 ? 5 : 10;
     const GlobalStats a = globalRun(l, g, n, true, rng);
     s.heading_ms = a.ms_median;

@@ -2,6 +2,7 @@
 // perturbed as a surveyed building plan would be.
 //   rosrun edgeloc make_map --world maps/mmw4f/world.yaml --out maps/mmw4f/map.yaml
 //       [--survey-noise 0.01 --missing 0.05 --extra 0.05 --seed 1]
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <stdexcept>
@@ -27,6 +28,8 @@ void usage(std::ostream& os) {
         "  --extra FRAC         spurious edges added, as a fraction of the edge count (default 0)\n"
         "  --seed N             random seed of the perturbation (default 1)\n"
         "  --merge-distance D   corners closer than D are one edge [m] (default 0.04)\n"
+        "  --max-building-size L  refuse a world wider or longer than L [m] (default 500): one\n"
+        "                       stray coordinate (a typo, a unit error) is named, not mapped\n"
         "  -h, --help           this text\n";
 }
 
@@ -36,6 +39,7 @@ int main(int argc, char** argv) {
   std::string world_path, out_path;
   edgeloc::SurveyPerturbation pert;
   edgeloc::GlobalMapOptions opts;
+  double max_building_size = edgeloc::kDefaultMaxBuildingSize;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
@@ -59,6 +63,8 @@ int main(int argc, char** argv) {
         pert.seed = static_cast<std::uint32_t>(parseNumber(a, v));
       else if (a == "--merge-distance")
         opts.merge_distance = parseNumber(a, v);
+      else if (a == "--max-building-size")
+        max_building_size = parseNumber(a, v);
       else
         throw std::invalid_argument("unknown option " + a);
     }
@@ -66,13 +72,15 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("--world and --out are required");
     pert.validate();
     opts.validate();
+    if (!(max_building_size > 0.0) || !std::isfinite(max_building_size))
+      throw std::invalid_argument("--max-building-size must be a finite positive number [m]");
   } catch (const std::exception& e) {
     std::cerr << "make_map: " << e.what() << "\n\n";
     usage(std::cerr);
     return 2;
   }
   try {
-    const edgeloc::World world = edgeloc::loadWorldYaml(world_path);
+    const edgeloc::World world = edgeloc::loadWorldYaml(world_path, max_building_size);
     edgeloc::GlobalMap map = edgeloc::deriveGlobalMap(world, opts);
     const std::size_t n0 = map.edges.size();
     const bool perturbed =

@@ -7,7 +7,8 @@
 // hypotheses (separated by more than a distance or an angle), which are refined by hill
 // climbing; when the two best score alike the result is flagged ambiguous (corridors are
 // symmetric). A hypothesis whose matched edges would be seen through a wall is refused.
-// ROS-free.
+// The max grids are TiledGrids (tiled_grid.h): only the tiles within reach of an edge exist, so
+// memory follows the edges, not the map's bounding box (issue 13). ROS-free.
 #pragma once
 
 #include <Eigen/Core>
@@ -19,6 +20,7 @@
 #include "edgeloc/core/global_map.h"
 #include "edgeloc/core/local_map.h"
 #include "edgeloc/core/registration.h"
+#include "edgeloc/core/tiled_grid.h"
 
 namespace edgeloc {
 
@@ -84,19 +86,24 @@ class GlobalSearcher {
   double occludedFraction(const std::vector<FloorPoint>& points, const Pose2& pose) const;
   const GlobalSearchOptions& options() const { return opt_; }
   std::size_t memoryBytes() const;
+  /// Max grid `level`, cell (i, j) (0 outside [-pad, w) x [-pad, h)), and the base grid's size
+  /// and padding: for the equivalence test with the dense grids.
+  float maxGridValue(int level, int i, int j) const;
+  int baseWidth() const { return w_; }
+  int baseHeight() const { return h_; }
+  int padding() const { return pad_; }
 
  private:
-  struct Level {
-    std::vector<float> v;  ///< (w + pad) x (h + pad), index (i + pad) + (j + pad) * stride
-  };
   float lookup(int level, int i, int j) const;
   std::shared_ptr<const GlobalMap> map_;
   std::shared_ptr<const Registrar> refiner_;
   GlobalSearchOptions opt_;
   double x0_ = 0, y0_ = 0;  ///< corner of cell (0, 0) [m]
-  int w_ = 0, h_ = 0, pad_ = 0, stride_ = 0;
+  int w_ = 0, h_ = 0, pad_ = 0;
   double max_value_ = 10.0;
-  std::vector<Level> levels_;
+  /// Level d, cell (i, j) for i, j in [-pad, w) x [-pad, h): max of the base over
+  /// [i, i + 2^d) x [j, j + 2^d); absent tiles are 0.
+  std::vector<TiledGrid> levels_;
 };
 
 }  // namespace edgeloc

@@ -9,7 +9,10 @@
 // edges) so that the equivalence is exact up to discretisation. Values are 0..max_score except
 // where edges are closer than about two sigmas, where they add up. Both scores are normalised to
 // the fraction of the local score mass that is matched (1 for a perfect match of every point).
-// Grids are MRPT float grids (mrpt::containers::CDynamicGrid<float>). ROS-free.
+// The reference grids are MRPT float grids (mrpt::containers::CDynamicGrid<float>), dense over the
+// map's extent; the fast scorer's grid is a TiledGrid (tiled_grid.h) with the same cells, holding
+// only the tiles the Gaussians touch, so its memory follows the edges, not the bounding box.
+// ROS-free.
 #pragma once
 
 #include <mrpt/containers/CDynamicGrid.h>
@@ -20,6 +23,7 @@
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/core/global_map.h"
 #include "edgeloc/core/local_map.h"
+#include "edgeloc/core/tiled_grid.h"
 
 namespace edgeloc {
 
@@ -33,6 +37,9 @@ struct ScoreGridOptions {
   double cutoff_sigmas = 4.0;     ///< Gaussians are drawn out to this many sigmas
   double margin = 1.0;            ///< grid margin around the map bounds [m]
   double fast_resolution = 0.01;  ///< cell of the blurred grid of the fast score [m]
+  /// Largest building accepted [m]: the longer side of the map's bounding box. A map beyond it
+  /// is refused naming the stray coordinate (a typo or a unit error; issue 13).
+  double max_building_size = kDefaultMaxBuildingSize;
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
   /// sqrt(sigma_global^2 + sigma_local^2) [m]
@@ -48,6 +55,12 @@ Eigen::Vector4d mapExtent(const GlobalMap& map);
 FloatGrid gaussianGrid(const std::vector<Eigen::Vector2d>& points, const std::vector<float>& scores,
                        double sigma, double resolution, double cutoff_sigmas,
                        const Eigen::Vector4d& bounds, double margin);
+/// The same cells and values as gaussianGrid(), stored sparsely (only tiles a Gaussian touches).
+TiledGrid tiledGaussianGrid(const std::vector<Eigen::Vector2d>& points,
+                            const std::vector<float>& scores, double sigma, double resolution,
+                            double cutoff_sigmas, const Eigen::Vector4d& bounds, double margin);
+/// A dense copy of a tiled grid (tests and display of small maps).
+FloatGrid toDense(const TiledGrid& g);
 
 /// Thesis eq. 1: every map vertical edge contributes a Gaussian of peak max_score.
 FloatGrid globalScoreGrid(const GlobalMap& map, const ScoreGridOptions& opt);
@@ -73,14 +86,15 @@ class FastScorer {
   /// Normalised score 0..1 of the points moved by map_T_base.
   double score(const std::vector<FloorPoint>& points, const Pose2& map_T_base) const;
   /// Per-point blurred value 0..max_score at a map position [m].
-  float at(const Eigen::Vector2d& p) const { return sampleBilinear(grid_, p.x(), p.y()); }
-  const FloatGrid& grid() const { return grid_; }
+  float at(const Eigen::Vector2d& p) const { return grid_.sampleBilinear(p.x(), p.y()); }
+  const TiledGrid& grid() const { return grid_; }
   const ScoreGridOptions& options() const { return opt_; }
-  bool empty() const { return grid_.getSizeX() == 0; }
+  bool empty() const { return grid_.sizeX() == 0; }
+  std::size_t memoryBytes() const { return grid_.memoryBytes(); }
 
  private:
   ScoreGridOptions opt_;
-  FloatGrid grid_{0, 0, 0, 0, 1.0};
+  TiledGrid grid_;
 };
 
 }  // namespace edgeloc

@@ -154,11 +154,13 @@ struct World {
 
 /// Loads and validates maps/<site>/world.yaml. A malformed or inconsistent file (missing keys,
 /// negative sizes, openings outside the wall or overlapping, unknown texture names or keys,
-/// non-finite numbers) throws std::runtime_error whose message names the file, the key with its
-/// index and what is wrong; nothing is half-loaded.
-World loadWorldYaml(const std::string& path);
+/// non-finite numbers, a duplicate key, a building larger than max_building_size [m] in x or y)
+/// throws std::runtime_error whose message names the file, the key with its index and what is
+/// wrong; nothing is half-loaded.
+World loadWorldYaml(const std::string& path, double max_building_size = kDefaultMaxBuildingSize);
 /// Parses a world from YAML text; `source_name` is used in messages.
-World parseWorldYaml(const std::string& text, const std::string& source_name);
+World parseWorldYaml(const std::string& text, const std::string& source_name,
+                     double max_building_size = kDefaultMaxBuildingSize);
 
 /// Options of the global-map derivation.
 struct GlobalMapOptions {
