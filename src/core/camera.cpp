@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "edgeloc/core/yaml_strict.h"
+
 namespace edgeloc {
 
 bool CameraInfo::hasDistortion() const {
@@ -73,6 +75,7 @@ CameraInfo loadCameraInfoYaml(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
+  rejectDuplicateKeys(root, path);
   CameraInfo c;
   try {
     if (!root["image_width"] || !root["image_height"])

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "edgeloc/core/geometry.h"
+#include "edgeloc/core/yaml_strict.h"
 
 namespace edgeloc {
 
@@ -83,6 +84,7 @@ HeadGeometry loadHeadYaml(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
+  rejectDuplicateKeys(root, path);
   HeadGeometry h;
   h.base_to_ptu = readXyzRpy(root, "base_to_ptu", path);
   h.pan_to_tilt = readXyzRpy(root, "pan_to_tilt", path);

@@ -1,5 +1,7 @@
 #include "edgeloc/ros/param_reader.h"
 
+#include "edgeloc/core/yaml_strict.h"
+
 namespace edgeloc {
 
 ParamReader::ParamReader(const std::string& yaml_file, std::string component)
@@ -11,6 +13,7 @@ ParamReader::ParamReader(const std::string& yaml_file, std::string component)
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(yaml_file + ": not valid YAML: " + e.what());
   }
+  rejectDuplicateKeys(yaml_node_, yaml_file);
   if (yaml_node_.IsNull()) yaml_node_ = YAML::Node(YAML::NodeType::Map);
   if (!yaml_node_.IsMap())
     throw std::runtime_error(yaml_file + ": a parameter file must be a map of key: value");

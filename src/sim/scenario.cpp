@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "edgeloc/core/yaml_strict.h"
+
 namespace edgeloc {
 namespace sim {
 
@@ -309,6 +311,7 @@ Scenario parseScenarioYaml(const std::string& text, const std::string& source) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(source + ": not valid YAML: " + e.what());
   }
+  rejectDuplicateKeys(root, source);
   return parse(root, Reader(source));
 }
 

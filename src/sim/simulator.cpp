@@ -24,6 +24,21 @@ double distPointSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
   return (a + t * ab - p).norm();
 }
 
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+// True when segments p1-p2 and q1-q2 cross or touch (p1 == p2: never).
+bool segmentsCross(const Eigen::Vector2d& p1, const Eigen::Vector2d& p2, const Eigen::Vector2d& q1,
+                   const Eigen::Vector2d& q2) {
+  const Eigen::Vector2d r = p2 - p1, s = q2 - q1;
+  if (r.squaredNorm() < 1e-18) return false;
+  const double d1 = cross2(r, q1 - p1), d2 = cross2(r, q2 - p1);
+  const double d3 = cross2(s, p1 - q1), d4 = cross2(s, p2 - q1);
+  return ((d1 <= 0 && d2 >= 0) || (d1 >= 0 && d2 <= 0)) &&
+         ((d3 <= 0 && d4 >= 0) || (d3 >= 0 && d4 <= 0)) && !(d1 == 0 && d2 == 0);
+}
+
 }  // namespace
 
 std::string checkPathAgainstWalls(const World& world, const PathFollower& path, double clearance) {
@@ -62,6 +77,21 @@ std::string checkPathAgainstWalls(const World& world, const PathFollower& path, 
   addBoxes(world.objects, "objects");
   addBoxes(world.unmapped, "unmapped");
   const double dt = 0.02;  // [s]: under 1 cm at the thesis speed, 4 cm at 2 m/s
+  // First the crossings: a step that crosses an obstacle's centre line, or a sample inside its
+  // thickness, goes through it, and is reported as such even where the robot came within the
+  // clearance before (issue 13: a path straight through a wall was "passes 0.2485 m from" it).
+  Eigen::Vector2d prev = path.stateAt(0.0).pose.translation();
+  for (double t = 0.0; t <= path.duration() + 1e-9; t += dt) {
+    const Eigen::Vector2d p = path.stateAt(t).pose.translation();
+    for (const Seg& sg : segs)
+      if (distPointSegment(p, sg.a, sg.b) - sg.half <= 0.0 || segmentsCross(prev, p, sg.a, sg.b)) {
+        std::ostringstream os;
+        os << "the robot's path crosses " << sg.what << " at t = " << t << " s, near (" << p.x()
+           << ", " << p.y() << ")";
+        return os.str();
+      }
+    prev = p;
+  }
   for (double t = 0.0; t <= path.duration() + 1e-9; t += dt) {
     const Eigen::Vector2d p = path.stateAt(t).pose.translation();
     for (const Seg& sg : segs) {

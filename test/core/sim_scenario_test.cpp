@@ -132,6 +132,19 @@ TEST(SimScenario, WallCheckCatchesACrossing) {
   st.distance = 3.0;
   const PathFollower through(Pose2(0, 0, 0), 0, 0, {st}, lim);
   EXPECT_NE(checkPathAgainstWalls(w, through).find("walls[0]"), std::string::npos);
+  // Named as a crossing, not as a near miss (issue 13: "passes 0.2485 m from walls[0]").
+  const std::string msg = checkPathAgainstWalls(w, through);
+  EXPECT_NE(msg.find("crosses walls[0]"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("passes"), std::string::npos) << msg;
+  // Fast enough to step over a thin wall between two samples: still a crossing.
+  World thin = w;
+  thin.walls[0].thickness = 0.01;
+  MotionLimits fast = lim;
+  fast.speed = 3.0;
+  fast.accel = 50.0;
+  const PathFollower over(Pose2(0, 0, 0), 0, 0, {st}, fast);
+  const std::string m2 = checkPathAgainstWalls(thin, over, 0.0);
+  EXPECT_NE(m2.find("crosses walls[0]"), std::string::npos) << m2;
   // Through a doorway is fine.
   WallOpening op;
   op.at = 4.5;

@@ -25,6 +25,8 @@
 #include "edgeloc/core/geometry.h"
 #include "internal.h"
 
+#include "edgeloc/core/yaml_strict.h"
+
 namespace edgeloc {
 namespace calib {
 
@@ -340,6 +342,7 @@ Eigen::Isometry3d loadVispPoseYaml(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
+  rejectDuplicateKeys(root, path);
   const YAML::Node data = root["data"];
   if (!data || !data.IsSequence() || data.size() != 6)
     throw std::runtime_error(path +
