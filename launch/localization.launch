@@ -24,7 +24,8 @@
   <arg name="initial_y" default="0.0"/>
   <arg name="initial_yaw" default="0.0"/>
 
-  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
+        required="true"/>
 
   <group if="$(arg rectify)">
     <node pkg="nodelet" type="nodelet" name="rectify_left" ns="$(arg left_ns)"
@@ -59,7 +60,10 @@
       <param name="base_frame" value="$(arg base_frame)"/>
     </node>
 
-    <node pkg="nodelet" type="nodelet" name="localization"
+    <!-- required: when the Localization nodelet fails to load (a map it refuses, a bad
+         parameter: its NODELET_FATAL says why) or its manager dies, roslaunch takes the whole
+         stack down instead of running on without localization (issue 13). -->
+    <node pkg="nodelet" type="nodelet" name="localization" required="true"
           args="load edgeloc/Localization /$(arg manager)" output="screen">
       <rosparam command="load" file="$(arg params_dir)/localization.yaml"/>
       <param name="map_file" value="$(arg map)"/>
