@@ -21,6 +21,18 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra)
 
+# ---------------------------------------------------------------------------------------------
+# Hardening (issue 13): AddressSanitizer + UndefinedBehaviorSanitizer over every target of this
+# package (`make test-sanitize` configures build-asan with it; docs/hardening.md). Any UBSan
+# report aborts (-fno-sanitize-recover), so a test that triggers one fails.
+option(EDGELOC_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+if(EDGELOC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# ---------------------------------------------------------------------------------------------
+
 set(EDGELOC_ROS_DEPS
   roscpp nodelet pluginlib std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
   diagnostic_msgs tf2 tf2_msgs tf2_ros tf2_eigen tf2_geometry_msgs cv_bridge image_transport message_filters

@@ -33,3 +33,17 @@ format-check:
 
 clean:
 	rm -rf $(BUILD) demo_output
+
+# ---------------------------------------------------------------------------------------------
+# Hardening (issue 13): sanitizers and fuzzers, each in its own build directory (docs/hardening.md).
+ASAN_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 600
+
+.PHONY: test-sanitize fuzz
+
+test-sanitize: deps
+	BUILD=$(ASAN_BUILD) JOBS=$(JOBS) scripts/test_sanitize.sh
+
+fuzz: deps
+	BUILD=$(FUZZ_BUILD) JOBS=$(JOBS) FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz.sh $(ARGS)
