@@ -31,6 +31,17 @@ if(EDGELOC_SANITIZE)
     -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets (test/fuzz/*_fuzzer.cpp, `make fuzz` configures build-fuzz with clang 14):
+# every target of the package is built with coverage instrumentation and ASan + UBSan.
+option(EDGELOC_FUZZ "Build the libFuzzer targets of test/fuzz (clang only)" OFF)
+if(EDGELOC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "EDGELOC_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # ---------------------------------------------------------------------------------------------
 
 set(EDGELOC_ROS_DEPS
@@ -146,3 +157,27 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   include(test/rostest/rostests.cmake OPTIONAL)
 endif()
+
+# ---------------------------------------------------------------------------------------------
+# Hardening (issue 13): the libFuzzer targets, built by `make -C build-fuzz fuzzers` (see the
+# EDGELOC_FUZZ option above and scripts/fuzz.sh). The parameter fuzzer compiles the two
+# parameter-loading sources itself rather than all of edgeloc_ros.
+if(EDGELOC_FUZZ)
+  add_custom_target(fuzzers)
+  file(GLOB EDGELOC_FUZZERS CONFIGURE_DEPENDS test/fuzz/*_fuzzer.cpp)
+  foreach(src ${EDGELOC_FUZZERS})
+    get_filename_component(name ${src} NAME_WE)
+    if(name STREQUAL "param_fuzzer")
+      add_executable(${name} EXCLUDE_FROM_ALL ${src} src/ros/param_reader.cpp src/ros/options.cpp)
+      target_include_directories(${name} PRIVATE ${catkin_INCLUDE_DIRS})
+      target_link_libraries(${name} edgeloc_core ${catkin_LIBRARIES})
+    else()
+      add_executable(${name} EXCLUDE_FROM_ALL ${src})
+      target_link_libraries(${name} edgeloc_core ${EDGELOC_SIM_LIB})
+    endif()
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+    add_dependencies(fuzzers ${name})
+  endforeach()
+endif()
+# ---------------------------------------------------------------------------------------------

@@ -20,6 +20,7 @@
 #include "edgeloc/core/localizer.h"
 #include "edgeloc/core/map_source.h"
 #include "edgeloc/core/score_grid.h"
+#include "edgeloc/core/wall_grid.h"
 
 using namespace edgeloc;
 using Clock = std::chrono::steady_clock;
@@ -130,6 +131,15 @@ int main(int argc, char** argv) {
     const auto t2 = Clock::now();
     double r2, p2;
     rss(&r2, &p2);
+    // The nodelet also publishes the walls as an occupancy grid (5 cm, dense over the bounds).
+    std::size_t wall_cells = 0;
+    {
+      const auto wall_grid = makeWallGrid(map);
+      wall_cells = wall_grid.getSizeX() * wall_grid.getSizeY();
+    }
+    const auto t2b = Clock::now();
+    double r2b, p2b;
+    rss(&r2b, &p2b);
     if (keep.empty()) std::filesystem::remove(path);
     const Eigen::Vector4d b = map.bounds();
     std::printf(
@@ -142,6 +152,10 @@ int main(int argc, char** argv) {
         secs(t1, t2), loc.scorer().memoryBytes() / 1e6, loc.scorer().grid().tileCount(),
         loc.globalSearcher().memoryBytes() / 1e6);
     std::printf("  total:                %6.2f s\n", secs(t0, t2));
+    std::printf(
+        "  wall occupancy grid (published by the nodelet): %.2f s, %.1f M cells, peak "
+        "resident memory with it %.1f MB\n",
+        secs(t2, t2b), wall_cells / 1e6, p2b);
     std::printf(
         "  resident memory:      %6.1f MB before the floor, %.1f MB before loading, %.1f MB "
         "after; peak %.1f MB\n",
@@ -165,6 +179,7 @@ int main(int argc, char** argv) {
       pts = synthetic::view(map, p, vo, rng);
       truth = p;
     }
+    (void)r2b;
     const auto t3 = Clock::now();
     const GlobalSearchResult g = loc.globalSearcher().search(
         pts, SearchRegion::wholeMapWithHeading(map, 0.5, truth.theta, deg2rad(3.0)));
