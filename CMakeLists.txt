@@ -163,6 +163,17 @@ endif()
 # EDGELOC_FUZZ option above and scripts/fuzz.sh). The parameter fuzzer compiles the two
 # parameter-loading sources itself rather than all of edgeloc_ros.
 if(EDGELOC_FUZZ)
+  # Only the sources the fuzzers reach (the loaders, the localizer stack, the stereo step, the
+  # scenario and its option types), as one static library: the instrumented build stays small.
+  file(GLOB EDGELOC_FUZZ_SRCS CONFIGURE_DEPENDS src/core/*.cpp src/core/calibration/*.cpp)
+  list(FILTER EDGELOC_FUZZ_SRCS EXCLUDE REGEX
+    "/(evaluation|perception_eval|perception_output|pose_check|map_source|synthetic_corridor|wall_grid|benchmark|cli)\\.cpp$")
+  add_library(edgeloc_fuzz_lib STATIC EXCLUDE_FROM_ALL ${EDGELOC_FUZZ_SRCS} src/sim/scenario.cpp
+    src/sim/motion.cpp src/sim/odometry.cpp src/sim/people.cpp src/sim/renderer.cpp)
+  target_include_directories(edgeloc_fuzz_lib PUBLIC include ${OpenCV_INCLUDE_DIRS}
+    ${VISP_INCLUDE_DIRS})
+  target_link_libraries(edgeloc_fuzz_lib PUBLIC ${OpenCV_LIBS} Eigen3::Eigen yaml-cpp mrpt::maps
+    mrpt::opengl ${VISP_LIBRARIES} Threads::Threads)
   add_custom_target(fuzzers)
   file(GLOB EDGELOC_FUZZERS CONFIGURE_DEPENDS test/fuzz/*_fuzzer.cpp)
   foreach(src ${EDGELOC_FUZZERS})
@@ -170,10 +181,10 @@ if(EDGELOC_FUZZ)
     if(name STREQUAL "param_fuzzer")
       add_executable(${name} EXCLUDE_FROM_ALL ${src} src/ros/param_reader.cpp src/ros/options.cpp)
       target_include_directories(${name} PRIVATE ${catkin_INCLUDE_DIRS})
-      target_link_libraries(${name} edgeloc_core ${catkin_LIBRARIES})
+      target_link_libraries(${name} edgeloc_fuzz_lib ${catkin_LIBRARIES})
     else()
       add_executable(${name} EXCLUDE_FROM_ALL ${src})
-      target_link_libraries(${name} edgeloc_core ${EDGELOC_SIM_LIB})
+      target_link_libraries(${name} edgeloc_fuzz_lib)
     endif()
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)

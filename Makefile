@@ -39,11 +39,12 @@ clean:
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 600
+BAGS_FROM ?=
 
 .PHONY: test-sanitize fuzz
 
 test-sanitize: deps
-	BUILD=$(ASAN_BUILD) JOBS=$(JOBS) scripts/test_sanitize.sh
+	BUILD=$(ASAN_BUILD) JOBS=$(JOBS) BAGS_FROM=$(BAGS_FROM) scripts/test_sanitize.sh
 
 fuzz: deps
 	BUILD=$(FUZZ_BUILD) JOBS=$(JOBS) FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz.sh $(ARGS)

@@ -3,8 +3,8 @@
 # AddressSanitizer + UndefinedBehaviorSanitizer (-DEDGELOC_SANITIZE=ON) in their own build
 # directory (build-asan), then `N passed, N failed` from the result files. Any sanitizer report
 # fails its test (UBSan aborts, ASan aborts by default). The rostests are left out: an
-# uninstrumented nodelet manager cannot load ASan libraries. Called by `make test-sanitize`;
-# figures in docs/hardening.md.
+# uninstrumented nodelet manager cannot load ASan libraries. Called by `make test-sanitize`
+# [BAGS_FROM=build/test_bags]; figures in docs/hardening.md.
 set -eo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build-asan}
@@ -27,7 +27,20 @@ fi
 mapfile -t gtests < <(ls test/core/*_test.cpp test/ros/*_test.cpp | xargs -n1 basename | sed 's/\.cpp$//')
 bags=(edgeloc_bag_mmw4f_short edgeloc_bag_mmw4f_hallway_people edgeloc_bag_office_l_short
   edgeloc_bag_mmw4f_kidnap)
-make -C "${BUILD}" -j"${JOBS}" "${gtests[@]}" localize_bag check_poses "${bags[@]}"
+make -C "${BUILD}" -j"${JOBS}" "${gtests[@]}" localize_bag check_poses simulate
+# BAGS_FROM=DIR: take the bags from another build's test_bags (rendered by an uninstrumented
+# simulate from the same sources) instead of rendering them under the sanitizers; they are
+# touched so that make sees them up to date.
+if [ -n "${BAGS_FROM:-}" ]; then
+  mkdir -p "${BUILD}/test_bags"
+  for b in "${bags[@]}"; do
+    f=${b#edgeloc_bag_}.bag
+    cp "${BAGS_FROM}/${f}" "${BUILD}/test_bags/${f}"
+    touch "${BUILD}/test_bags/${f}"
+  done
+  echo "test-sanitize: bags copied from ${BAGS_FROM}"
+fi
+make -C "${BUILD}" -j"${JOBS}" "${bags[@]}"
 rm -rf "${BUILD}/test_results"
 # Failures are counted from the XML files below.
 make -C "${BUILD}" -j1 run_tests_edgeloc_gtest run_tests_edgeloc_offline || true
