@@ -76,36 +76,42 @@ CameraInfo loadCameraInfoYaml(const std::string& path) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
   rejectDuplicateKeys(root, path);
-  CameraInfo c;
+  if (!root.IsMap()) throw std::runtime_error(path + ": expected a mapping (a camera_info file)");
   try {
-    if (!root["image_width"] || !root["image_height"])
-      throw std::runtime_error(path + ": missing image_width / image_height");
-    c.width = root["image_width"].as<int>();
-    c.height = root["image_height"].as<int>();
-    if (root["camera_name"]) c.camera_name = root["camera_name"].as<std::string>();
-    if (root["distortion_model"]) c.distortion_model = root["distortion_model"].as<std::string>();
+    CameraInfo c;
+    try {
+      if (!root["image_width"] || !root["image_height"])
+        throw std::runtime_error(path + ": missing image_width / image_height");
+      c.width = root["image_width"].as<int>();
+      c.height = root["image_height"].as<int>();
+      if (root["camera_name"]) c.camera_name = root["camera_name"].as<std::string>();
+      if (root["distortion_model"]) c.distortion_model = root["distortion_model"].as<std::string>();
+    } catch (const YAML::Exception& e) {
+      throw std::runtime_error(path + ": bad image size or names: " + e.what());
+    }
+    const auto k = readMatrix(root, "camera_matrix", 3, 3, path);
+    c.K = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(k.data());
+    c.D = readMatrix(root, "distortion_coefficients", 1, -1, path);
+    if (root["rectification_matrix"]) {
+      const auto r = readMatrix(root, "rectification_matrix", 3, 3, path);
+      c.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r.data());
+    }
+    if (root["projection_matrix"]) {
+      const auto p = readMatrix(root, "projection_matrix", 3, 4, path);
+      c.P = Eigen::Map<const Eigen::Matrix<double, 3, 4, Eigen::RowMajor>>(p.data());
+    } else {
+      c.P.leftCols<3>() = c.K;
+    }
+    try {
+      c.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(path + ": " + e.what());
+    }
+    return c;
   } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ": bad image size or names: " + e.what());
-  }
-  const auto k = readMatrix(root, "camera_matrix", 3, 3, path);
-  c.K = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(k.data());
-  c.D = readMatrix(root, "distortion_coefficients", 1, -1, path);
-  if (root["rectification_matrix"]) {
-    const auto r = readMatrix(root, "rectification_matrix", 3, 3, path);
-    c.R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(r.data());
-  }
-  if (root["projection_matrix"]) {
-    const auto p = readMatrix(root, "projection_matrix", 3, 4, path);
-    c.P = Eigen::Map<const Eigen::Matrix<double, 3, 4, Eigen::RowMajor>>(p.data());
-  } else {
-    c.P.leftCols<3>() = c.K;
-  }
-  try {
-    c.validate();
-  } catch (const std::invalid_argument& e) {
+    // A value of the wrong shape (found by calibration_fuzzer).
     throw std::runtime_error(path + ": " + e.what());
   }
-  return c;
 }
 
 void saveCameraInfoYaml(const std::string& path, const CameraInfo& c) {

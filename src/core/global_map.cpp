@@ -191,8 +191,22 @@ GlobalMap loadGlobalMapYaml(const std::string& path, double max_building_size) {
   return parseGlobalMapYaml(ss.str(), path, max_building_size);
 }
 
+namespace {
+GlobalMap parseMapImpl(const std::string& text, const std::string& path, double max_building_size);
+}  // namespace
+
 GlobalMap parseGlobalMapYaml(const std::string& text, const std::string& path,
                              double max_building_size) {
+  try {
+    return parseMapImpl(text, path, max_building_size);
+  } catch (const YAML::Exception& e) {
+    // A value of the wrong shape that a check missed: still named after the file.
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+namespace {
+GlobalMap parseMapImpl(const std::string& text, const std::string& path, double max_building_size) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -248,6 +262,7 @@ GlobalMap parseGlobalMapYaml(const std::string& text, const std::string& path,
   checkBuildingSize(m, max_building_size, "a larger max_building_size");
   return m;
 }
+}  // namespace
 
 void saveGlobalMapYaml(const std::string& path, const GlobalMap& map) {
   for (std::size_t i = 0; i < map.edges.size(); ++i)

@@ -85,21 +85,30 @@ HeadGeometry loadHeadYaml(const std::string& path) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
   rejectDuplicateKeys(root, path);
-  HeadGeometry h;
-  h.base_to_ptu = readXyzRpy(root, "base_to_ptu", path);
-  h.pan_to_tilt = readXyzRpy(root, "pan_to_tilt", path);
-  h.tilt_to_left_optical = readXyzRpy(root, "tilt_to_left_optical", path);
+  if (!root.IsMap())
+    throw std::runtime_error(path +
+                             ": expected a mapping (base_to_ptu, pan_to_tilt, "
+                             "tilt_to_left_optical, baseline)");
   try {
-    h.baseline = root["baseline"].as<double>();
-  } catch (const YAML::Exception&) {
-    throw std::runtime_error(path + ": missing or bad 'baseline' [m]");
-  }
-  try {
-    h.validate();
-  } catch (const std::invalid_argument& e) {
+    HeadGeometry h;
+    h.base_to_ptu = readXyzRpy(root, "base_to_ptu", path);
+    h.pan_to_tilt = readXyzRpy(root, "pan_to_tilt", path);
+    h.tilt_to_left_optical = readXyzRpy(root, "tilt_to_left_optical", path);
+    try {
+      h.baseline = root["baseline"].as<double>();
+    } catch (const YAML::Exception&) {
+      throw std::runtime_error(path + ": missing or bad 'baseline' [m]");
+    }
+    try {
+      h.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(path + ": " + e.what());
+    }
+    return h;
+  } catch (const YAML::Exception& e) {
+    // A value of the wrong shape (found by calibration_fuzzer).
     throw std::runtime_error(path + ": " + e.what());
   }
-  return h;
 }
 
 void saveHeadYaml(const std::string& path, const HeadGeometry& h) {

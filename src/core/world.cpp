@@ -392,7 +392,23 @@ void World::validate() const {
   }
 }
 
+namespace {
+World parseWorldImpl(const std::string& text, const std::string& source_name,
+                     double max_building_size);
+}  // namespace
+
 World parseWorldYaml(const std::string& text, const std::string& source_name,
+                     double max_building_size) {
+  try {
+    return parseWorldImpl(text, source_name, max_building_size);
+  } catch (const YAML::Exception& e) {
+    // A value of the wrong shape that a check missed: still named after the file.
+    throw std::runtime_error(source_name + ": " + e.what());
+  }
+}
+
+namespace {
+World parseWorldImpl(const std::string& text, const std::string& source_name,
                      double max_building_size) {
   YAML::Node root;
   try {
@@ -533,6 +549,7 @@ World parseWorldYaml(const std::string& text, const std::string& source_name,
   checkBuildingSize(pts, max_building_size, source_name, "a larger --max-building-size");
   return w;
 }
+}  // namespace
 
 World loadWorldYaml(const std::string& path, double max_building_size) {
   std::ifstream in(path);

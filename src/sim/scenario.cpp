@@ -312,7 +312,12 @@ Scenario parseScenarioYaml(const std::string& text, const std::string& source) {
     throw std::runtime_error(source + ": not valid YAML: " + e.what());
   }
   rejectDuplicateKeys(root, source);
-  return parse(root, Reader(source));
+  try {
+    return parse(root, Reader(source));
+  } catch (const YAML::Exception& e) {
+    // A value of the wrong shape that a check above missed (found by scenario_fuzzer).
+    throw std::runtime_error(source + ": " + e.what());
+  }
 }
 
 Scenario loadScenarioYaml(const std::string& path) {

@@ -183,3 +183,43 @@ TEST(LoaderHardening, WorldBeyondTheBuildingBoundIsRefused) {
   EXPECT_GE(m.walls.size(), 4u);
   EXPECT_FALSE(m.edges.empty());
 }
+
+// Inputs the fuzzers found (test/fuzz/regressions): the error escaped as a bare yaml-cpp message
+// without the file name ("yaml-cpp: error at line 9, column 5: bad conversion"; "operator[]
+// call on a scalar (key: "base_to_ptu")"). Every loader must name the file.
+TEST(LoaderHardening, FuzzFindingsNameTheFile) {
+  const fs::path dir = fs::path(EDGELOC_SOURCE_DIR) / "test/fuzz/regressions";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string path = e.path().string();
+    SCOPED_TRACE(path);
+    const std::vector<std::function<void()>> loaders = {
+        [&] { sim::loadScenarioYaml(path); },  [&] { loadWorldYaml(path); },
+        [&] { loadGlobalMapYaml(path); },      [&] { loadMapSource(path); },
+        [&] { loadCameraInfoYaml(path); },     [&] { loadHeadYaml(path); },
+        [&] { calib::loadVispPoseYaml(path); }};
+    for (const auto& load : loaders) {
+      try {
+        load();
+      } catch (const std::exception& ex) {
+        EXPECT_EQ(std::string(ex.what()).rfind(path, 0), 0u) << ex.what();
+      }
+    }
+    ++n;
+  }
+  EXPECT_GE(n, 2);
+}
+
+TEST(LoaderHardening, PoseWithNanIsRefused) {
+  const std::string pose = writeTemp("nan_pose.yaml",
+                                     "rows: 6\ncols: 1\ndata:\n  - [0.1]\n  - [.nan]\n  - [0.3]\n"
+                                     "  - [0]\n  - [0]\n  - [0]\n");
+  try {
+    calib::loadVispPoseYaml(pose);
+    FAIL() << "a NaN pose was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(pose + ": 'data' values must be finite"),
+              std::string::npos)
+        << e.what();
+  }
+}

@@ -343,23 +343,32 @@ Eigen::Isometry3d loadVispPoseYaml(const std::string& path) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
   rejectDuplicateKeys(root, path);
-  const YAML::Node data = root["data"];
-  if (!data || !data.IsSequence() || data.size() != 6)
-    throw std::runtime_error(path +
-                             ": expected a vpPoseVector (rows: 6, cols: 1, data: 6 values: t [m] "
-                             "then theta-u [rad])");
-  double v[6];
+  if (!root.IsMap())
+    throw std::runtime_error(path + ": expected a mapping (a vpPoseVector: rows, cols, data)");
   try {
-    for (int i = 0; i < 6; ++i)
-      v[i] = data[i].IsSequence() ? data[i][0].as<double>() : data[i].as<double>();
-  } catch (const YAML::Exception&) {
-    throw std::runtime_error(path + ": 'data' values must be numbers");
+    const YAML::Node data = root["data"];
+    if (!data || !data.IsSequence() || data.size() != 6)
+      throw std::runtime_error(path +
+                               ": expected a vpPoseVector (rows: 6, cols: 1, data: 6 values: t [m] "
+                               "then theta-u [rad])");
+    double v[6];
+    try {
+      for (int i = 0; i < 6; ++i)
+        v[i] = data[i].IsSequence() ? data[i][0].as<double>() : data[i].as<double>();
+    } catch (const YAML::Exception&) {
+      throw std::runtime_error(path + ": 'data' values must be numbers");
+    }
+    for (double x : v)
+      if (!std::isfinite(x)) throw std::runtime_error(path + ": 'data' values must be finite");
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    const Eigen::Vector3d tu(v[3], v[4], v[5]);
+    if (tu.norm() > 1e-15) T.linear() = Eigen::AngleAxisd(tu.norm(), tu.normalized()).matrix();
+    T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+    return T;
+  } catch (const YAML::Exception& e) {
+    // A value of the wrong shape (found by calibration_fuzzer).
+    throw std::runtime_error(path + ": " + e.what());
   }
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  const Eigen::Vector3d tu(v[3], v[4], v[5]);
-  if (tu.norm() > 1e-15) T.linear() = Eigen::AngleAxisd(tu.norm(), tu.normalized()).matrix();
-  T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-  return T;
 }
 
 std::string urdfJointSnippet(const Eigen::Isometry3d& X, const std::string& parent,
