@@ -313,7 +313,17 @@ Scenario parseScenarioYaml(const std::string& text, const std::string& source) {
   }
   rejectDuplicateKeys(root, source);
   try {
-    return parse(root, Reader(source));
+    Scenario sc = parse(root, Reader(source));
+    // The path itself (segment times, the kidnap within the run), checked here so that the
+    // refusal names the file (found by scenario_fuzzer: "kidnap: time must lie within the run").
+    try {
+      const PathFollower path(sc.start, sc.start_pan, sc.start_tilt, sc.segments, sc.motion,
+                              sc.kidnap);
+      (void)path;
+    } catch (const std::exception& e) {
+      throw std::runtime_error(source + ": " + e.what());
+    }
+    return sc;
   } catch (const YAML::Exception& e) {
     // A value of the wrong shape that a check above missed (found by scenario_fuzzer).
     throw std::runtime_error(source + ": " + e.what());

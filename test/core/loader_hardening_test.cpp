@@ -223,3 +223,17 @@ TEST(LoaderHardening, PoseWithNanIsRefused) {
         << e.what();
   }
 }
+
+TEST(LoaderHardening, ScenarioKidnapAfterTheRunIsRefusedByTheLoader) {
+  // scenario_fuzzer: a kidnap at 36 s of a 26.6 s run was accepted by the loader and refused
+  // later by the path, without the file name.
+  const std::string path =
+      (fs::path(EDGELOC_SOURCE_DIR) / "test/fuzz/regressions/scenario_kidnap_after_end.yaml")
+          .string();
+  try {
+    sim::loadScenarioYaml(path);
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": kidnap", 0), 0u) << e.what();
+  }
+}
