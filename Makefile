@@ -33,3 +33,18 @@ format-check:
 
 clean:
 	rm -rf $(BUILD) demo_output
+
+# ---------------------------------------------------------------------------------------------
+# Hardening (issue 13): sanitizers and fuzzers, each in its own build directory (docs/hardening.md).
+ASAN_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 600
+BAGS_FROM ?=
+
+.PHONY: test-sanitize fuzz
+
+test-sanitize: deps
+	BUILD=$(ASAN_BUILD) JOBS=$(JOBS) BAGS_FROM=$(BAGS_FROM) scripts/test_sanitize.sh
+
+fuzz: deps
+	BUILD=$(FUZZ_BUILD) JOBS=$(JOBS) FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz.sh $(ARGS)

@@ -2,7 +2,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "yaml_util.h"
 
 #include <cmath>
 #include <fstream>
@@ -11,6 +10,7 @@
 #include <stdexcept>
 
 #include "edgeloc/core/geometry.h"
+#include "edgeloc/core/yaml_strict.h"
 
 namespace edgeloc {
 
@@ -85,30 +85,31 @@ HeadGeometry loadHeadYaml(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
-  HeadGeometry h;
+  rejectDuplicateKeys(root, path);
   if (!root.IsMap())
     throw std::runtime_error(path +
-                             ": expected a map with base_to_ptu, pan_to_tilt, "
-                             "tilt_to_left_optical and baseline");
-  refuseDuplicateKeys(root, path);
+                             ": expected a mapping (base_to_ptu, pan_to_tilt, "
+                             "tilt_to_left_optical, baseline)");
   try {
+    HeadGeometry h;
     h.base_to_ptu = readXyzRpy(root, "base_to_ptu", path);
     h.pan_to_tilt = readXyzRpy(root, "pan_to_tilt", path);
     h.tilt_to_left_optical = readXyzRpy(root, "tilt_to_left_optical", path);
+    try {
+      h.baseline = root["baseline"].as<double>();
+    } catch (const YAML::Exception&) {
+      throw std::runtime_error(path + ": missing or bad 'baseline' [m]");
+    }
+    try {
+      h.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(path + ": " + e.what());
+    }
+    return h;
   } catch (const YAML::Exception& e) {
+    // A value of the wrong shape (found by calibration_fuzzer).
     throw std::runtime_error(path + ": " + e.what());
   }
-  try {
-    h.baseline = root["baseline"].as<double>();
-  } catch (const YAML::Exception&) {
-    throw std::runtime_error(path + ": missing or bad 'baseline' [m]");
-  }
-  try {
-    h.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(path + ": " + e.what());
-  }
-  return h;
 }
 
 void saveHeadYaml(const std::string& path, const HeadGeometry& h) {
