@@ -2,7 +2,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-
 #include <Eigen/LU>
 
 #include <cmath>

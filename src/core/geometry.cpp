@@ -1,5 +1,7 @@
 #include "edgeloc/core/geometry.h"
 
+#include <algorithm>
+
 namespace edgeloc {
 
 double wrapAngle(double a) {
@@ -92,6 +94,26 @@ Eigen::Isometry3d makeIsometry(double x, double y, double z, double roll, double
   T.linear() = rotationRPY(roll, pitch, yaw);
   T.translation() = Eigen::Vector3d(x, y, z);
   return T;
+}
+
+double pointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                            const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+bool segmentCrossesSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                           const Eigen::Vector2d& c, const Eigen::Vector2d& d) {
+  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+    return u.x() * v.y() - u.y() * v.x();
+  };
+  const Eigen::Vector2d ab = b - a, cd = d - c;
+  const double den = cross(ab, cd);
+  if (std::abs(den) < 1e-15) return false;
+  const double t = cross(c - a, cd) / den, u = cross(c - a, ab) / den;
+  return t > 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0;
 }
 
 }  // namespace edgeloc

@@ -1,6 +1,7 @@
 // The 2D global map: geometry queries, map.yaml I/O, derivation from a world and survey
 // perturbation.
 #include "edgeloc/core/global_map.h"
+#include "edgeloc/core/geometry.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -344,14 +345,6 @@ std::vector<Eigen::Vector2d> wallRect(const Wall& w, double s0, double s1, doubl
   const Eigen::Vector2d d = w.direction(), n = w.leftNormal();
   return {w.from + s0 * d + o0 * n, w.from + s1 * d + o0 * n, w.from + s1 * d + o1 * n,
           w.from + s0 * d + o1 * n};
-}
-
-double pointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                            const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double L2 = ab.squaredNorm();
-  const double t = L2 > 0 ? std::clamp((p - a).dot(ab) / L2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
 }
 
 // Extension of each wall end [m]: half the thickness of the thickest other wall it touches.

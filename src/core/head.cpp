@@ -2,7 +2,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-
 #include <cmath>
 #include <fstream>
 #include <iomanip>

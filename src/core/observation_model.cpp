@@ -45,13 +45,6 @@ void ObservationModelOptions::validate() const {
 }
 
 namespace {
-double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                       const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double l2 = ab.squaredNorm();
-  const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
-}
 // b moved towards a by `by` [m] (the end of a sight line stops short of the edge it looks at, so
 // the wall the edge stands on does not hide it).
 Eigen::Vector2d shortened(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double by) {
@@ -90,8 +83,8 @@ ObservationModel::ObservationModel(std::shared_ptr<const GlobalMap> map,
     const MapWall& wl = map_->walls[i];
     for (int y = cy(std::min(wl.a.y(), wl.b.y())); y <= cy(std::max(wl.a.y(), wl.b.y())); ++y)
       for (int x = cx(std::min(wl.a.x(), wl.b.x())); x <= cx(std::max(wl.a.x(), wl.b.x())); ++x)
-        if (segmentDistance(Eigen::Vector2d(x0_ + (x + 0.5) * cell_, y0_ + (y + 0.5) * cell_), wl.a,
-                            wl.b) <= cell_)
+        if (pointSegmentDistance(Eigen::Vector2d(x0_ + (x + 0.5) * cell_, y0_ + (y + 0.5) * cell_),
+                                 wl.a, wl.b) <= cell_)
           wall_cells_[y * nx_ + x].push_back(i);
   }
 
@@ -111,7 +104,7 @@ ObservationModel::ObservationModel(std::shared_ptr<const GlobalMap> map,
     for (int y = iy0; y <= iy1; ++y)
       for (int x = ix0; x <= ix1; ++x) {
         const double d =
-            segmentDistance(Eigen::Vector2d(free_.idx2x(x), free_.idx2y(y)), wl.a, wl.b);
+            pointSegmentDistance(Eigen::Vector2d(free_.idx2x(x), free_.idx2y(y)), wl.a, wl.b);
         const std::size_t k = std::size_t(y) * sx + x;
         if (d < opt_.robot_radius) slab[k] = 1;
         if (d < opt_.door_close_radius) blocked[k] = 1;
@@ -209,19 +202,9 @@ void ObservationModel::indexCandidates(const Eigen::Vector2d& c, double radius,
 
 bool ObservationModel::crosses(const std::vector<int>& walls, const Eigen::Vector2d& a,
                                const Eigen::Vector2d& b) const {
-  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-    return u.x() * v.y() - u.y() * v.x();
-  };
-  const Eigen::Vector2d d = b - a;
-  if (d.squaredNorm() == 0.0) return false;
-  for (int i : walls) {
-    const MapWall& w = map_->walls[i];
-    const Eigen::Vector2d e = w.b - w.a;
-    const double den = cross(d, e);
-    if (std::abs(den) < 1e-15) continue;
-    const double t = cross(w.a - a, e) / den, u = cross(w.a - a, d) / den;
-    if (t > 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0) return true;
-  }
+  if ((b - a).squaredNorm() == 0.0) return false;
+  for (int i : walls)
+    if (segmentCrossesSegment(a, b, map_->walls[i].a, map_->walls[i].b)) return true;
   return false;
 }
 

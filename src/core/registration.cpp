@@ -40,19 +40,9 @@ void RegistrationOptions::validate() const {
 
 bool segmentCrossesWalls(const std::vector<MapWall>& walls, const Eigen::Vector2d& a,
                          const Eigen::Vector2d& b) {
-  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-    return u.x() * v.y() - u.y() * v.x();
-  };
-  const Eigen::Vector2d d = b - a;
-  if (d.squaredNorm() == 0.0) return false;
-  for (const auto& w : walls) {
-    const Eigen::Vector2d e = w.b - w.a;
-    const double den = cross(d, e);
-    if (std::abs(den) < 1e-15) continue;  // parallel: sliding along a wall is not crossing it
-    const double t = cross(w.a - a, e) / den;
-    const double u = cross(w.a - a, d) / den;
-    if (t > 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0) return true;
-  }
+  if ((b - a).squaredNorm() == 0.0) return false;
+  for (const auto& w : walls)
+    if (segmentCrossesSegment(a, b, w.a, w.b)) return true;
   return false;
 }
 

@@ -18,9 +18,9 @@
 #include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/global_search.h"
 #include "edgeloc/core/localizer.h"
-#include "edgeloc/core/synthetic_scenes.h"
 #include "edgeloc/core/map_source.h"
 #include "edgeloc/core/score_grid.h"
+#include "edgeloc/core/synthetic_scenes.h"
 #include "edgeloc/core/wall_grid.h"
 
 using namespace edgeloc;

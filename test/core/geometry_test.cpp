@@ -113,3 +113,24 @@ TEST(Isometry, RpyYawAndInterpolation) {
     EXPECT_TRUE((A * A.inverse()).isApprox(Eigen::Isometry3d::Identity(), 1e-9));
   }
 }
+
+TEST(Geometry, PointSegmentDistanceAndCrossing) {
+  const Eigen::Vector2d a(0, 0), b(4, 0);
+  EXPECT_DOUBLE_EQ(edgeloc::pointSegmentDistance({2, 3}, a, b), 3.0);
+  EXPECT_DOUBLE_EQ(edgeloc::pointSegmentDistance({-3, 4}, a, b), 5.0);            // beyond an end
+  EXPECT_DOUBLE_EQ(edgeloc::pointSegmentDistance({1, 1}, a, a), std::sqrt(2.0));  // degenerate
+  EXPECT_TRUE(edgeloc::segmentCrossesSegment({2, -1}, {2, 1}, a, b));
+  EXPECT_FALSE(edgeloc::segmentCrossesSegment({2, 1}, {2, 2}, a, b));   // short of it
+  EXPECT_FALSE(edgeloc::segmentCrossesSegment({-1, 0}, {5, 0}, a, b));  // along it: parallel
+  EXPECT_TRUE(edgeloc::segmentCrossesSegment({2, 1}, {2, 0}, a, b));    // ends on it
+  EXPECT_FALSE(edgeloc::segmentCrossesSegment({2, 0}, {2, 1}, a, b));   // starts on it
+  // Crossing does not depend on the orientation of the wall.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> U(-5, 5);
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector2d p(U(rng), U(rng)), q(U(rng), U(rng)), c(U(rng), U(rng)),
+        d(U(rng), U(rng));
+    EXPECT_EQ(edgeloc::segmentCrossesSegment(p, q, c, d),
+              edgeloc::segmentCrossesSegment(p, q, d, c));
+  }
+}

@@ -12,8 +12,8 @@
 
 #include "edgeloc/core/global_search.h"
 #include "edgeloc/core/localizer.h"
-#include "edgeloc/core/synthetic_scenes.h"
 #include "edgeloc/core/score_grid.h"
+#include "edgeloc/core/synthetic_scenes.h"
 #include "edgeloc/core/tiled_grid.h"
 
 using namespace edgeloc;

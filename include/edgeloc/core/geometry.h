@@ -48,6 +48,13 @@ struct Pose2 {
   Eigen::Isometry3d toIsometry(double z = 0.0) const;
 };
 
+/// Distance [m] from p to the segment a-b.
+double pointSegmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                            const Eigen::Vector2d& b);
+/// True when the segment a-b properly crosses the segment c-d (parallel segments never cross:
+/// sliding along a wall is not crossing it; touching c-d at b counts, at a does not).
+bool segmentCrossesSegment(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                           const Eigen::Vector2d& c, const Eigen::Vector2d& d);
 /// Yaw of a rotation (z-y-x Euler convention, as tf2's getYaw).
 double yawOf(const Eigen::Matrix3d& R);
 /// Rotation from roll, pitch, yaw [rad] (R = Rz(yaw) Ry(pitch) Rx(roll)).
