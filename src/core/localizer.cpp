@@ -584,6 +584,32 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
   LocalizationResult r;
   r.stamp = m.stamp;
   ++diag_.cycles;
+  // Nothing non-finite gets in: such a cycle is refused whole and the state is kept.
+  if (!std::isfinite(odom.x) || !std::isfinite(odom.y) || !std::isfinite(odom.theta) ||
+      !std::isfinite(m.stamp)) {
+    ++diag_.refused_inputs;
+    r.state = state_;
+    r.message = "odometry or stamp not finite: cycle refused (check the odometry driver's tf)";
+    return r;
+  }
+  MatureMap clean;
+  const MatureMap* in = &m;
+  const auto finitePoint = [](const FloorPoint& p) { return p.p.allFinite() && p.cov.allFinite(); };
+  if (!std::all_of(m.points.begin(), m.points.end(), finitePoint) ||
+      !std::isfinite(m.heading.heading) || !std::isfinite(m.heading.variance)) {
+    ++diag_.refused_inputs;
+    clean = m;
+    clean.points.clear();
+    for (const auto& p : m.points)
+      if (finitePoint(p)) clean.points.push_back(p);
+    if (!std::isfinite(clean.heading.heading) || !std::isfinite(clean.heading.variance))
+      clean.heading.valid = false;
+    in = &clean;
+  }
+  return step(*in, odom, r);
+}
+
+LocalizationResult Localizer::step(const MatureMap& m, const Pose2& odom, LocalizationResult& r) {
   if (state_ == LocalizerState::WaitingForInitialPose && !initial_pending_) {
     if (!opt_.global_on_start) {
       r.state = state_;
@@ -617,6 +643,15 @@ LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
   last_odom_ = odom;
   have_last_odom_ = true;
   r.state = state_;
+  if (r.pose_valid &&
+      (!std::isfinite(r.pose.x) || !std::isfinite(r.pose.y) || !std::isfinite(r.pose.theta) ||
+       !r.covariance.allFinite() || !std::isfinite(r.map_to_odom.x) ||
+       !std::isfinite(r.map_to_odom.y) || !std::isfinite(r.map_to_odom.theta))) {
+    r.pose_valid = false;  // defence in depth: nothing non-finite is published
+    r.map_to_odom_updated = false;
+    ++diag_.refused_inputs;
+    r.message += "; result not finite: not published";
+  }
   return r;
 }
 

@@ -211,6 +211,12 @@ class LocalizationNodelet : public nodelet::Nodelet {
       if (first_odom_known_)
         localizer_->setInitialPose(param_initial_pose_, param_initial_cov_, first_odom_);
     }
+    if (!std::isfinite(odom_T_base.x) || !std::isfinite(odom_T_base.y) ||
+        !std::isfinite(odom_T_base.theta)) {
+      problems_.report("tf", "odometry tf " + odom_frame_ + " -> " + m->header.frame_id +
+                                 " is not finite: cycle skipped (check the odometry driver)");
+      return;
+    }
     const ros::WallTime w0 = ros::WallTime::now();
     const LocalizationResult r = localizer_->update(ros_conv::fromMsg(*m), odom_T_base);
     last_cycle_ms_ = (ros::WallTime::now() - w0).toSec() * 1e3;
@@ -234,13 +240,22 @@ class LocalizationNodelet : public nodelet::Nodelet {
     ps.pose = out.pose.pose;
     path_.header = out.header;
     path_.poses.push_back(ps);
+    // Bounded: the last kMaxPathPoses poses (about 17 min at 10 Hz).
+    if (path_.poses.size() > kMaxPathPoses)
+      path_.poses.erase(path_.poses.begin(),
+                        path_.poses.begin() + (path_.poses.size() - kMaxPathPoses));
     path_pub_.publish(path_);
     publishTf(m->header.stamp + ros::Duration(transform_tolerance_));
     if (cycles_ % 20 == 0 && !localizer_->mapChanges().promoted().empty()) publishMap();
     NODELET_DEBUG_STREAM("edgeloc: localization " << toString(r.state) << " score " << r.score);
   }
 
+  static constexpr std::size_t kMaxPathPoses = 10000;
+
   void publishTf(const ros::Time& stamp) {
+    if (!std::isfinite(map_to_odom_.x) || !std::isfinite(map_to_odom_.y) ||
+        !std::isfinite(map_to_odom_.theta))
+      return;  // never: the Localizer returns no non-finite correction; defence in depth
     geometry_msgs::TransformStamped t;
     t.header.stamp = stamp;
     t.header.frame_id = map_frame_;

@@ -427,6 +427,34 @@ TEST(Localizer, NonFiniteInitialPoseRefused) {
   EXPECT_EQ(loc.state(), LocalizerState::WaitingForInitialPose);
 }
 
+TEST(Localizer, NonFiniteInputsNeverReachTheOutput) {
+  const GlobalMap map = synthetic::corridor(20.0, 2.4, 36);
+  Localizer loc(map);
+  std::mt19937 rng(8);
+  const auto vo = cleanView();
+  const Pose2 truth(6.0, 1.2, 0.0);
+  loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4);
+  const double inf = std::numeric_limits<double>::infinity();
+  ASSERT_TRUE(loc.update(mature(map, truth, 0.0, rng, true, vo), Pose2()).pose_valid);
+  // Odometry with an infinite y: the cycle is refused, the state kept.
+  const auto r = loc.update(mature(map, truth, 1.0, rng, true, vo), Pose2(0.0, inf, 0.0));
+  EXPECT_FALSE(r.pose_valid);
+  EXPECT_EQ(r.state, LocalizerState::Tracking);
+  EXPECT_EQ(loc.diagnostics().refused_inputs, 1u);
+  // A NaN point and a NaN heading are dropped; the rest of the view still localizes.
+  MatureMap m = mature(map, truth, 2.0, rng, true, vo);
+  FloorPoint bad;
+  bad.p = Eigen::Vector2d(std::nan(""), 1.0);
+  m.points.push_back(bad);
+  m.heading.heading = std::nan("");
+  const auto r2 = loc.update(m, Pose2());
+  ASSERT_TRUE(r2.pose_valid) << r2.message;
+  EXPECT_TRUE(std::isfinite(r2.pose.x) && std::isfinite(r2.pose.y) && std::isfinite(r2.pose.theta));
+  EXPECT_TRUE(r2.covariance.allFinite());
+  EXPECT_LT(err(r2.pose, truth), 0.05);
+  EXPECT_EQ(loc.diagnostics().refused_inputs, 2u);
+}
+
 TEST(Localizer, ValidateNamesNestedField) {
   LocalizerOptions o;
   o.registration.window_xy = -1;

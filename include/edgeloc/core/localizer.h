@@ -146,6 +146,8 @@ struct LocalizerDiagnostics {
   std::uint64_t places_added = 0;      ///< hypotheses that entered the bank
   std::uint64_t impossible = 0;        ///< hypotheses dropped in a wall or outside the building
   std::uint64_t commits_refused = 0;   ///< most likely pose did not explain enough of the view
+  /// Cycles refused (non-finite odometry or stamp) or cleaned (non-finite points or heading).
+  std::uint64_t refused_inputs = 0;
 };
 
 class Localizer {
@@ -160,7 +162,8 @@ class Localizer {
                       const Pose2& odom_T_base);
   /// Forget the pose and search the whole map on the next update.
   void requestGlobalLocalization();
-  /// One localization cycle.
+  /// One localization cycle. Non-finite odometry or stamps refuse the cycle (state kept);
+  /// non-finite points and headings are dropped. Nothing non-finite is ever returned as valid.
   LocalizationResult update(const MatureMap& map, const Pose2& odom_T_base_at_stamp);
 
   LocalizerState state() const { return state_; }
@@ -215,6 +218,8 @@ class Localizer {
   void publish(const PlaceHypothesis& h, const Step& s, const Pose2& odom, LocalizationResult& r,
                bool jump);
   void enterSearch(LocalizerState s);
+  /// update() after its input checks.
+  LocalizationResult step(const MatureMap& m, const Pose2& odom, LocalizationResult& r);
 
   LocalizerOptions opt_;
   std::shared_ptr<const GlobalMap> map_;
