@@ -45,6 +45,7 @@ max_outliers_in_row: 5       # outliers in a row before the robot counts as lost
 # log-likelihood of a mature map at a pose, with the map's own errors and negative evidence.
 detection_probability: 0.5   # a visible map edge is in the mature map (measured recall 55-72 %)
 spurious_probability: 0.05   # a map edge does not exist (surveyed plans)
+missing_probability: 0.05    # a real edge is missing from the plan: a match weighs <= log(1/this)
 clutter_density: 0.25        # unexplained edges per m^2 of view (people, furniture, mistakes)
 position_sigma: 0.03         # [m] survey error + stereo range bias added to each point
 max_match_distance: 0.3      # [m]

@@ -18,6 +18,8 @@ void ObservationModelOptions::validate() const {
     bad("detection_probability", "must be in (0, 1)");
   if (!(spurious_probability >= 0.0 && spurious_probability < 1.0))
     bad("spurious_probability", "must be in [0, 1)");
+  if (!(missing_probability >= 0.0 && missing_probability < 1.0))
+    bad("missing_probability", "must be in [0, 1)");
   if (!(clutter_density > 0.0) || !std::isfinite(clutter_density))
     bad("clutter_density", "must be > 0 [1/m^2]");
   if (!(position_sigma > 0.0) || !std::isfinite(position_sigma))
@@ -276,6 +278,8 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
   const double sigma2 = opt_.position_sigma * opt_.position_sigma;
   const double base = std::log(pd) - std::log(opt_.clutter_density) - std::log(2.0 * kPi);
   const double max_d2 = opt_.max_match_distance * opt_.max_match_distance;
+  const double cap = opt_.missing_probability > 0.0 ? -std::log(opt_.missing_probability)
+                                                    : std::numeric_limits<double>::infinity();
   const Eigen::Matrix2d R = pose.rotation();
   for (int j = 0; j < ev.points; ++j) {
     const Eigen::Vector2d q = pose * points[j].p;
@@ -305,7 +309,7 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
       if (!assignable[i]) continue;
       const Eigen::Vector2d d = q - map_->edges[edges[i]].p;
       if (d.squaredNorm() > max_d2) continue;
-      const double term = base - 0.5 * std::log(det) - 0.5 * d.dot(Si * d);
+      const double term = std::min(base - 0.5 * std::log(det) - 0.5 * d.dot(Si * d), cap);
       const double gain = term - (expected[i] ? log_miss : 0.0);
       if (gain > 0.0) pairs.push_back({gain, j, static_cast<int>(i)});
     }

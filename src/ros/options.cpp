@@ -93,6 +93,7 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   // Observation model.
   p.get("detection_probability", o.model.detection_probability);
   p.get("spurious_probability", o.model.spurious_probability);
+  p.get("missing_probability", o.model.missing_probability);
   p.get("clutter_density", o.model.clutter_density);
   p.get("position_sigma", o.model.position_sigma);
   p.get("max_match_distance", o.model.max_match_distance);

@@ -62,9 +62,10 @@ TEST(ObservationModel, MatchedEdgesBeatClutterAndAShiftedPose) {
   EXPECT_EQ(at.matched, 3);
   EXPECT_EQ(at.expected, 3);
   EXPECT_EQ(at.missed, 0);
-  EXPECT_GT(at.log_likelihood, 10.0);
+  // Each match weighs at most log(1 / missing_probability).
+  EXPECT_GT(at.log_likelihood, 8.0);
   const ViewEvaluation off = model.evaluate(pts, kViews, Pose2(2.0, 3.4, 0.0));
-  EXPECT_LT(off.log_likelihood, at.log_likelihood - 10.0);
+  EXPECT_LT(off.log_likelihood, at.log_likelihood - 5.0);
   EXPECT_LT(off.matched, 3);
   // One more point that no map edge explains changes nothing (clutter is the baseline).
   pts.push_back(point(Eigen::Vector2d(2.0, -0.3)));

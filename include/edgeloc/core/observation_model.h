@@ -8,7 +8,8 @@
 // Poisson process of clutter_density per square metre. The log-likelihood ratio of a view
 // against "everything is clutter" is then (the standard multi-target likelihood, one-to-one
 // association, greedy on the term; S_j also carries the pose's own uncertainty):
-//   sum over matched (point j, edge e):  log(p_d N(T q_j - e; S_j) / clutter_density)
+//   sum over matched (point j, edge e):  min(log(p_d N(T q_j - e; S_j) / clutter_density),
+//                                            log(1 / missing_probability))
 //   sum over expected, unmatched edges:  log(1 - p_d)              (negative evidence)
 //   per point behind a wall:             log(behind_wall_clutter_ratio)
 //   the vanishing-point heading:         log((1 - e) N(nu; sigma) pi / 2 + e)
@@ -38,6 +39,11 @@ struct ObservationModelOptions {
   /// Probability that a map edge does not exist in the building (a surveyed plan's spurious
   /// edges) [0, 1).
   double spurious_probability = 0.05;
+  /// Probability that a real vertical edge of the building is missing from the plan [0, 1):
+  /// a point that no map edge explains may be one, so a match can weigh at most
+  /// log(1 / missing_probability) against that explanation (3 nats at 5 %). Twin places whose
+  /// plans differ only by such omissions then stay alike. 0: no cap.
+  double missing_probability = 0.05;
   /// Density of unexplained edges in the view (people, furniture, stereo mistakes, edges missing
   /// from the plan) [1/m^2], > 0. About two per view of 8 m^2 at 88-93 % precision.
   double clutter_density = 0.25;
