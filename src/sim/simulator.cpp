@@ -83,8 +83,12 @@ std::string checkPathAgainstWalls(const World& world, const PathFollower& path, 
   Eigen::Vector2d prev = path.stateAt(0.0).pose.translation();
   for (double t = 0.0; t <= path.duration() + 1e-9; t += dt) {
     const Eigen::Vector2d p = path.stateAt(t).pose.translation();
+    // A kidnap carries the robot: the step across it is no motion through what lies between.
+    const bool carried =
+        path.kidnap().enabled && t - dt < path.kidnap().time && t >= path.kidnap().time;
     for (const Seg& sg : segs)
-      if (distPointSegment(p, sg.a, sg.b) - sg.half <= 0.0 || segmentsCross(prev, p, sg.a, sg.b)) {
+      if (distPointSegment(p, sg.a, sg.b) - sg.half <= 0.0 ||
+          (!carried && segmentsCross(prev, p, sg.a, sg.b))) {
         std::ostringstream os;
         os << "the robot's path crosses " << sg.what << " at t = " << t << " s, near (" << p.x()
            << ", " << p.y() << ")";

@@ -470,7 +470,7 @@ def main():
     cases.append(lb("lb_head_yaml_nan", base_bag, ["head.yaml", "baseline"],
                     args=["--map", mp, "--params", params, "--quiet", "--calib",
                           bad_calib("head_nan", head.replace("baseline:", "baseline: .nan\n#"))]))
-    cases.append(lb("lb_head_yaml_duplicate_key", base_bag, ["head.yaml", "'baseline' is given twice"],
+    cases.append(lb("lb_head_yaml_duplicate_key", base_bag, ["head.yaml", "baseline: duplicate key"],
                     args=["--map", mp, "--params", params, "--quiet", "--calib",
                           bad_calib("head_dup", head + "\nbaseline: 0.5\n")]))
     cases.append(lb("lb_head_yaml_not_a_map", base_bag, ["head.yaml", "expected a map"],
@@ -622,20 +622,20 @@ def main():
         we = [tool("calibrate_wheel_eye"), "--intrinsics", os.path.join(calib, "left.yaml"),
               "--images", os.path.join(eih, "franka_image-1.png"), "--out", J("we_out")]
         cases.append(Case("we_pose_vector_nan", we + ["--poses", J("pose_nan.yaml")],
-                          ["pose_nan.yaml", "not a finite pose value"]))
+                          ["pose_nan.yaml", "values must be finite"]))
         with open(J("pose_scalar.yaml"), "w") as f:
             f.write("42\n")
         with open(J("pose_dup.yaml"), "w") as f:
             f.write("rows: 6\ncols: 1\ndata: [0, 0, 0, 0, 0, 0]\ndata: [1, 1, 1, 0, 0, 0]\n")
         cases.append(Case("we_pose_vector_duplicate_key", we + ["--poses", J("pose_dup.yaml")],
-                          ["pose_dup.yaml", "'data' is given twice"]))
+                          ["pose_dup.yaml", "data: duplicate key"]))
         with open(J("intrinsics_dup.yaml"), "w") as f:
             f.write(open(os.path.join(calib, "left.yaml")).read() + "image_width: 320\n")
         cases.append(Case("we_intrinsics_duplicate_key",
                           [tool("calibrate_wheel_eye"), "--intrinsics", J("intrinsics_dup.yaml"),
                            "--images", os.path.join(eih, "franka_image-1.png"), "--poses",
                            J("pose_nan.yaml"), "--out", J("we_out")],
-                          ["intrinsics_dup.yaml", "'image_width' is given twice"]))
+                          ["intrinsics_dup.yaml", "image_width: duplicate key"]))
         cases.append(Case("we_pose_vector_not_a_map", we + ["--poses", J("pose_scalar.yaml")],
                           ["pose_scalar.yaml", "vpPoseVector"]))
         equi = open(os.path.join(calib, "left.yaml")).read().replace(

@@ -48,7 +48,7 @@ TEST(CalibrationFiles, PoseVectorWithNanOrWithoutDataNamesTheFile) {
   const std::string nan = write("nan.yaml", "rows: 6\ncols: 1\ndata: [0.1, .nan, 0, 0, 0, 0]\n");
   std::string e = errorOf([&] { calib::loadVispPoseYaml(nan); });
   EXPECT_NE(e.find(nan), std::string::npos) << e;
-  EXPECT_NE(e.find("not a finite pose value"), std::string::npos) << e;
+  EXPECT_NE(e.find("values must be finite"), std::string::npos) << e;
   const std::string scalar = write("scalar.yaml", "42\n");
   e = errorOf([&] { calib::loadVispPoseYaml(scalar); });
   EXPECT_NE(e.find(scalar), std::string::npos) << e;
@@ -56,7 +56,7 @@ TEST(CalibrationFiles, PoseVectorWithNanOrWithoutDataNamesTheFile) {
   const std::string dup =
       write("dup.yaml", "rows: 6\ncols: 1\ndata: [0, 0, 0, 0, 0, 0]\ndata: [1, 1, 1, 0, 0, 0]\n");
   e = errorOf([&] { calib::loadVispPoseYaml(dup); });
-  EXPECT_NE(e.find("'data' is given twice"), std::string::npos) << e;
+  EXPECT_NE(e.find("data: duplicate key"), std::string::npos) << e;
   // A good one still loads.
   const Eigen::Isometry3d T =
       calib::loadVispPoseYaml(write("good.yaml", "rows: 6\ncols: 1\ndata: [1, 2, 3, 0, 0, 0]\n"));
@@ -70,7 +70,7 @@ TEST(CalibrationFiles, HeadYamlErrorsNameTheFile) {
   const std::string dup = write("head_dup.yaml", head + "\nbaseline: 0.5\n");
   std::string e = errorOf([&] { loadHeadYaml(dup); });
   EXPECT_NE(e.find(dup), std::string::npos) << e;
-  EXPECT_NE(e.find("'baseline' is given twice"), std::string::npos) << e;
+  EXPECT_NE(e.find("baseline: duplicate key"), std::string::npos) << e;
   const std::string list = write("head_list.yaml", "- 1\n- 2\n");
   e = errorOf([&] { loadHeadYaml(list); });
   EXPECT_NE(e.find(list), std::string::npos) << e;
@@ -82,7 +82,7 @@ TEST(CalibrationFiles, CameraInfoDuplicatesNonFiniteAndEquidistant) {
   EXPECT_NO_THROW(calib::loadIntrinsics(write("left.yaml", left)));
   const std::string dup = write("dup.yaml", left + "image_width: 320\n");
   std::string e = errorOf([&] { loadCameraInfoYaml(dup); });
-  EXPECT_NE(e.find("'image_width' is given twice"), std::string::npos) << e;
+  EXPECT_NE(e.find("image_width: duplicate key"), std::string::npos) << e;
   std::string nan_text = left;
   nan_text.replace(nan_text.find("[420, 0, 319.5"), 4, "[.nan");
   const std::string nan = write("nan.yaml", nan_text);

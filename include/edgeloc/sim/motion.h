@@ -68,6 +68,8 @@ class PathFollower {
                const Kidnap& kidnap = Kidnap());
   /// Time at which the last segment ends [s].
   double duration() const { return duration_; }
+  /// The kidnap event (a carry, not a motion: no wall check across it).
+  const Kidnap& kidnap() const { return kidnap_; }
   /// True state at time t [s] (clamped to [0, duration]).
   RobotState stateAt(double t) const;
   /// Map-frame poses sampled every dt [s] (for wall checks and plots).
