@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "edgeloc/core/calibration/cli.h"
+
 namespace edgeloc {
 
 void IntegrityOptions::validate() const {
@@ -83,20 +85,7 @@ bool namesSwitch(const std::string& message) {
 double poseDistance(const Pose2& a, const Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
 std::string jsonString(const std::string& s) {
-  std::string o = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      o += buf;
-    } else {
-      o += c;
-    }
-  }
-  return o + "\"";
+  return calib::Json::quote(s);  // the one JSON string escaper (calibration/cli.h)
 }
 
 std::string jsonNumber(double v) {

@@ -310,7 +310,7 @@ void Localizer::seed(const MatureMap& m, const Pose2& odom, const SearchRegion* 
 }
 
 void Localizer::publish(const PlaceHypothesis& h, const Step& s, const Pose2& odom,
-                        LocalizationResult& r, bool jump) {
+                        LocalizationResult& r) {
   const Rivalry rv = bank_.rivalry(h.id, opt_.ambiguous_posterior);
   r.pose = h.track.pose();
   r.covariance = rv.rivals > 0 ? rv.covariance : h.track.covariance();
@@ -336,10 +336,8 @@ void Localizer::publish(const PlaceHypothesis& h, const Step& s, const Pose2& od
   r.outlier = s.outlier || s.heading_outlier;
   r.innovation = s.innovation;
   r.pose_valid = true;
-  (void)jump;
   correction_.update(r.stamp, r.pose, odom);
   r.map_to_odom = correction_.mapToOdom();
-  r.map_to_odom_updated = true;
   if (r.ambiguous) {
     std::ostringstream os;
     os << "; ambiguous: " << rv.rivals << " rival place(s), the nearest probable one "
@@ -442,7 +440,7 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
       Step sw;
       sw.good = true;
       sw.reg.score = w.last_score;
-      publish(w, sw, odom, r, true);
+      publish(w, sw, odom, r);
       return;
     }
   }
@@ -477,7 +475,7 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
               : s.heading_outlier
                   ? "no usable vertical edges; heading disagrees with odometry: odometry only"
                   : "no usable vertical edges: odometry only";
-  publish(h, s, odom, r, false);
+  publish(h, s, odom, r);
   if (state_ == LocalizerState::Tracking && s.good && opt_.detect_changes &&
       s.reg.score >= opt_.change_min_score)
     changes_.update(m.points, s.reg.pose);
@@ -577,7 +575,7 @@ void Localizer::onSearching(const MatureMap& mature, const Pose2& odom, Localiza
   sweep_valid_ = false;
   since_check_ = 0;
   outliers_in_row_ = 0;
-  publish(h, st, odom, r, !same);
+  publish(h, st, odom, r);
 }
 
 LocalizationResult Localizer::update(const MatureMap& m, const Pose2& odom) {
@@ -648,7 +646,6 @@ LocalizationResult Localizer::step(const MatureMap& m, const Pose2& odom, Locali
        !r.covariance.allFinite() || !std::isfinite(r.map_to_odom.x) ||
        !std::isfinite(r.map_to_odom.y) || !std::isfinite(r.map_to_odom.theta))) {
     r.pose_valid = false;  // defence in depth: nothing non-finite is published
-    r.map_to_odom_updated = false;
     ++diag_.refused_inputs;
     r.message += "; result not finite: not published";
   }

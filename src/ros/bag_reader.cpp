@@ -11,6 +11,8 @@
 #include <set>
 #include <sstream>
 
+#include "edgeloc/core/calibration/cli.h"
+
 namespace edgeloc {
 
 namespace fs = std::filesystem;
@@ -229,35 +231,7 @@ void JsonStdout::print(const std::string& json) {
 }
 
 std::string jsonString(const std::string& s) {
-  std::string o = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"':
-        o += "\\\"";
-        break;
-      case '\\':
-        o += "\\\\";
-        break;
-      case '\n':
-        o += "\\n";
-        break;
-      case '\t':
-        o += "\\t";
-        break;
-      case '\r':
-        o += "\\r";
-        break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          o += buf;
-        } else {
-          o += static_cast<char>(c);
-        }
-    }
-  }
-  return o + "\"";
+  return calib::Json::quote(s);  // the one JSON string escaper (calibration/cli.h)
 }
 
 std::string jsonError(const std::string& tool, const std::string& message) {

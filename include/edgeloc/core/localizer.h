@@ -116,22 +116,21 @@ struct LocalizationResult {
   Pose2 pose;               ///< map -> base_link at `stamp`
   /// x, y, theta; in Ambiguous it covers the plausible rivals (HypothesisBank::rivalry).
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
-  double score = 0.0;                ///< normalised fast score 0..1 of the committed registration
-  double peak_sharpness = 0.0;       ///< 0 flat .. 1 sharp
-  Pose2 map_to_odom;                 ///< the retroactive correction (valid with pose_valid)
-  bool map_to_odom_updated = false;  ///< false: keep broadcasting the previous map -> odom
-  bool ambiguous = false;            ///< more than one place is plausible
-  int hypotheses = 0;                ///< places held
-  double posterior = 0.0;            ///< of the published (or best) hypothesis
-  double rival_posterior = 0.0;      ///< of the most probable other place
-  double rival_distance = 0.0;       ///< its distance from the published pose [m]
-  ViewEvaluation view;               ///< the observation model at the published pose
-  int iterations = 0;                ///< hill-climbing moves
-  bool heading_used = false;         ///< the vanishing-point heading fixed theta (2D search)
-  bool heading_only = false;         ///< no usable edges: heading alone corrected (thesis Fig. 17)
-  bool outlier = false;              ///< the registration was gated out against the prediction
-  bool kidnap_detected = false;      ///< another place replaced the tracked one this cycle
-  double innovation = 0.0;           ///< squared Mahalanobis distance registration vs prediction
+  double score = 0.0;            ///< normalised fast score 0..1 of the committed registration
+  double peak_sharpness = 0.0;   ///< 0 flat .. 1 sharp
+  Pose2 map_to_odom;             ///< the retroactive correction (valid with pose_valid)
+  bool ambiguous = false;        ///< more than one place is plausible
+  int hypotheses = 0;            ///< places held
+  double posterior = 0.0;        ///< of the published (or best) hypothesis
+  double rival_posterior = 0.0;  ///< of the most probable other place
+  double rival_distance = 0.0;   ///< its distance from the published pose [m]
+  ViewEvaluation view;           ///< the observation model at the published pose
+  int iterations = 0;            ///< hill-climbing moves
+  bool heading_used = false;     ///< the vanishing-point heading fixed theta (2D search)
+  bool heading_only = false;     ///< no usable edges: heading alone corrected (thesis Fig. 17)
+  bool outlier = false;          ///< the registration was gated out against the prediction
+  bool kidnap_detected = false;  ///< another place replaced the tracked one this cycle
+  double innovation = 0.0;       ///< squared Mahalanobis distance registration vs prediction
   bool global_search_run = false;
   bool recovered = false;  ///< this cycle ended a lost / global-search episode
   std::string message;     ///< what happened, for logs and diagnostics
@@ -215,8 +214,7 @@ class Localizer {
   /// A hypothesis that may be committed to: most likely by commit_posterior, confirmed, and
   /// explaining this cycle's mature map `current`. -1 when none.
   int committable(const MatureMap& current, LocalizationResult& r);
-  void publish(const PlaceHypothesis& h, const Step& s, const Pose2& odom, LocalizationResult& r,
-               bool jump);
+  void publish(const PlaceHypothesis& h, const Step& s, const Pose2& odom, LocalizationResult& r);
   void enterSearch(LocalizerState s);
   /// update() after its input checks.
   LocalizationResult step(const MatureMap& m, const Pose2& odom, LocalizationResult& r);
