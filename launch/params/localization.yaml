@@ -30,10 +30,12 @@ detect_changes: true         # collect persistent unmapped vertical edges (thesi
 
 # Tracking filter: one EKF per place hypothesis (include/edgeloc/core/pose_tracker.h).
 odom_noise_xy: 0.05          # pose uncertainty growth with odometry [m per m]
+odom_noise_xy_rw: 0.03       # [m per sqrt(m)] random walk: variance 0.03^2 per metre, whatever the cycle rate
 odom_noise_theta: 0.05       # [rad per rad turned]
 odom_noise_theta_per_m: 0.02 # [rad per m travelled]
 fuse_odometry: true          # each registration is fused with the odometry prediction
 measurement_correlation: 3.0 # registration covariance x this: mature maps share points
+measurement_floor_xy: 0.02   # [m] std added to a registration (the map's survey error)
 covariance_floor_xy: 0.025   # [m] systematic error added to the published x, y covariance
 covariance_floor_theta: 0.0087 # [rad] (0.5 deg) the same for the heading
 innovation_gate: 16.27       # chi2 (3 dof, 99.9 %): a registration farther off is an outlier
@@ -66,6 +68,7 @@ evidence_distance: 0.5       # [m] of travel per independent view
 evidence_turn: 0.5236        # [rad] (30 deg) of turn per independent view
 min_evidence_weight: 0.05    # standing still: new images of the same view
 merged_view_weight: 1.0      # at most, a merged standstill view: min_evidence_weight per cycle + pan range / evidence_turn
+fault_tolerance: 1           # map errors a commit, a switch or a tracked pose's integrity must survive (the edge carrying most of a lead)
 ambiguous_posterior: 0.001   # a rival this probable: state ambiguous, covariance covers it
 switch_posterior: 0.999      # a rival replaces the tracked place at this posterior
 commit_posterior: 0.999      # a search (global, lost, vague initial pose) commits at this

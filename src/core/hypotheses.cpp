@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -28,6 +29,8 @@ void HypothesisBankOptions::validate() const {
   if (!(merge_distance > 0.0) || !std::isfinite(merge_distance))
     bad("merge_distance", "must be > 0 [m]");
   if (!(merge_angle > 0.0) || !std::isfinite(merge_angle)) bad("merge_angle", "must be > 0 [rad]");
+  if (fault_tolerance > 8)
+    bad("fault_tolerance", "must be in [0, 8] (map errors a decision survives)");
 }
 
 HypothesisBank::HypothesisBank(const HypothesisBankOptions& opt) : opt_(opt) { opt_.validate(); }
@@ -112,9 +115,16 @@ void HypothesisBank::normalize(std::uint32_t keep) {
   for (const auto& h : h_) top = std::max(top, h.log_weight);
   if (!std::isfinite(top)) top = 0.0;
   for (auto& h : h_) h.log_weight = std::isfinite(h.log_weight) ? h.log_weight - top : -1e9;
+  // A place stays while its odds against the best, with the best's lead reduced by what map
+  // errors could explain (faultMargin), are above -prune_log_ratio: a twin that only a map
+  // error puts behind must live on to be weighed.
+  const std::uint32_t top_id = h_.front().id;  // sorted best first
   std::vector<PlaceHypothesis> out;
   for (const auto& h : h_)
-    if (h.id == keep || h.log_weight >= -opt_.prune_log_ratio) out.push_back(h);
+    if (h.id == keep || h.log_weight >= -opt_.prune_log_ratio ||
+        (std::isfinite(h.log_weight) &&
+         h.log_weight + faultMargin(top_id, h.id) >= -opt_.prune_log_ratio))
+      out.push_back(h);
   // Beyond max_hypotheses: the least likely go (sorted best first already), never `keep`.
   while (out.size() > opt_.max_hypotheses) {
     std::size_t drop = out.size() - 1;
@@ -122,6 +132,79 @@ void HypothesisBank::normalize(std::uint32_t keep) {
     out.erase(out.begin() + static_cast<std::ptrdiff_t>(drop));
   }
   h_ = std::move(out);
+  // The books of pairs whose hypotheses are gone (pruned, or merged into another identity).
+  for (auto it = exclusive_.begin(); it != exclusive_.end();)
+    it = find(it->first.first) < 0 || find(it->first.second) < 0 ? exclusive_.erase(it) : ++it;
+}
+
+void HypothesisBank::recordEvidence(double weight, bool accumulate) {
+  if (!std::isfinite(weight) || weight < 0.0) weight = 0.0;
+  if (!accumulate) exclusive_.clear();
+  const auto usable = [](const PlaceHypothesis& h) {
+    return std::isfinite(h.log_weight) && h.last.possible &&
+           h.last.point_gain.size() == h.last.point_edge.size();
+  };
+  for (auto& h : h_) {
+    if (!accumulate) h.missed.clear();
+    if (!usable(h)) continue;
+    for (int e : h.last.missed_edges) h.missed[e] += -weight * h.last.miss_term;
+  }
+  if (opt_.fault_tolerance == 0) return;
+  for (const auto& a : h_) {
+    if (!usable(a)) continue;
+    const std::size_t n = a.last.point_edge.size();
+    for (const auto& b : h_) {
+      if (&a == &b || !usable(b) || b.last.point_edge.size() != n) continue;
+      std::unordered_map<int, double>* book = nullptr;
+      for (std::size_t j = 0; j < n; ++j) {
+        const int e = a.last.point_edge[j];
+        if (e < 0) continue;
+        // b explains the point as well (or better) with its own part of the map: no error of
+        // the map is needed for a to explain it; b sees it behind a wall: a missing edge at b
+        // would not explain it either, and the wall term is the plan's walls, not its edges.
+        const double excess = a.last.point_gain[j] - std::max(b.last.point_gain[j], 0.0);
+        if (!(excess > 0.0)) continue;
+        if (!book) book = &exclusive_[{a.id, b.id}];
+        (*book)[e] += weight * excess;
+      }
+    }
+  }
+}
+
+double HypothesisBank::faultMargin(std::uint32_t a, std::uint32_t b) const {
+  const unsigned k = opt_.fault_tolerance;
+  if (k == 0) return 0.0;
+  const int ib = find(b);
+  std::vector<double> items;
+  if (const auto it = exclusive_.find({a, b}); it != exclusive_.end())
+    for (const auto& [edge, v] : it->second) items.push_back(v);
+  if (ib >= 0)
+    for (const auto& [edge, v] : h_[ib].missed) items.push_back(v);
+  const std::size_t top = std::min<std::size_t>(k, items.size());
+  std::partial_sort(items.begin(), items.begin() + static_cast<std::ptrdiff_t>(top), items.end(),
+                    std::greater<double>());
+  double m = 0.0;
+  for (std::size_t i = 0; i < top; ++i) m += std::isfinite(items[i]) ? items[i] : 0.0;
+  return m;
+}
+
+double HypothesisBank::robustLogOdds(std::size_t i, std::size_t j) const {
+  const double d = h_[j].log_weight - h_[i].log_weight;
+  if (!std::isfinite(d)) return d;
+  // Forgiving map errors can take i's lead away (parity), not turn it into j's.
+  return std::min(d + faultMargin(h_[i].id, h_[j].id), std::max(d, 0.0));
+}
+
+double HypothesisBank::robustPosterior(std::size_t i) const {
+  if (i >= h_.size()) return 0.0;
+  if (!std::isfinite(h_[i].log_weight)) return 0.0;
+  double sum = 1.0;
+  for (std::size_t j = 0; j < h_.size(); ++j)
+    if (j != i) {
+      const double o = robustLogOdds(i, j);
+      if (std::isfinite(o) || o > 0.0) sum += std::exp(std::min(o, 700.0));
+    }
+  return 1.0 / sum;
 }
 
 double HypothesisBank::posterior(std::size_t i) const {
@@ -138,11 +221,16 @@ Rivalry HypothesisBank::rivalry(std::uint32_t id, double min_posterior) const {
   const int c = find(id);
   if (c < 0) return r;
   const Pose2& p0 = h_[c].track.pose();
-  r.posterior = posterior(c);
+  // Plain shares: the decisions (commit, switch) use the robust posterior, but a rival's share
+  // of the published state keeps its prior (a kidnap is rare): a margin that forgives a map
+  // error on one side would otherwise make every place the kidnap check adds look as likely.
+  std::vector<double> share(h_.size(), 0.0);
+  for (std::size_t i = 0; i < h_.size(); ++i) share[i] = posterior(i);
+  r.posterior = share[c];
   double wsum = 0.0;
   Eigen::Matrix3d m = Eigen::Matrix3d::Zero(), spread = Eigen::Matrix3d::Zero();
   for (std::size_t i = 0; i < h_.size(); ++i) {
-    const double w = posterior(i);
+    const double w = share[i];
     const Pose2& p = h_[i].track.pose();
     if (static_cast<int>(i) != c) {
       if (w > r.rival_posterior) {

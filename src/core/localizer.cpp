@@ -260,6 +260,7 @@ Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool g
     }
     if (mine) committed_step = s;
   }
+  bank_.recordEvidence(weight, accumulate);
   bank_.normalize(committed_);
   const int best = bank_.best();
   for (std::size_t i = 0; i < bank_.size(); ++i) {
@@ -351,7 +352,8 @@ int Localizer::committable(const MatureMap& current, LocalizationResult& r) {
   const int b = bank_.best();
   if (b < 0) return -1;
   const PlaceHypothesis& h = bank_.hypotheses()[b];
-  const double post = bank_.posterior(b);
+  // Robust: the lead must not rest on what a few map errors would give (fault_tolerance).
+  const double post = bank_.robustPosterior(b);
   const unsigned confirm = h.id == committed_ ? 1u : opt_.global_confirm_cycles;
   std::ostringstream os;
   if (post < opt_.commit_posterior)
@@ -422,15 +424,15 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
     // errors are the same at every view of a stretch): the state stays ambiguous, with a
     // covariance that covers the rival, until the tracked place fails to explain them.
     const bool failing = bank_.hypotheses()[c].explained < opt_.min_explained_fraction;
-    if (bank_.posterior(b) >= opt_.switch_posterior && w.good_in_row >= 1 && failing &&
+    if (bank_.robustPosterior(b) >= opt_.switch_posterior && w.good_in_row >= 1 && failing &&
         w.explained >= opt_.min_explained_fraction) {
       const Pose2 old = bank_.hypotheses()[c].track.pose();
       committed_ = w.id;
       std::ostringstream os;
       os << "kidnap detected: a place "
          << std::hypot(w.track.pose().x - old.x, w.track.pose().y - old.y)
-         << " m away became more likely (posterior " << bank_.posterior(b) << " after " << w.age
-         << " views); switched to it";
+         << " m away became more likely (posterior " << bank_.robustPosterior(b) << " after "
+         << w.age << " views); switched to it";
       r.message = os.str();
       r.kidnap_detected = r.recovered = true;
       ++diag_.kidnaps;

@@ -226,6 +226,8 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
                                           const Eigen::Matrix3d& pose_cov) const {
   ViewEvaluation ev;
   ev.points = static_cast<int>(points.size());
+  ev.point_edge.assign(points.size(), -1);
+  ev.point_gain.assign(points.size(), 0.0);
   if (!isFree(pose.translation()) || !std::isfinite(pose.theta)) {
     ev.possible = false;
     ev.log_likelihood = -std::numeric_limits<double>::infinity();
@@ -249,6 +251,7 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
 
   const double pd = opt_.detection_probability * (1.0 - opt_.spurious_probability);
   const double log_miss = std::log(1.0 - pd);
+  ev.miss_term = log_miss;
   const unsigned need =
       std::min<unsigned>(opt_.min_views_expected, static_cast<unsigned>(vm.size()));
   std::vector<char> assignable(edges.size(), 0), expected(edges.size(), 0);
@@ -299,7 +302,8 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
     const double slack = std::clamp(2.5 * std::sqrt(S.trace()), kSightShort, 0.3);
     if (crosses(walls, cam, shortened(cam, q, slack))) {
       ++ev.behind_wall;
-      ev.log_likelihood += std::log(opt_.behind_wall_clutter_ratio);
+      ev.point_gain[j] = std::log(opt_.behind_wall_clutter_ratio);
+      ev.log_likelihood += ev.point_gain[j];
       continue;
     }
     const double det = S.determinant();
@@ -322,10 +326,14 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
     if (p_used[pr.point] || e_used[pr.edge]) continue;
     p_used[pr.point] = e_used[pr.edge] = 1;
     ev.log_likelihood += pr.gain;
+    ev.point_edge[pr.point] = edges[pr.edge];
+    ev.point_gain[pr.point] = pr.gain;
     ++ev.matched;
     matched_expected += expected[pr.edge];
   }
   ev.missed = ev.expected - matched_expected;
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    if (expected[i] && !e_used[i]) ev.missed_edges.push_back(edges[i]);
   if (heading.valid && std::isfinite(heading.heading)) {
     const double r = resolveManhattanAmbiguity(heading.heading + opt_.map_axis_offset, pose.theta);
     ev.heading_error = angleDiff(r, pose.theta);

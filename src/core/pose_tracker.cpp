@@ -14,9 +14,11 @@ void PoseTrackerOptions::validate() const {
                                   (positive ? "positive" : ">= 0") + ", got " + std::to_string(v));
   };
   check(odom_noise_xy, "odom_noise_xy", false);
+  check(odom_noise_xy_rw, "odom_noise_xy_rw", false);
   check(odom_noise_theta, "odom_noise_theta", false);
   check(odom_noise_theta_per_m, "odom_noise_theta_per_m", false);
   check(measurement_correlation, "measurement_correlation", true);
+  check(measurement_floor_xy, "measurement_floor_xy", false);
   check(innovation_gate, "innovation_gate", true);
   check(heading_gate, "heading_gate", true);
 }
@@ -38,7 +40,8 @@ Eigen::Matrix3d PoseTracker::predictedCovariance(const Pose2& odom,
   J(0, 2) = -dy;
   J(1, 2) = dx;
   Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
-  q(0, 0) = q(1, 1) = std::pow(o.odom_noise_xy * dist, 2);
+  q(0, 0) = q(1, 1) =
+      std::pow(o.odom_noise_xy * dist, 2) + o.odom_noise_xy_rw * o.odom_noise_xy_rw * dist;
   q(2, 2) = std::pow(o.odom_noise_theta * std::abs(delta.theta), 2) +
             std::pow(o.odom_noise_theta_per_m * dist, 2);
   return J * cov_ * J.transpose() + q;
@@ -54,6 +57,8 @@ bool PoseTracker::update(const Pose2& measured, const Eigen::Matrix3d& cov,
                          const PoseTrackerOptions& o, double* innovation) {
   Eigen::Matrix3d R = cov;
   R.topLeftCorner<2, 2>() *= o.measurement_correlation;
+  R(0, 0) += o.measurement_floor_xy * o.measurement_floor_xy;
+  R(1, 1) += o.measurement_floor_xy * o.measurement_floor_xy;
   const Eigen::Vector3d nu(measured.x - pose_.x, measured.y - pose_.y,
                            angleDiff(measured.theta, pose_.theta));
   const Eigen::Matrix3d S_inv = (cov_ + R).inverse();

@@ -69,6 +69,8 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   p.get("global_when_lost", o.global_when_lost);
   p.get("detect_changes", o.detect_changes);
   p.get("odom_noise_xy", o.tracker.odom_noise_xy);
+  p.get("odom_noise_xy_rw", o.tracker.odom_noise_xy_rw);
+  p.get("measurement_floor_xy", o.tracker.measurement_floor_xy);
   p.get("odom_noise_theta", o.tracker.odom_noise_theta);
   p.get("odom_noise_theta_per_m", o.tracker.odom_noise_theta_per_m);
   p.get("fuse_odometry", o.fuse_odometry);
@@ -111,6 +113,7 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p) {
   p.get("evidence_turn", o.hypotheses.evidence_turn);
   p.get("min_evidence_weight", o.hypotheses.min_evidence_weight);
   p.get("merged_view_weight", o.hypotheses.merged_view_weight);
+  p.get("fault_tolerance", o.hypotheses.fault_tolerance);
   p.validate(o);
   return o;
 }

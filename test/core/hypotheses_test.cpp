@@ -91,3 +91,102 @@ TEST(HypothesisBank, EvidenceWeightFollowsTravel) {
   bad.kidnap_prior = 1.0;
   EXPECT_THROW(HypothesisBank{bad}, std::invalid_argument);
 }
+
+namespace {
+// One view as the observation model books it: `gains` per point (edge index, gain; -1: not
+// explained), `missed` expected edges that were not seen.
+ViewEvaluation view(const std::vector<std::pair<int, double>>& gains,
+                    const std::vector<int>& missed = {}) {
+  ViewEvaluation v;
+  v.points = static_cast<int>(gains.size());
+  v.miss_term = std::log(0.5);
+  for (const auto& [e, g] : gains) {
+    v.point_edge.push_back(e);
+    v.point_gain.push_back(g);
+    v.log_likelihood += g;
+    v.matched += e >= 0;
+  }
+  v.missed_edges = missed;
+  v.log_likelihood += static_cast<double>(missed.size()) * v.miss_term;
+  return v;
+}
+// Weighs `views` views of the same scene on every hypothesis, as the Localizer does.
+void weigh(HypothesisBank& b, const std::vector<ViewEvaluation>& per_hypothesis, int views) {
+  for (int k = 0; k < views; ++k) {
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      b.hypotheses()[i].last = per_hypothesis[i];
+      b.hypotheses()[i].log_weight += per_hypothesis[i].log_likelihood;
+    }
+    b.recordEvidence(1.0, true);
+    b.normalize(0);
+  }
+}
+}  // namespace
+
+TEST(HypothesisBank, ALeadThatOneMapErrorExplainsIsNotTrusted) {
+  // Twins: both places explain the same five points with their own map edges; the plan has one
+  // more edge at place a (index 42) where the twin's plan misses it. Ten views of that.
+  HypothesisBank b;
+  const auto a = b.add(at(0, 0), 0.0);
+  const auto t = b.add(at(6, 0, kPi), 0.0);
+  const ViewEvaluation va = view({{1, 3}, {2, 3}, {3, 3}, {4, 3}, {5, 3}, {42, 3}});
+  const ViewEvaluation vt = view({{11, 3}, {12, 3}, {13, 3}, {14, 3}, {15, 3}, {-1, 0}});
+  weigh(b, {va, vt}, 10);
+  const int ia = b.find(a), it = b.find(t);
+  EXPECT_GT(b.posterior(ia), 1.0 - 1e-12) << "30 nats of lead: the plain posterior is sure";
+  EXPECT_NEAR(b.faultMargin(a, t), 30.0, 1e-9) << "all of it on map edge 42";
+  EXPECT_NEAR(b.robustPosterior(ia), 0.5, 1e-9) << "one map error explains it all";
+  EXPECT_NEAR(b.faultMargin(t, a), 0.0, 1e-12);
+  // Without fault tolerance the plain posterior decides.
+  HypothesisBankOptions o;
+  o.fault_tolerance = 0;
+  HypothesisBank plain(o);
+  plain.add(at(0, 0), 0.0);
+  plain.add(at(6, 0, kPi), 0.0);
+  weigh(plain, {va, vt}, 10);
+  EXPECT_DOUBLE_EQ(plain.robustPosterior(0), plain.posterior(0));
+}
+
+TEST(HypothesisBank, ALeadOnTwoEdgesSurvivesOneMapError) {
+  HypothesisBank b;
+  const auto a = b.add(at(0, 0), 0.0);
+  const auto t = b.add(at(6, 0, kPi), 0.0);
+  // a explains two points (edges 7 and 8) that t cannot: 3 nats a view on each edge; t sees the
+  // second behind a wall (-2.3 nats).
+  weigh(b, {view({{1, 3}, {7, 3}, {8, 3}}), view({{11, 3}, {-1, 0}, {-1, -2.3}})}, 2);
+  const int ia = b.find(a);
+  ASSERT_GE(b.find(t), 0);
+  EXPECT_NEAR(b.hypotheses()[ia].log_weight - b.hypotheses()[b.find(t)].log_weight, 16.6, 1e-9);
+  // The wall term is no map-edge error: each edge books 3 nats a view.
+  EXPECT_NEAR(b.faultMargin(a, t), 6.0, 1e-9);
+  EXPECT_GT(b.robustPosterior(ia), 0.9999) << "10.6 nats remain after the worst map error";
+  // Far behind even with the worst map error forgiven, the rival is dropped.
+  weigh(b, {view({{1, 3}, {7, 3}, {8, 3}}), view({{11, 3}, {-1, 0}, {-1, -2.3}})}, 4);
+  EXPECT_LT(b.find(t), 0);
+}
+
+TEST(HypothesisBank, AnExpectedEdgeTheRivalKeepsMissingIsOneMapError) {
+  HypothesisBank b;
+  const auto a = b.add(at(0, 0), 0.0);
+  const auto t = b.add(at(6, 0, kPi), 0.0);
+  // Same points explained; t's plan has an edge (index 99) in plain view that is never seen.
+  weigh(b, {view({{1, 3}, {2, 3}}), view({{11, 3}, {12, 3}}, {99})}, 10);
+  const int ia = b.find(a);
+  EXPECT_NEAR(b.hypotheses()[ia].log_weight - b.hypotheses()[b.find(t)].log_weight,
+              -10.0 * std::log(0.5), 1e-9);
+  EXPECT_NEAR(b.faultMargin(a, t), -10.0 * std::log(0.5), 1e-9);
+  EXPECT_NEAR(b.robustPosterior(ia), 0.5, 1e-9);
+  // A merged standstill view replaces what was booked.
+  for (auto& h : b.hypotheses()) h.last = view({{1, 3}});
+  b.recordEvidence(1.0, false);
+  EXPECT_NEAR(b.faultMargin(a, t), 0.0, 1e-12);
+  // The books of a hypothesis that is gone go with it.
+  weigh(b, {view({{1, 3}, {2, 3}}), view({{11, 3}, {12, 3}}, {99})}, 2);
+  b.hypotheses()[b.find(t)].log_weight = -1e6;
+  b.normalize(a);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_NEAR(b.faultMargin(a, t), 0.0, 1e-12);
+  HypothesisBankOptions bad;
+  bad.fault_tolerance = 9;
+  EXPECT_THROW(HypothesisBank{bad}, std::invalid_argument);
+}

@@ -104,16 +104,18 @@ TEST(Localizer, KidnappedRecoveredWhenLost) {
   // Bad cycles (the view no longer fits) make it lost after lost_after of them in a row; the
   // widened or global search of that cycle finds the pose. A marginal cycle in between (the
   // shifted view happens to score just above lost_score) restarts the count, so allow three
-  // times.
+  // times. The robot then drives on at 0.1 m a cycle: standing, one view of this corridor
+  // rests on too few edges for a commit that must survive a map error (fault_tolerance).
   bool recovered = false;
-  // A global search's result is confirmed over global_confirm_cycles cycles before it commits.
-  // Standing, the search then gathers evidence for up to 1 / min_evidence_weight cycles.
-  const int limit = 3 + 3 * static_cast<int>(loc.options().lost_after) +
-                    static_cast<int>(loc.options().global_confirm_cycles) +
-                    static_cast<int>(std::ceil(1.0 / loc.options().hypotheses.min_evidence_weight));
+  Pose2 od = odom;
+  const int limit = 3 + 3 * static_cast<int>(loc.options().lost_after) + 30;
   for (int k = 3; k < limit && !recovered; ++k) {
-    const auto r = loc.update(mature(map, truth, k, rng, true, vo), odom);
+    const auto r = loc.update(mature(map, truth, k, rng, true, vo), od);
     recovered = r.pose_valid && r.state == LocalizerState::Tracking && err(r.pose, truth) < 0.1;
+    if (k >= 3 + static_cast<int>(loc.options().lost_after)) {
+      truth = truth * Pose2(0.1, 0.0, 0.0);
+      od = od * Pose2(0.1, 0.0, 0.0);
+    }
   }
   EXPECT_TRUE(recovered);
   EXPECT_GE(loc.diagnostics().lost_events, 1u);
@@ -484,4 +486,67 @@ TEST(Localizer, ValidateNamesNestedField) {
   q = LocalizerOptions();
   q.tracker.innovation_gate = -1;
   EXPECT_THROW(q.validate(), std::invalid_argument);
+}
+
+namespace {
+// A point-symmetric corridor whose plan misses one real edge in view of the true place: the
+// twin place, turned 180 deg, explains that edge with its own (mirrored) map edge at every
+// view. Drives `cycles` steps of 0.1 m and returns the largest error of a pose published as
+// tracking (0 when none), and whether it ever committed.
+double twinWithOneMapError(unsigned fault_tolerance, int cycles, bool* committed) {
+  const GlobalMap world = synthetic::corridor(12.0, 2.4, 8, true);
+  std::mt19937 rng(11);
+  const auto vo = cleanView();
+  Pose2 truth;
+  EXPECT_TRUE(synthetic::randomPose(world, vo, rng, 6, &truth));
+  // The plan: the world without the edge nearest the view axis, 2.5 m or more ahead (it stays
+  // in view longest as the robot drives on).
+  GlobalMap plan = world;
+  std::size_t drop = 0;
+  double best = 1e9;
+  for (std::size_t i = 0; i < world.edges.size(); ++i) {
+    const Eigen::Vector2d q = truth.inverse() * world.edges[i].p;
+    const double bearing = std::abs(std::atan2(q.y(), q.x()));
+    if (q.x() > 2.5 && q.norm() < vo.max_range - 0.2 && bearing < best) {
+      best = bearing;
+      drop = i;
+    }
+  }
+  plan.edges.erase(plan.edges.begin() + static_cast<std::ptrdiff_t>(drop));
+  LocalizerOptions o;
+  o.hypotheses.fault_tolerance = fault_tolerance;
+  Localizer loc(plan, o);
+  Pose2 odom;
+  double worst = 0.0;
+  *committed = false;
+  for (int k = 0; k < cycles; ++k) {
+    const auto r = loc.update(mature(world, truth, k, rng, true, vo), odom);
+    if (getenv("TWIN_DEBUG"))
+      printf("%d ft=%u state=%d valid=%d err=%.2f post=%.4f hyp=%d %s\n", k, fault_tolerance,
+             int(r.state), int(r.pose_valid), err(r.pose, truth), r.posterior, r.hypotheses,
+             r.message.c_str());
+    if (r.pose_valid && r.state == LocalizerState::Tracking) {
+      *committed = true;
+      worst = std::max(worst, err(r.pose, truth));
+    }
+    const Pose2 step(0.1, 0.0, 0.0);
+    const Pose2 next = truth * step;
+    if (!world.crossesWall(truth.translation(), next.translation())) {
+      truth = next;
+      odom = odom * step;
+    }
+  }
+  return worst;
+}
+}  // namespace
+
+TEST(Localizer, TwinPlacesThatOnlyAMapErrorTellsApartAreNotCommitted) {
+  bool committed = false;
+  const double worst = twinWithOneMapError(1, 30, &committed);
+  EXPECT_LT(worst, 0.3) << "tracking a pose that only the plan's error favoured";
+  // Without fault tolerance the twin's match at the missing edge wins after a few views.
+  bool plain_committed = false;
+  const double plain = twinWithOneMapError(0, 30, &plain_committed);
+  EXPECT_TRUE(plain_committed);
+  EXPECT_GT(plain, 1.0) << "the scene no longer tests what it should";
 }

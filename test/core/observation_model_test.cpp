@@ -186,3 +186,32 @@ TEST(ObservationModel, OptionsValidated) {
   expectBad(o, "robot_radius");
   EXPECT_THROW(ObservationModel(std::make_shared<GlobalMap>()), std::invalid_argument);
 }
+
+TEST(ObservationModel, PerPointBooksAddUpToTheLikelihood) {
+  // Three edges in view, one of them never seen, a point behind a wall and one of clutter.
+  auto walls = room();
+  walls.push_back({{6, 1}, {6, 5}});
+  const auto map = makeMap({{4, 2.5}, {5, 3.5}, {4.5, 3.0}}, walls);
+  const ObservationModel model(map);
+  const Pose2 pose(2.0, 3.0, 0.0);
+  std::vector<FloorPoint> pts = {point(pose.inverse() * Eigen::Vector2d(4, 2.5)),
+                                 point(pose.inverse() * Eigen::Vector2d(5, 3.5)),
+                                 point(pose.inverse() * Eigen::Vector2d(3.5, 2.0)),
+                                 point(pose.inverse() * Eigen::Vector2d(7.0, 3.0))};
+  const ViewEvaluation ev = model.evaluate(pts, kViews, pose);
+  ASSERT_EQ(ev.point_edge.size(), pts.size());
+  ASSERT_EQ(ev.point_gain.size(), pts.size());
+  EXPECT_EQ(ev.point_edge[0], 0);
+  EXPECT_EQ(ev.point_edge[1], 1);
+  EXPECT_EQ(ev.point_edge[2], -1) << "clutter";
+  EXPECT_DOUBLE_EQ(ev.point_gain[2], 0.0);
+  EXPECT_EQ(ev.point_edge[3], -1) << "behind the wall at x = 6";
+  EXPECT_NEAR(ev.point_gain[3], std::log(model.options().behind_wall_clutter_ratio), 1e-12);
+  ASSERT_EQ(ev.missed_edges.size(), 1u);
+  EXPECT_EQ(ev.missed_edges[0], 2);
+  // Every expected edge adds log(1 - p_d); a match of one takes it back in its gain.
+  EXPECT_EQ(ev.expected, 3);
+  double sum = ev.miss_term * ev.expected;
+  for (double g : ev.point_gain) sum += g;
+  EXPECT_NEAR(sum, ev.log_likelihood, 1e-9) << "no heading: the books are the whole likelihood";
+}

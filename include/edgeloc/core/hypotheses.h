@@ -11,6 +11,9 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
+#include <map>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "edgeloc/core/geometry.h"
@@ -47,6 +50,15 @@ struct HypothesisBankOptions {
   /// their registrations converge anyway.
   double merge_distance = 0.25;
   double merge_angle = deg2rad(10.0);  ///< and turned by less than this [rad], > 0
+  /// Integrity against the map's own errors: the number of map errors a decision must survive,
+  /// >= 0. A surveyed plan misses real edges and has spurious ones, and the same error is seen
+  /// at every view of a stretch: a place whose lead over a rival rests on one map edge (its
+  /// points matched there and unexplained at the rival, or an expected edge the rival keeps
+  /// missing) is as likely a map error as the right place. Commits, switches and pruning use
+  /// the posterior with each lead reduced by the evidence of the fault_tolerance map edges that
+  /// carry most of it (robustPosterior); the published state's rivalry keeps plain posteriors.
+  /// 0: plain posteriors everywhere.
+  unsigned fault_tolerance = 1;
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
 };
@@ -64,6 +76,9 @@ struct PlaceHypothesis {
   double explained = 1.0;
   double last_score = 0.0;  ///< the last registration's normalised score
   ViewEvaluation last;      ///< the last view's evaluation
+  /// Per map edge (index): the evidence-weighted penalty of its expected, unmatched sightings,
+  /// -sum w log(1 - p_d) [nats] >= 0: what the place would regain were that edge spurious.
+  std::unordered_map<int, double> missed;
 };
 
 /// Where a hypothesis stands against the others.
@@ -80,7 +95,10 @@ class HypothesisBank {
  public:
   explicit HypothesisBank(const HypothesisBankOptions& opt = HypothesisBankOptions());
 
-  void clear() { h_.clear(); }
+  void clear() {
+    h_.clear();
+    exclusive_.clear();
+  }
   bool empty() const { return h_.empty(); }
   std::size_t size() const { return h_.size(); }
   std::vector<PlaceHypothesis>& hypotheses() { return h_; }
@@ -105,16 +123,34 @@ class HypothesisBank {
   void normalize(std::uint32_t keep);
   /// Posterior of hypothesis i (its share of exp(log_weight)).
   double posterior(std::size_t i) const;
-  /// The hypothesis `id` against the others. `covariance`: around its pose, an envelope of every
-  /// hypothesis whose posterior is at least `min_posterior`: their posterior-weighted mean
-  /// covariance plus d d^T for each such rival at offset d (x, y, theta), so that every rival
-  /// lies within one sigma of the published pose, whatever its weight.
+  /// The hypothesis `id` against the others (plain posteriors). `covariance`: around its pose, an
+  /// envelope of every hypothesis whose posterior is at least `min_posterior`: their
+  /// posterior-weighted mean covariance plus d d^T for each such rival at offset d (x, y, theta),
+  /// so that every rival lies within one sigma of the published pose, whatever its weight.
   Rivalry rivalry(std::uint32_t id, double min_posterior) const;
+  /// Books the view each hypothesis has just been weighed on (its `last`; one view for all,
+  /// weighed with `weight`): per map edge, the missed penalties, and for every ordered pair
+  /// (a, b) the gain of a's points matched to that edge beyond what b explains of the same
+  /// points. `accumulate` false: the view replaces what was booked (a merged standstill view).
+  void recordEvidence(double weight, bool accumulate);
+  /// How much of a's lead over b (log-weight difference) fault_tolerance map errors could
+  /// explain [nats], >= 0: the sum of the largest booked items, each one map edge: a's gain on
+  /// it beyond b (an edge missing from b's part of the plan) or b's missed penalty on it (a
+  /// spurious edge in b's part).
+  double faultMargin(std::uint32_t a, std::uint32_t b) const;
+  /// Posterior of hypothesis i with its lead over every other reduced by faultMargin; equal to
+  /// posterior(i) with fault_tolerance 0.
+  double robustPosterior(std::size_t i) const;
   const HypothesisBankOptions& options() const { return opt_; }
 
  private:
+  /// Log-odds of j against i with i's lead reduced by faultMargin(i, j), down to parity.
+  double robustLogOdds(std::size_t i, std::size_t j) const;
+
   HypothesisBankOptions opt_;
   std::vector<PlaceHypothesis> h_;
+  /// (a id, b id) -> map edge -> a's gain beyond b on the points matched to it [nats].
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::unordered_map<int, double>> exclusive_;
   std::uint32_t next_id_ = 1;
 };
 

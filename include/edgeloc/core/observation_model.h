@@ -87,6 +87,17 @@ struct ViewEvaluation {
   int missed = 0;              ///< expected map edges not matched
   int behind_wall = 0;         ///< observed points that would be behind a wall from the camera
   double heading_error = 0.0;  ///< vanishing-point heading minus the pose's (resolved) [rad]
+  /// Per observed point: the index of the map edge it was matched to (-1: not explained) and
+  /// the term it added to log_likelihood [nats] (a match's gain, log(behind_wall_clutter_ratio)
+  /// behind a wall, 0 as clutter). The hypothesis layer keeps them per map edge: which single
+  /// map error could explain a place's lead (HypothesisBank::robustPosterior).
+  std::vector<int> point_edge;
+  std::vector<double> point_gain;
+  /// Indices of the expected map edges that were not matched. Every expected edge adds
+  /// miss_term to log_likelihood and a match of one takes it back in its gain, so
+  /// log_likelihood = sum(point_gain) + expected * miss_term (+ the heading term).
+  std::vector<int> missed_edges;
+  double miss_term = 0.0;  ///< that log(1 - p_d) [nats]
   /// matched / points (1 when there are no points).
   double explainedFraction() const { return points > 0 ? double(matched) / points : 1.0; }
 };

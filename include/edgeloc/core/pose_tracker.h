@@ -12,12 +12,22 @@
 namespace edgeloc {
 
 struct PoseTrackerOptions {
-  double odom_noise_xy = 0.05;           ///< std added per metre travelled [m/m]
+  double odom_noise_xy = 0.05;  ///< std added per metre travelled [m/m]
+  /// Random walk of the position [m/sqrt(m)]: variance odom_noise_xy_rw^2 per metre travelled,
+  /// whatever the cycle rate. odom_noise_xy alone (a std per increment) vanishes when the same
+  /// metre is cut into many cycles: at 10 cycles a second 6 m of dead reckoning grew the sigma by
+  /// 2 cm while a 1 % scale error drifts 6 cm. 0.03 covers 1 % over 9 m without a fix.
+  double odom_noise_xy_rw = 0.03;
   double odom_noise_theta = 0.05;        ///< std added per radian turned [rad/rad]
   double odom_noise_theta_per_m = 0.02;  ///< heading std added per metre travelled [rad/m]
   /// The registration's x, y covariance is inflated by this before the update: consecutive
   /// mature maps share most of their points, so their errors are far from independent [factor].
   double measurement_correlation = 3.0;
+  /// Std added to the registration's x and y before the update [m], >= 0: the map's own survey
+  /// error, which the registration's covariance (its fit to this view) does not carry. Without
+  /// it, a registration pulled 10 cm by a surveyed plan's errors at a corridor's end is followed
+  /// as soon as the motion noise lets the filter move.
+  double measurement_floor_xy = 0.02;
   double innovation_gate = 16.27;  ///< squared Mahalanobis innovation, chi2 3 dof 99.9 %
   double heading_gate = 10.83;     ///< the same for a heading alone, chi2 1 dof 99.9 %
   /// Throws std::invalid_argument naming the offending field.
