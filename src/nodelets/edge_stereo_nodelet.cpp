@@ -23,7 +23,6 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
-#include <opencv2/imgproc.hpp>
 
 #include "edgeloc/core/edge_stereo.h"
 #include "edgeloc/core/perception_output.h"
@@ -222,36 +221,8 @@ class EdgeStereoNodelet : public nodelet::Nodelet {
 
   void publishDebug(const cv::Mat& left, const EdgeStereoResult& res,
                     const std_msgs::Header& header) {
-    cv::Mat bgr;
-    cv::cvtColor(left, bgr, cv::COLOR_GRAY2BGR);
-    auto draw = [&](const std::vector<Segment>& s, const cv::Scalar& c, int w) {
-      for (const auto& g : s)
-        cv::line(bgr, cv::Point2d(g.p1.x(), g.p1.y()), cv::Point2d(g.p2.x(), g.p2.y()), c, w,
-                 cv::LINE_AA);
-    };
-    draw(res.left_groups.vertical, cv::Scalar(0, 0, 255), 1);
-    draw(res.left_groups.along, cv::Scalar(0, 255, 0), 1);
-    draw(res.left_groups.across, cv::Scalar(255, 128, 0), 1);
-    for (const auto& m : res.matches) {
-      if (m.left < 0 || m.left >= static_cast<int>(res.left_vertical.size())) continue;
-      const Segment& s = res.left_vertical[m.left];
-      cv::line(bgr, cv::Point2d(s.p1.x(), s.p1.y()), cv::Point2d(s.p2.x(), s.p2.y()),
-               cv::Scalar(0, 255, 255), 2, cv::LINE_AA);
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.2fm", m.mid.z());
-      cv::putText(bgr, buf, cv::Point2d(s.p1.x() + 3, s.p1.y() + 12), cv::FONT_HERSHEY_PLAIN, 0.9,
-                  cv::Scalar(0, 255, 255));
-    }
-    char buf[96];
-    if (res.heading.valid)
-      std::snprintf(buf, sizeof buf, "heading %.2f deg (+-%.2f), %d lines",
-                    rad2deg(res.heading.heading), rad2deg(std::sqrt(res.heading.variance)),
-                    res.heading.supporting_lines);
-    else
-      std::snprintf(buf, sizeof buf, "no heading: %s", res.heading.reason.c_str());
-    cv::putText(bgr, buf, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55,
-                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-    debug_pub_.publish(cv_bridge::CvImage(header, "bgr8", bgr).toImageMsg());
+    debug_pub_.publish(
+        cv_bridge::CvImage(header, "bgr8", drawEdgeStereoDebug(left, res)).toImageMsg());
   }
 
   std::unique_ptr<EdgeStereoProcessor> processor_;
