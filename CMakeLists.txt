@@ -109,6 +109,8 @@ endif()
 file(GLOB EDGELOC_TOOL_SRCS CONFIGURE_DEPENDS src/tools/*.cpp)
 # bench_integrity has its own block below.
 list(REMOVE_ITEM EDGELOC_TOOL_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/bench_integrity.cpp)
+# edge_stereo_pair needs only the core (no ROS, no simulator): its own block below.
+list(REMOVE_ITEM EDGELOC_TOOL_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/edge_stereo_pair.cpp)
 foreach(src ${EDGELOC_TOOL_SRCS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -122,6 +124,11 @@ endforeach()
 add_executable(bench_integrity src/tools/bench_integrity.cpp)
 target_link_libraries(bench_integrity edgeloc_ros ${EDGELOC_SIM_LIB})
 set_target_properties(bench_integrity PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
+# ---------------------------------------------------------------------------------------------
+# edge_stereo_pair: the EdgeStereo step on one pair of image files (issue 15). ROS-free.
+add_executable(edge_stereo_pair src/tools/edge_stereo_pair.cpp)
+target_link_libraries(edge_stereo_pair edgeloc_core)
+set_target_properties(edge_stereo_pair PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
 # ---------------------------------------------------------------------------------------------
 
 # Python helpers (plots, headless screenshots) are installed next to the tools for rosrun.
@@ -148,6 +155,12 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${name} edgeloc_core ${EDGELOC_SIM_LIB} gtest_main)
     target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
   endforeach()
+  # stereo_pair_test runs the edge_stereo_pair tool itself.
+  if(TARGET stereo_pair_test)
+    add_dependencies(stereo_pair_test edge_stereo_pair)
+    target_compile_definitions(stereo_pair_test PRIVATE
+      EDGELOC_TOOL_DIR="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
+  endif()
 
   file(GLOB EDGELOC_ROS_TESTS CONFIGURE_DEPENDS test/ros/*_test.cpp)
   foreach(src ${EDGELOC_ROS_TESTS})

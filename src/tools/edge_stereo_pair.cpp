@@ -1,0 +1,190 @@
+// edge_stereo_pair: the EdgeStereo step (EdgeStereoProcessor, the nodelet's core) on one pair of
+// image files with their camera_info YAML, without a bag or a ROS master. Thin shell over
+// edgeloc/core/stereo_pair.h; the JSON keys are documented in docs/perception.md.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
+#include <vector>
+
+#include "edgeloc/core/calibration/cli.h"
+#include "edgeloc/core/geometry.h"
+#include "edgeloc/core/perception_output.h"
+#include "edgeloc/core/stereo_pair.h"
+
+using namespace edgeloc;
+
+namespace {
+
+const char* kHelp =
+    "Usage: edge_stereo_pair --left L.png --right R.png (--calib DIR | --calib-left left.yaml\n"
+    "                        --calib-right right.yaml) [options]\n"
+    "  Runs the EdgeStereo step on one stereo pair: edges in the three Manhattan groups, the\n"
+    "  heading from the vanishing point, stereo on the vertical edges, their ranges and bearings.\n"
+    "  The images are rectified first when the camera_info YAML describes a raw camera\n"
+    "  (distortion, R != I or P != K), as image_proc would.\n"
+    "Options:\n"
+    "  --left FILE, --right FILE      the pair (8-bit grey, 8-bit colour or 16-bit grey images)\n"
+    "  --calib DIR                    DIR/left.yaml and DIR/right.yaml (camera_info YAML)\n"
+    "  --calib-left F, --calib-right F  the two camera_info YAML files\n"
+    "  --rectify auto|rectified|raw   auto (default): rectify when the calibration is raw;\n"
+    "                                 rectified: the images are image_rect already (P is used);\n"
+    "                                 raw: always rectify with K, D, R, P\n"
+    "  --camera-height M              left optical centre above the floor (default 1.0) [m]\n"
+    "  --tilt RAD                     camera pitch, > 0 looking down (default 0) [rad]; the\n"
+    "                                 gravity prior of the heading, as tf gives it on the robot\n"
+    "  --min-depth M, --max-depth M   matched depth range (default 1.0, 4.0, as the nodelet) [m]\n"
+    "  --detector canny|fld|lsd|edlines  line detector (default canny)\n"
+    "  --json                         print one JSON object on stdout (keys: docs/perception.md)\n"
+    "  --debug-image OUT.png          the nodelet's debug image: edge groups, matches, depths\n"
+    "  --repeat N                     run the step N times, report the median time (default 1)\n"
+    "  --help\n"
+    "Exit status: 0 ok, 1 input refused (files, calibration, images), 2 bad arguments.\n";
+
+int fail(bool json, const std::string& msg) {
+  std::cerr << "edge_stereo_pair: " << msg << "\n";
+  if (json)
+    std::cout << "{\"ok\": false, \"error\": " << calib::Json::quote(msg) << "}" << std::endl;
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::cout << kHelp;
+      return 0;
+    }
+  std::string left_path, right_path, left_yaml, right_yaml, debug_path;
+  bool json = false;
+  int repeat = 1;
+  StereoPairOptions opt;
+  try {
+    calib::ArgParser a(
+        argc, argv,
+        {"left", "right", "calib", "calib-left", "calib-right", "rectify", "camera-height", "tilt",
+         "min-depth", "max-depth", "detector", "debug-image", "repeat"},
+        {"json"});
+    json = a.has("json");
+    if (!a.has("left") || !a.has("right"))
+      throw std::invalid_argument("--left and --right are required");
+    left_path = a.get("left");
+    right_path = a.get("right");
+    if (a.has("calib") && (a.has("calib-left") || a.has("calib-right")))
+      throw std::invalid_argument("give either --calib DIR or --calib-left and --calib-right");
+    if (a.has("calib")) {
+      const std::filesystem::path dir = a.get("calib");
+      left_yaml = (dir / "left.yaml").string();
+      right_yaml = (dir / "right.yaml").string();
+    } else {
+      if (!a.has("calib-left") || !a.has("calib-right"))
+        throw std::invalid_argument(
+            "a calibration is required: --calib DIR (left.yaml, right.yaml) or --calib-left and "
+            "--calib-right");
+      left_yaml = a.get("calib-left");
+      right_yaml = a.get("calib-right");
+    }
+    opt.rectify = rectifyModeFromString(a.get("rectify", "auto"));
+    opt.camera_height = a.getDouble("camera-height", opt.camera_height);
+    opt.camera_tilt = a.getDouble("tilt", opt.camera_tilt);
+    opt.edge_stereo.stereo.min_depth = a.getDouble("min-depth", opt.edge_stereo.stereo.min_depth);
+    opt.edge_stereo.stereo.max_depth = a.getDouble("max-depth", opt.edge_stereo.stereo.max_depth);
+    if (a.has("detector"))
+      opt.edge_stereo.edges.detector = lineDetectorFromString(a.get("detector"));
+    debug_path = a.get("debug-image");
+    repeat = a.getInt("repeat", 1);
+    if (repeat < 1 || repeat > 10000) throw std::invalid_argument("--repeat must be 1 to 10000");
+    opt.validate();
+  } catch (const std::exception& e) {
+    std::cerr << "edge_stereo_pair: " << e.what() << "\n" << kHelp;
+    return 2;
+  }
+  cv::setNumThreads(1);  // the step's cost on one core, as the benchmark measures it
+
+  CameraInfo li, ri;
+  try {
+    li = loadCameraInfoYaml(left_yaml);
+    ri = loadCameraInfoYaml(right_yaml);
+  } catch (const std::exception& e) {
+    return fail(json, std::string("calibration refused: ") + e.what());
+  }
+  std::string err;
+  const cv::Mat left = loadMono8Image(left_path, "left", &err);
+  if (left.empty()) return fail(json, err);
+  const cv::Mat right = loadMono8Image(right_path, "right", &err);
+  if (right.empty()) return fail(json, err);
+
+  StereoPair pair;
+  err = prepareStereoPair(left, li, right, ri, opt.rectify, &pair);
+  if (!err.empty()) return fail(json, err);
+
+  const Eigen::Isometry3d T = levelCameraPose(opt.camera_height, opt.camera_tilt);
+  const EdgeStereoProcessor processor(opt.edge_stereo);
+  EdgeStereoResult res;
+  std::vector<double> ms;
+  for (int k = 0; k < repeat; ++k) {
+    res = processor.process(pair.left, pair.right, pair.model, T);
+    ms.push_back(res.times.total);
+  }
+  if (!res.ok()) return fail(json, res.message);
+  std::sort(ms.begin(), ms.end());
+  res.times.total = ms[ms.size() / 2];
+
+  if (!debug_path.empty()) {
+    bool written = false;
+    try {
+      written = cv::imwrite(debug_path, drawEdgeStereoDebug(pair.left, res));
+    } catch (const cv::Exception&) {
+      written = false;
+    }
+    if (!written)
+      return fail(json, "cannot write the debug image " + debug_path +
+                            " (check the directory and the extension, e.g. .png)");
+  }
+  // Left and right exchanged: few matches as given, many with the sides exchanged.
+  const int swapped = swappedMatchCount(res, pair.model, opt.edge_stereo.stereo);
+  if (swapped >= 3 && swapped >= 3 * std::max(1, static_cast<int>(res.matches.size())))
+    return fail(json, "the left and right images look swapped: " + std::to_string(swapped) +
+                          " vertical edges match with the two exchanged, " +
+                          std::to_string(res.matches.size()) +
+                          " as given (the right camera sits on the left's +x side; check "
+                          "--left/--right and --calib-left/--calib-right)");
+  if (res.matches.empty() && res.left_vertical.size() >= 5)
+    std::cerr << "edge_stereo_pair: " << res.left_vertical.size() << " left and "
+              << res.right_vertical.size()
+              << " right vertical edges but no match: check that --left and --right are not "
+                 "swapped (the right camera sits on the left's +x side), that the pair is "
+                 "rectified (--rectify), and the depth range (--min-depth, --max-depth)\n";
+
+  if (json) {
+    std::cout << edgeStereoPairJson(res, pair, T) << std::endl;
+    return 0;
+  }
+  std::printf(
+      "%d + %d segments; groups: %zu vertical, %zu along, %zu across; %zu / %zu vertical "
+      "edges left / right%s\n",
+      res.left_segments, res.right_segments, res.left_groups.vertical.size(),
+      res.left_groups.along.size(), res.left_groups.across.size(), res.left_vertical.size(),
+      res.right_vertical.size(), pair.rectified_here ? " (rectified here)" : "");
+  if (res.heading.valid)
+    std::printf("heading %.2f deg (+- %.2f), camera roll %.2f deg, pitch %.2f deg, %d lines\n",
+                rad2deg(res.heading.heading), rad2deg(std::sqrt(res.heading.variance)),
+                rad2deg(res.heading.camera_roll), rad2deg(res.heading.camera_pitch),
+                res.heading.supporting_lines);
+  else
+    std::printf("no heading: %s\n", res.heading.reason.c_str());
+  std::printf("%zu vertical edges matched\n", res.matches.size());
+  std::printf("   x_px   rows         disp_px  range_m  bearing_deg  contrast  height_m\n");
+  for (const PairEdge& e : pairEdges(res, T))
+    std::printf("%7.1f  %5.1f-%5.1f  %7.2f  %7.3f  %11.2f  %8.1f  %8.2f\n", e.x_px, e.y_top_px,
+                e.y_bottom_px, e.disparity_px, e.range_m, rad2deg(e.bearing_rad), e.contrast,
+                e.z_top_m - e.z_bottom_m);
+  std::printf("step %.2f ms (CPU, one core; rectification %.2f ms)\n", res.times.total,
+              pair.rectify_ms);
+  return 0;
+}
