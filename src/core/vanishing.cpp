@@ -15,19 +15,25 @@ namespace {
 
 constexpr double kRefLength = 30.0;  // [px] length at which line_noise_px applies
 
+constexpr double kRefContrast = 30.0;  // [grey levels] contrast at which line_noise_px applies
+
 struct Seg {
   double mx, my, x1, y1, half, len;
   Eigen::Vector3d n;
+  double wc = 1.0;  // residual weight multiplier (contrast weighting), 1 without
 };
 
-std::vector<Seg> prepare(const std::vector<Segment>& segments, const Intrinsics& K) {
+std::vector<Seg> prepare(const std::vector<Segment>& segments, const Intrinsics& K,
+                         bool weight_by_contrast = false) {
   std::vector<Seg> out;
   out.reserve(segments.size());
   for (const auto& s : segments) {
     if (s.length <= 1.0) continue;
     const Eigen::Vector2d m = s.midpoint();
+    const double wc =
+        weight_by_contrast ? std::sqrt(std::max(1.0, s.contrast) / kRefContrast) : 1.0;
     out.push_back(
-        {m.x(), m.y(), s.p1.x(), s.p1.y(), 0.5 * s.length, s.length, s.greatCircleNormal(K)});
+        {m.x(), m.y(), s.p1.x(), s.p1.y(), 0.5 * s.length, s.length, s.greatCircleNormal(K), wc});
   }
   return out;
 }
@@ -102,7 +108,7 @@ ManhattanFrame refineImpl(const std::vector<Seg>& segs, const Intrinsics& K,
       const int k = label[i];
       if (k < 0) continue;
       bool ok = false;
-      const double scale = std::sqrt(segs[i].len / kRefLength) / noise;
+      const double scale = std::sqrt(segs[i].len / kRefLength) / noise * segs[i].wc;
       const double e = endpointResidual(segs[i], vp[k], &ok) * scale;
       if (!ok) continue;
       Eigen::Vector3d J;
@@ -141,6 +147,45 @@ ManhattanFrame refineImpl(const std::vector<Seg>& segs, const Intrinsics& K,
   return f;
 }
 
+// One vanishing direction refined on the segments labelled `k` (2 degrees of freedom in the
+// tangent plane of d), with the same whitened end-point residuals and Huber weights as
+// refineImpl, plus the prior (d - d0) / prior_sigma.
+Eigen::Vector3d refineDirection(const std::vector<Seg>& segs, const std::vector<int>& label, int k,
+                                const Intrinsics& K, const Eigen::Vector3d& d0, int iterations,
+                                double noise, double prior_sigma) {
+  const double huber = 1.5, eps = 1e-6;
+  Eigen::Vector3d d = d0.normalized();
+  for (int it = 0; it < iterations; ++it) {
+    const Eigen::Vector3d t1 = d.unitOrthogonal(), t2 = d.cross(t1);
+    const Eigen::Vector3d vp = K.project(d), vpa = K.project((d + eps * t1).normalized()),
+                          vpb = K.project((d + eps * t2).normalized());
+    Eigen::Matrix2d H = Eigen::Matrix2d::Identity() * 1e-9;
+    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    for (size_t i = 0; i < segs.size(); ++i) {
+      if (label[i] != k) continue;
+      bool ok = false, oka = false, okb = false;
+      const double scale = std::sqrt(segs[i].len / kRefLength) / noise * segs[i].wc;
+      const double e = endpointResidual(segs[i], vp, &ok) * scale;
+      if (!ok) continue;
+      const Eigen::Vector2d J((endpointResidual(segs[i], vpa, &oka) * scale - e) / eps,
+                              (endpointResidual(segs[i], vpb, &okb) * scale - e) / eps);
+      const double w = std::abs(e) <= huber ? 1.0 : huber / std::abs(e);
+      H += w * J * J.transpose();
+      g += w * J * e;
+    }
+    // Prior: the tangent components of the sign-aligned d0 - d.
+    const Eigen::Vector3d a = d0.dot(d) >= 0 ? d0 : Eigen::Vector3d(-d0);
+    const Eigen::Vector2d ep(-(a - d).dot(t1) / prior_sigma, -(a - d).dot(t2) / prior_sigma);
+    H += Eigen::Matrix2d::Identity() / (prior_sigma * prior_sigma);
+    g += ep / prior_sigma;
+    const Eigen::Vector2d x = -H.ldlt().solve(g);
+    if (!x.allFinite()) break;
+    d = (d + x(0) * t1 + x(1) * t2).normalized();
+    if (x.norm() < 1e-10) break;
+  }
+  return d;
+}
+
 }  // namespace
 
 void ManhattanFrameOptions::validate() const {
@@ -154,6 +199,9 @@ void ManhattanFrameOptions::validate() const {
     bad("refine_tolerance", "must be in (0, 0.5) [rad]");
   if (refine_iterations < 0) bad("refine_iterations", "must be >= 0");
   if (!(line_noise_px > 0)) bad("line_noise_px", "must be > 0 [px]");
+  if (!(direction_prior_sigma > 0)) bad("direction_prior_sigma", "must be > 0 [rad]");
+  if (!(direction_tolerance > 0 && direction_tolerance < 0.5))
+    bad("direction_tolerance", "must be in (0, 0.5) [rad]");
 }
 
 void HeadingOptions::validate() const {
@@ -193,7 +241,7 @@ ManhattanFrame estimateManhattanFrame(const std::vector<Segment>& segments, cons
                                       const ManhattanFrameOptions& o) {
   o.validate();
   ManhattanFrame best;
-  const std::vector<Seg> segs = prepare(segments, K);
+  const std::vector<Seg> segs = prepare(segments, K, o.weight_by_contrast);
   if (segs.size() < 4) return best;
   std::mt19937 rng(o.seed);
   std::vector<double> weights;
@@ -239,6 +287,26 @@ ManhattanFrame estimateManhattanFrame(const std::vector<Segment>& segments, cons
   if (R.determinant() < 0) R.col(2) *= -1;
   f.R = R;
   f.support = sup;
+  f.directions = R;
+  if (o.refine_each_direction) {
+    // Coarse to fine: labels from the orthogonal frame with the RANSAC gate (a direction the
+    // orthogonal frame misses by more than the refinement gate keeps its lines), each direction
+    // refined on its own lines, then labels from the refined directions with the fine gate,
+    // twice.
+    Eigen::Matrix3d D = R;
+    std::vector<int> label(segs.size(), -1);
+    for (int round = 0; round < 3; ++round) {
+      const double sin_tol = std::sin(
+          round == 0 ? std::max(o.inlier_tolerance, o.direction_tolerance) : o.direction_tolerance);
+      Eigen::Vector3d vp[3];
+      for (int c = 0; c < 3; ++c) vp[c] = K.project(D.col(c));
+      for (size_t i = 0; i < segs.size(); ++i) label[i] = assign(segs[i], vp, sin_tol);
+      for (int c = 0; c < 3; ++c)
+        D.col(c) = refineDirection(segs, label, c, K, R.col(c), o.refine_iterations,
+                                   o.line_noise_px, o.direction_prior_sigma);
+    }
+    f.directions = D;
+  }
   int good = 0;
   for (int c = 0; c < 3; ++c) good += f.support[c] >= 2;
   f.valid = good >= 2;

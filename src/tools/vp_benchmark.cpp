@@ -10,10 +10,12 @@
 // estimator (single thread).
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
@@ -37,19 +39,34 @@ double cpuMs() {
 }
 
 void usage() {
-  std::cout << "usage: vp_benchmark --yud DIR [--json] [--detector fld|lsd|edlines|canny]\n"
-               "                    [--iterations N] [--per-image]\n"
-               "Estimates the Manhattan frame of each York Urban image (DIR/ground_truth.yaml,\n"
-               "DIR/<name>.jpg) without an orientation prior and prints the angular error of the\n"
-               "vanishing directions (matched by the best permutation, sign-free): median, mean,\n"
-               "fraction under 1, 2, 5, 10 deg, and ms per image.\n";
+  std::cout
+      << "usage: vp_benchmark --yud DIR [--json] [--detector fld|lsd|edlines|canny]\n"
+         "                    [--iterations N] [--per-image] [--half even|odd]\n"
+         "                    [--orthogonal | --refine-each] [--weight-contrast]\n"
+         "                    [--prior-sigma RAD] [--direction-tolerance RAD] [--floor]\n"
+         "Estimates the Manhattan frame of each York Urban image (DIR/ground_truth.yaml,\n"
+         "DIR/<name>.jpg) without an orientation prior and prints the angular error of the\n"
+         "vanishing directions (matched by the best permutation, sign-free): median, mean,\n"
+         "fraction under 1, 2, 5, 10 deg, and ms per image.\n"
+         "  --half even|odd   only the images at even / odd positions of ground_truth.yaml\n"
+         "                    (0-based), to tune on one half and report the other\n"
+         "  --refine-each     refine each direction on its own lines (not orthogonal)\n"
+         "  --orthogonal      score the orthogonal frame only\n"
+         "  --weight-contrast weight the lines by contrast as well as length\n"
+         "  --prior-sigma R   --refine-each: prior towards the orthogonal frame [rad]\n"
+         "  --direction-tolerance R  --refine-each: inlier angle [rad]\n"
+         "  --gt-segments     estimate from the hand-labelled segments (<name>.segments.csv)\n"
+         "                    instead of detected ones: what the estimator does on clean lines\n"
+         "  --floor           also score the best orthogonal frame for each image's\n"
+         "                    ground truth (the floor of any orthogonal estimator)\n";
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string dir;
-  bool json = false, per_image = false;
+  bool json = false, per_image = false, floor = false, gt_segments = false;
+  std::string half;
   EdgeOptions eo;
   ManhattanFrameOptions mo;
   try {
@@ -62,6 +79,24 @@ int main(int argc, char** argv) {
         json = true;
       else if (a == "--per-image")
         per_image = true;
+      else if (a == "--floor")
+        floor = true;
+      else if (a == "--gt-segments")
+        gt_segments = true;
+      else if (a == "--half") {
+        half = next();
+        if (half != "even" && half != "odd")
+          throw std::invalid_argument("--half expects even or odd, got '" + half + "'");
+      } else if (a == "--refine-each")
+        mo.refine_each_direction = true;
+      else if (a == "--orthogonal")
+        mo.refine_each_direction = false;
+      else if (a == "--weight-contrast")
+        mo.weight_by_contrast = true;
+      else if (a == "--direction-tolerance")
+        mo.direction_tolerance = edgeloc::parseNumber(a, next());
+      else if (a == "--prior-sigma")
+        mo.direction_prior_sigma = edgeloc::parseNumber(a, next());
       else if (a == "--detector")
         eo.detector = lineDetectorFromString(next());
       else if (a == "--iterations")
@@ -101,10 +136,12 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  std::vector<double> errs;
+  std::vector<double> errs, floor_errs;
   double total_ms = 0;
-  int n_img = 0;
+  int n_img = 0, index = -1;
   for (const auto& im : gt["images"]) {
+    ++index;
+    if ((half == "even" && index % 2 != 0) || (half == "odd" && index % 2 != 1)) continue;
     const std::string name = im["name"].as<std::string>();
     const std::string path = (std::filesystem::path(dir) / (name + ".jpg")).string();
     const cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
@@ -121,13 +158,40 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 3; ++k)
       for (int r = 0; r < 3; ++r) T(r, k) = d[k][r].as<double>();
     const double t0 = cpuMs();
-    const auto segs = detectSegments(img, eo);
+    std::vector<Segment> segs;
+    if (gt_segments) {
+      std::ifstream csv((std::filesystem::path(dir) / (name + ".segments.csv")).string());
+      std::string line;
+      std::getline(csv, line);  // header
+      while (std::getline(csv, line)) {
+        Segment g;
+        double x1, y1, x2, y2;
+        int vp;
+        if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%d", &x1, &y1, &x2, &y2, &vp) != 5) continue;
+        g.p1 = Eigen::Vector2d(x1, y1);
+        g.p2 = Eigen::Vector2d(x2, y2);
+        if (g.p2.y() < g.p1.y()) std::swap(g.p1, g.p2);
+        g.length = (g.p2 - g.p1).norm();
+        g.contrast = 30;
+        g.contrast_sign = 1;
+        segs.push_back(g);
+      }
+    } else {
+      segs = detectSegments(img, eo);
+    }
     const ManhattanFrame f = estimateManhattanFrame(segs, K, mo);
     total_ms += cpuMs() - t0;
     ++n_img;
     std::array<double, 3> e{{kPi / 2, kPi / 2, kPi / 2}};
-    if (f.valid) e = manhattanFrameErrors(f.R, T);
+    if (f.valid) e = manhattanFrameErrors(f.directions, T);
     for (double x : e) errs.push_back(rad2deg(x));
+    if (floor) {
+      // The orthogonal matrix nearest the true directions (orthogonal Procrustes; the metric is
+      // sign-free, so a reflection is as good as a rotation).
+      Eigen::JacobiSVD<Eigen::Matrix3d> svd(T, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      const Eigen::Matrix3d O = svd.matrixU() * svd.matrixV().transpose();
+      for (double x : manhattanFrameErrors(O, T)) floor_errs.push_back(rad2deg(x));
+    }
     if (per_image && !json)
       std::printf("%-10s segs %4zu support %3d %3d %3d  err %6.2f %6.2f %6.2f deg\n", name.c_str(),
                   segs.size(), f.support[0], f.support[1], f.support[2], rad2deg(e[0]),
@@ -137,30 +201,58 @@ int main(int argc, char** argv) {
     std::cerr << "vp_benchmark: no images in " << gt_path << "\n";
     return 1;
   }
-  std::vector<double> s = errs;
-  std::sort(s.begin(), s.end());
-  const size_t n = s.size();
-  const double median = n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
-  double mean = 0;
-  for (double x : s) mean += x;
-  mean /= n;
-  auto frac = [&](double t) {
-    return double(std::count_if(s.begin(), s.end(), [&](double x) { return x < t; })) / n;
+  struct Stats {
+    double median, mean, f1, f2, f5, f10;
   };
+  auto stats = [](std::vector<double> s) {
+    std::sort(s.begin(), s.end());
+    const size_t n = s.size();
+    Stats st;
+    st.median = n % 2 ? s[n / 2] : 0.5 * (s[n / 2 - 1] + s[n / 2]);
+    st.mean = 0;
+    for (double x : s) st.mean += x;
+    st.mean /= n;
+    auto frac = [&](double t) {
+      return double(std::count_if(s.begin(), s.end(), [&](double x) { return x < t; })) / n;
+    };
+    st.f1 = frac(1), st.f2 = frac(2), st.f5 = frac(5), st.f10 = frac(10);
+    return st;
+  };
+  const size_t n = errs.size();
+  const Stats st = stats(errs);
+  const double median = st.median, mean = st.mean;
+  auto frac = [&](double t) { return t == 1 ? st.f1 : t == 2 ? st.f2 : t == 5 ? st.f5 : st.f10; };
   const double ms = total_ms / n_img;
   if (json) {
     std::printf(
         "{\"images\": %d, \"detector\": \"%s\", \"median_deg\": %.4f, \"mean_deg\": %.4f, "
         "\"frac_under_1\": %.4f, \"frac_under_2\": %.4f, \"frac_under_5\": %.4f, "
-        "\"frac_under_10\": %.4f, \"ms_per_image\": %.3f}\n",
-        n_img, toString(eo.detector), median, mean, frac(1), frac(2), frac(5), frac(10), ms);
+        "\"frac_under_10\": %.4f, \"ms_per_image\": %.3f, \"refine_each\": %s",
+        n_img, toString(eo.detector), median, mean, frac(1), frac(2), frac(5), frac(10), ms,
+        mo.refine_each_direction ? "true" : "false");
+    if (floor) {
+      const Stats fl = stats(floor_errs);
+      std::printf(
+          ", \"floor\": {\"median_deg\": %.4f, \"mean_deg\": %.4f, \"frac_under_1\": %.4f, "
+          "\"frac_under_2\": %.4f, \"frac_under_5\": %.4f}",
+          fl.median, fl.mean, fl.f1, fl.f2, fl.f5);
+    }
+    std::printf("}\n");
   } else {
     std::printf("York Urban (%s): %d images, %zu vanishing directions, detector %s\n", dir.c_str(),
                 n_img, n, toString(eo.detector));
     std::printf("  median %.2f deg  mean %.2f deg\n", median, mean);
     std::printf("  under 1 deg %.1f %%  2 deg %.1f %%  5 deg %.1f %%  10 deg %.1f %%\n",
                 100 * frac(1), 100 * frac(2), 100 * frac(5), 100 * frac(10));
-    std::printf("  %.2f ms per image (edges + Manhattan frame)\n", ms);
+    std::printf("  %.2f ms per image (edges + Manhattan frame%s)\n", ms,
+                mo.refine_each_direction ? ", each direction refined" : ", orthogonal");
+    if (floor) {
+      const Stats fl = stats(floor_errs);
+      std::printf(
+          "  orthogonal floor (best orthogonal frame per image): median %.2f deg  mean %.2f deg"
+          "  under 1 deg %.1f %%  2 deg %.1f %%  5 deg %.1f %%\n",
+          fl.median, fl.mean, 100 * fl.f1, 100 * fl.f2, 100 * fl.f5);
+    }
     std::printf(
         "  reference (Dubska et al. 2013, all 102 images): median 1.28 deg, 41 %% < 1 deg, "
         "95 %% < 5 deg\n");

@@ -114,6 +114,37 @@ TEST(Vanishing, ManhattanFrameWithoutPriorOnNoisyLinesAndOutliers) {
   }
 }
 
+// A building that is not exactly orthogonal (York Urban's true triplets are up to 4 deg off):
+// the orthogonal frame cannot fit all three directions, each direction refined on its own lines
+// can.
+TEST(Vanishing, EachDirectionRefinedOnNonOrthogonalFrame) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int trial = 0; trial < 4; ++trial) {
+    const Eigen::Matrix3d R = baseToCamera(0.6 * U(rng), 0.3 * U(rng), 0.1 * U(rng)).transpose();
+    // Third direction turned 2 deg about the first, second 1.5 deg about the third.
+    Eigen::Matrix3d T = R;
+    T.col(2) = Eigen::AngleAxisd(deg2rad(2.0), R.col(0)) * R.col(2);
+    T.col(1) = Eigen::AngleAxisd(deg2rad(1.5), R.col(2)) * R.col(1);
+    const auto segs = syntheticLines(T, 30, 30, 0.3, 200 + trial);
+    ManhattanFrameOptions o;
+    o.refine_each_direction = false;
+    const ManhattanFrame f0 = estimateManhattanFrame(segs, kK, o);
+    const ManhattanFrame f = estimateManhattanFrame(segs, kK, ManhattanFrameOptions());
+    ASSERT_TRUE(f0.valid && f.valid);
+    EXPECT_TRUE(f0.directions.isApprox(f0.R));
+    EXPECT_TRUE(f.R.isApprox(f0.R));  // the orthogonal frame is unchanged
+    double worst0 = 0, worst = 0;
+    for (double e : manhattanFrameErrors(f0.directions, T)) worst0 = std::max(worst0, e);
+    for (double e : manhattanFrameErrors(f.directions, T)) worst = std::max(worst, e);
+    std::printf("trial %d: orthogonal %.3f deg, each %.3f deg, support %d %d %d\n", trial,
+                rad2deg(worst0), rad2deg(worst), f.support[0], f.support[1], f.support[2]);
+    EXPECT_GT(rad2deg(worst0), 0.6) << "trial " << trial;
+    EXPECT_LT(rad2deg(worst), 0.25) << "trial " << trial;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(f.directions.col(c).norm(), 1.0, 1e-9);
+  }
+}
+
 TEST(Vanishing, HeadingOfTiltedPannedCamera) {
   // Robot yaw 7 deg in a corridor along world x; camera panned 0.3 rad, tilted 0.1 rad down.
   const double yaw = deg2rad(7.0), pan = 0.3, tilt = 0.1;
@@ -161,7 +192,7 @@ TEST(Vanishing, YorkUrbanImagesLooseBound) {
   const YAML::Node gt = YAML::LoadFile((dir / "ground_truth.yaml").string());
   const Intrinsics K{gt["camera"]["fx"].as<double>(), gt["camera"]["fy"].as<double>(),
                      gt["camera"]["cx"].as<double>(), gt["camera"]["cy"].as<double>()};
-  std::vector<double> errs;
+  std::vector<double> errs, errs_each;
   int n = 0;
   for (const auto& im : gt["images"]) {
     if (n++ >= 6) break;
@@ -175,8 +206,11 @@ TEST(Vanishing, YorkUrbanImagesLooseBound) {
         estimateManhattanFrame(detectSegments(img, EdgeOptions()), K, ManhattanFrameOptions());
     ASSERT_TRUE(f.valid);
     for (double e : manhattanFrameErrors(f.R, T)) errs.push_back(rad2deg(e));
+    for (double e : manhattanFrameErrors(f.directions, T)) errs_each.push_back(rad2deg(e));
   }
-  std::sort(errs.begin(), errs.end());
-  EXPECT_LT(errs[errs.size() / 2], 2.0);  // the benchmark's median on all 51 is far lower
-  EXPECT_LT(errs[errs.size() * 8 / 10], 5.0);
+  for (auto* v : {&errs, &errs_each}) {
+    std::sort(v->begin(), v->end());
+    EXPECT_LT((*v)[v->size() / 2], 2.0);  // the benchmark's median on all 51 is far lower
+    EXPECT_LT((*v)[v->size() * 8 / 10], 5.0);
+  }
 }

@@ -35,6 +35,10 @@ struct ManhattanFrame {
   double score = 0;                       ///< RANSAC score of the winning hypothesis
   /// Covariance of a small rotation w (R_true = exp([w]x) R, camera frame) [rad^2].
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+  /// The three vanishing directions, same order as R, each refined on its own inliers when
+  /// ManhattanFrameOptions::refine_each_direction is set (unit columns, not exactly orthogonal:
+  /// real buildings and lenses are not); equal to R otherwise.
+  Eigen::Matrix3d directions = Eigen::Matrix3d::Identity();
 };
 
 struct ManhattanFrameOptions {
@@ -45,6 +49,20 @@ struct ManhattanFrameOptions {
   int refine_iterations = 10;       ///< Gauss-Newton iterations, >= 0
   double line_noise_px = 0.5;       ///< end-point noise of a 30 px segment [px], > 0
   unsigned seed = 1;                ///< random seed (results are reproducible)
+  /// After the orthogonal refinement, refine each direction on its own inlier segments (same
+  /// end-point residuals, Huber, 2 degrees of freedom each) into ManhattanFrame::directions;
+  /// R stays the orthogonal frame. York Urban, tuned on the even half, held out on the odd one:
+  /// docs/perception.md.
+  bool refine_each_direction = true;
+  /// Weight each segment's residual by its contrast as well as its length (end-point noise
+  /// scaled by sqrt(contrast_ref / contrast), contrast_ref = 30 grey levels, in both the
+  /// orthogonal and the per-direction refinement).
+  bool weight_by_contrast = false;
+  /// refine_each_direction: each direction is held to the orthogonal frame's by a prior of this
+  /// standard deviation [rad], > 0 (a direction with few lines stays near the frame).
+  double direction_prior_sigma = 0.05;
+  /// refine_each_direction: inlier angle of a segment to its direction [rad], > 0.
+  double direction_tolerance = 0.0175;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
