@@ -152,7 +152,7 @@ ManhattanFrame refineImpl(const std::vector<Seg>& segs, const Intrinsics& K,
 // refineImpl, plus the prior (d - d0) / prior_sigma.
 Eigen::Vector3d refineDirection(const std::vector<Seg>& segs, const std::vector<int>& label, int k,
                                 const Intrinsics& K, const Eigen::Vector3d& d0, int iterations,
-                                double noise, double prior_sigma) {
+                                double noise, double prior_sigma, double length_exponent) {
   const double huber = 1.5, eps = 1e-6;
   Eigen::Vector3d d = d0.normalized();
   for (int it = 0; it < iterations; ++it) {
@@ -164,7 +164,10 @@ Eigen::Vector3d refineDirection(const std::vector<Seg>& segs, const std::vector<
     for (size_t i = 0; i < segs.size(); ++i) {
       if (label[i] != k) continue;
       bool ok = false, oka = false, okb = false;
-      const double scale = std::sqrt(segs[i].len / kRefLength) / noise * segs[i].wc;
+      // End-point distance ~ length * angle; (L / L0)^((p - 3) / 2) turns the L^3 weight of
+      // the end-point model into L^p.
+      const double scale = std::sqrt(segs[i].len / kRefLength) / noise * segs[i].wc *
+                           std::pow(segs[i].len / kRefLength, 0.5 * (length_exponent - 3.0));
       const double e = endpointResidual(segs[i], vp, &ok) * scale;
       if (!ok) continue;
       const Eigen::Vector2d J((endpointResidual(segs[i], vpa, &oka) * scale - e) / eps,
@@ -200,6 +203,8 @@ void ManhattanFrameOptions::validate() const {
   if (refine_iterations < 0) bad("refine_iterations", "must be >= 0");
   if (!(line_noise_px > 0)) bad("line_noise_px", "must be > 0 [px]");
   if (!(direction_prior_sigma > 0)) bad("direction_prior_sigma", "must be > 0 [rad]");
+  if (!(direction_length_exponent >= 0 && direction_length_exponent <= 3))
+    bad("direction_length_exponent", "must be in [0, 3]");
   if (!(direction_tolerance > 0 && direction_tolerance < 0.5))
     bad("direction_tolerance", "must be in (0, 0.5) [rad]");
 }
@@ -302,8 +307,9 @@ ManhattanFrame estimateManhattanFrame(const std::vector<Segment>& segments, cons
       for (int c = 0; c < 3; ++c) vp[c] = K.project(D.col(c));
       for (size_t i = 0; i < segs.size(); ++i) label[i] = assign(segs[i], vp, sin_tol);
       for (int c = 0; c < 3; ++c)
-        D.col(c) = refineDirection(segs, label, c, K, R.col(c), o.refine_iterations,
-                                   o.line_noise_px, o.direction_prior_sigma);
+        D.col(c) =
+            refineDirection(segs, label, c, K, R.col(c), o.refine_iterations, o.line_noise_px,
+                            o.direction_prior_sigma, o.direction_length_exponent);
     }
     f.directions = D;
   }

@@ -95,6 +95,10 @@ int main(int argc, char** argv) {
         mo.weight_by_contrast = true;
       else if (a == "--direction-tolerance")
         mo.direction_tolerance = edgeloc::parseNumber(a, next());
+      else if (a == "--seed")
+        mo.seed = static_cast<unsigned>(edgeloc::parseCount(a, next(), 4e9));
+      else if (a == "--length-exponent")
+        mo.direction_length_exponent = edgeloc::parseNumber(a, next());
       else if (a == "--prior-sigma")
         mo.direction_prior_sigma = edgeloc::parseNumber(a, next());
       else if (a == "--detector")

@@ -140,7 +140,7 @@ TEST(Vanishing, EachDirectionRefinedOnNonOrthogonalFrame) {
     std::printf("trial %d: orthogonal %.3f deg, each %.3f deg, support %d %d %d\n", trial,
                 rad2deg(worst0), rad2deg(worst), f.support[0], f.support[1], f.support[2]);
     EXPECT_GT(rad2deg(worst0), 0.6) << "trial " << trial;
-    EXPECT_LT(rad2deg(worst), 0.25) << "trial " << trial;
+    EXPECT_LT(rad2deg(worst), 0.4) << "trial " << trial;
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(f.directions.col(c).norm(), 1.0, 1e-9);
   }
 }

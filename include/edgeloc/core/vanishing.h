@@ -42,7 +42,7 @@ struct ManhattanFrame {
 };
 
 struct ManhattanFrameOptions {
-  int ransac_iterations = 3000;  ///< hypotheses (segment triplets), > 0
+  int ransac_iterations = 1000;  ///< hypotheses (segment triplets), > 0
   double inlier_tolerance =
       0.035;  ///< angle of a segment to its vanishing point [rad] (2 deg), > 0
   double refine_tolerance = 0.026;  ///< inlier angle during refinement [rad] (1.5 deg), > 0
@@ -61,6 +61,10 @@ struct ManhattanFrameOptions {
   /// refine_each_direction: each direction is held to the orthogonal frame's by a prior of this
   /// standard deviation [rad], > 0 (a direction with few lines stays near the frame).
   double direction_prior_sigma = 0.05;
+  /// refine_each_direction: each segment's squared angle to its vanishing point weighs as its
+  /// length to this power, in [0, 3]; 3 is the end-point noise model of the orthogonal
+  /// refinement (end-point noise independent of the length).
+  double direction_length_exponent = 1.0;
   /// refine_each_direction: inlier angle of a segment to its direction [rad], > 0.
   double direction_tolerance = 0.0175;
   /// Throws std::invalid_argument naming the field.
