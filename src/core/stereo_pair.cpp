@@ -54,17 +54,41 @@ void StereoPairOptions::validate() const {
     throw std::invalid_argument("StereoPairOptions.camera_height: must be in [0, 100) [m]");
   if (!(std::abs(camera_tilt) < kPi / 2))
     throw std::invalid_argument("StereoPairOptions.camera_tilt: must be in (-pi/2, pi/2) [rad]");
+  if (!(std::abs(camera_roll) < kPi / 2))
+    throw std::invalid_argument("StereoPairOptions.camera_roll: must be in (-pi/2, pi/2) [rad]");
 }
 
-Eigen::Isometry3d levelCameraPose(double height, double tilt) {
+Eigen::Isometry3d levelCameraPose(double height, double tilt, double roll) {
   // Optical x right = base -y, optical y down = base -z, optical z forward = base x.
   Eigen::Matrix3d level;
   level << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  // A positive rotation about base_link y turns x towards -z: the camera looks down.
-  T.linear() = Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY()).toRotationMatrix() * level;
+  // Body angles of the camera (x forward, z up): a positive pitch about y turns x towards -z,
+  // the camera looks down.
+  T.linear() = rotationRPY(roll, tilt, 0.0) * level;
   T.translation() = Eigen::Vector3d(0, 0, height);
   return T;
+}
+
+bool gravityFromImage(const cv::Mat& mono8, const StereoModel& m, const EdgeOptions& edges,
+                      double* tilt, double* roll, std::string* why) {
+  const Intrinsics K{m.fx, m.fy, m.cx, m.cy};
+  const ManhattanFrame f =
+      estimateManhattanFrame(detectSegments(mono8, edges), K, ManhattanFrameOptions());
+  if (!f.valid) {
+    *why = "no Manhattan frame in the left image (too few lines in two directions)";
+    return false;
+  }
+  Eigen::Vector3d up = f.R.col(0);  // the most vertical direction
+  if (up.y() > 0) up = -up;         // up is -y in the optical frame
+  if (-up.y() < std::cos(deg2rad(30.0))) {
+    *why = "the most vertical vanishing direction is more than 30 deg from the image's vertical";
+    return false;
+  }
+  const Eigen::Vector2d rp = cameraRollPitchFromUp(up);
+  *roll = rp.x();
+  *tilt = rp.y();
+  return true;
 }
 
 cv::Mat loadMono8Image(const std::string& path, const std::string& side, std::string* error) {

@@ -35,8 +35,10 @@ const char* kHelp =
     "                                 rectified: the images are image_rect already (P is used);\n"
     "                                 raw: always rectify with K, D, R, P\n"
     "  --camera-height M              left optical centre above the floor (default 1.0) [m]\n"
-    "  --tilt RAD                     camera pitch, > 0 looking down (default 0) [rad]; the\n"
-    "                                 gravity prior of the heading, as tf gives it on the robot\n"
+    "  --tilt RAD, --roll RAD         camera pitch (> 0 looking down) and roll (default 0)\n"
+    "                                 [rad]: the gravity prior of the heading, as tf gives it\n"
+    "                                 on the robot; --tilt auto takes both from the left image\n"
+    "                                 (its most vertical vanishing direction)\n"
     "  --min-depth M, --max-depth M   matched depth range (default 1.0, 4.0, as the nodelet) [m]\n"
     "  --detector canny|fld|lsd|edlines  line detector (default canny)\n"
     "  --json                         print one JSON object on stdout (keys: docs/perception.md)\n"
@@ -68,7 +70,7 @@ int main(int argc, char** argv) {
     calib::ArgParser a(
         argc, argv,
         {"left", "right", "calib", "calib-left", "calib-right", "rectify", "camera-height", "tilt",
-         "min-depth", "max-depth", "detector", "debug-image", "repeat"},
+         "roll", "min-depth", "max-depth", "detector", "debug-image", "repeat"},
         {"json"});
     json = a.has("json");
     if (!a.has("left") || !a.has("right"))
@@ -91,7 +93,13 @@ int main(int argc, char** argv) {
     }
     opt.rectify = rectifyModeFromString(a.get("rectify", "auto"));
     opt.camera_height = a.getDouble("camera-height", opt.camera_height);
-    opt.camera_tilt = a.getDouble("tilt", opt.camera_tilt);
+    if (a.get("tilt") == "auto")
+      opt.gravity_from_image = true;
+    else
+      opt.camera_tilt = a.getDouble("tilt", opt.camera_tilt);
+    opt.camera_roll = a.getDouble("roll", opt.camera_roll);
+    if (opt.gravity_from_image && a.has("roll"))
+      throw std::invalid_argument("--tilt auto takes the roll from the image too: drop --roll");
     opt.edge_stereo.stereo.min_depth = a.getDouble("min-depth", opt.edge_stereo.stereo.min_depth);
     opt.edge_stereo.stereo.max_depth = a.getDouble("max-depth", opt.edge_stereo.stereo.max_depth);
     if (a.has("detector"))
@@ -123,7 +131,16 @@ int main(int argc, char** argv) {
   err = prepareStereoPair(left, li, right, ri, opt.rectify, &pair);
   if (!err.empty()) return fail(json, err);
 
-  const Eigen::Isometry3d T = levelCameraPose(opt.camera_height, opt.camera_tilt);
+  double gravity_ms = 0;
+  if (opt.gravity_from_image) {
+    const double t0 = static_cast<double>(cv::getTickCount());
+    std::string why;
+    if (!gravityFromImage(pair.left, pair.model, opt.edge_stereo.edges, &opt.camera_tilt,
+                          &opt.camera_roll, &why))
+      return fail(json, "--tilt auto: " + why + "; give --tilt and --roll instead");
+    gravity_ms = (static_cast<double>(cv::getTickCount()) - t0) * 1e3 / cv::getTickFrequency();
+  }
+  const Eigen::Isometry3d T = levelCameraPose(opt.camera_height, opt.camera_tilt, opt.camera_roll);
   const EdgeStereoProcessor processor(opt.edge_stereo);
   EdgeStereoResult res;
   std::vector<double> ms;
@@ -162,9 +179,21 @@ int main(int argc, char** argv) {
                  "rectified (--rectify), and the depth range (--min-depth, --max-depth)\n";
 
   if (json) {
-    std::cout << edgeStereoPairJson(res, pair, T) << std::endl;
+    std::string j = edgeStereoPairJson(res, pair, T);
+    // The camera pose used in place of tf.
+    calib::Json pose;
+    pose.add("height_m", opt.camera_height)
+        .add("tilt_rad", opt.camera_tilt)
+        .add("roll_rad", opt.camera_roll)
+        .add("from_image", opt.gravity_from_image)
+        .add("ms", gravity_ms);
+    j.insert(j.size() - 1, ", \"camera_pose\": " + pose.str());
+    std::cout << j << std::endl;
     return 0;
   }
+  if (opt.gravity_from_image)
+    std::printf("camera tilt %.2f deg, roll %.2f deg from the left image (%.1f ms)\n",
+                rad2deg(opt.camera_tilt), rad2deg(opt.camera_roll), gravity_ms);
   std::printf(
       "%d + %d segments; groups: %zu vertical, %zu along, %zu across; %zu / %zu vertical "
       "edges left / right%s\n",

@@ -158,6 +158,12 @@ TEST(StereoPair, LevelCameraPose) {
   EXPECT_DOUBLE_EQ(T.translation().z(), 1.5);
   // Tilted down: the optical axis points below the horizon.
   EXPECT_LT(levelCameraPose(1.5, 0.2).linear().col(2).z(), -0.19);
+  // Tilt and roll are the body angles cameraRollPitchFromUp() reads back.
+  const Eigen::Isometry3d Tr = levelCameraPose(1.0, 0.15, -0.08);
+  const Eigen::Vector2d rp =
+      cameraRollPitchFromUp(Tr.linear().transpose() * Eigen::Vector3d::UnitZ());
+  EXPECT_NEAR(rp.x(), -0.08, 1e-12);
+  EXPECT_NEAR(rp.y(), 0.15, 1e-12);
 }
 
 TEST(StereoPair, NeedsRectification) {
@@ -215,6 +221,17 @@ TEST(StereoPair, SyntheticPairExact) {
   const cv::Mat dbg = cv::imread((dir / "debug.png").string(), cv::IMREAD_UNCHANGED);
   EXPECT_EQ(dbg.type(), CV_8UC3);
   EXPECT_EQ(dbg.cols, 640);
+  // The tilt taken from the image instead of given.
+  const ToolRun a = runTool("--left " + q((dir / "left.png").string()) + " --right " +
+                            q((dir / "right.png").string()) + " --calib " + q(dir.string()) +
+                            " --camera-height 1.2 --tilt auto --json");
+  ASSERT_EQ(a.status, 0) << a.err;
+  const YAML::Node ja = parseJson(a.out);
+  EXPECT_TRUE(ja["camera_pose"]["from_image"].as<bool>());
+  EXPECT_NEAR(ja["camera_pose"]["tilt_rad"].as<double>(), 0.1, deg2rad(0.3));
+  EXPECT_NEAR(ja["camera_pose"]["roll_rad"].as<double>(), 0.0, deg2rad(0.3));
+  ASSERT_TRUE(ja["heading"]["valid"].as<bool>());
+  EXPECT_NEAR(rad2deg(ja["heading"]["heading_rad"].as<double>()), -6.0, 0.3);
   const ToolRun h = runTool("--help");
   EXPECT_EQ(h.status, 0);
   EXPECT_NE(h.out.find("--calib-left"), std::string::npos);
@@ -240,6 +257,9 @@ TEST(StereoPair, RefusesBadInput) {
   expectRefused("--left " + L + " --right " + R + calib + " --max-depth 0.5", 2, "max_depth");
   expectRefused("--left " + L + " --right " + R + calib + " --rectify sometimes", 2, "rectify");
   expectRefused("--left " + L + " --right " + R + calib + " --bogus", 2, "unknown option");
+  expectRefused("--left " + L + " --right " + R + calib + " --tilt auto --roll 0.1", 2,
+                "drop --roll");
+  expectRefused("--left " + L + " --right " + R + calib + " --tilt steep", 2, "--tilt");
   // Files.
   expectRefused("--left " + q((dir / "nope.png").string()) + " --right " + R + calib, 1,
                 "left image " + (dir / "nope.png").string() + ": no such file");
@@ -425,4 +445,46 @@ TEST(StereoPair, RealRoomPairs) {
   }
   // The camera moved between the two pairs; the distance between the two door frames did not.
   EXPECT_NEAR(door_span[0], door_span[1], 0.3);
+}
+
+// The heading on the real pairs, with the camera's tilt and roll taken from the image (nobody
+// measured the hand-held camera's pose): the camera turns between the two pairs; the turn the
+// vanishing point gives must match the change of bearing of the farthest door frame (the wall
+// corner right of the glazed door, 9 to 10 m away, where the camera's few decimetres of travel
+// move the bearing by well under a degree).
+TEST(StereoPair, RealRoomHeadingFollowsTheDoorFrame) {
+  ASSERT_TRUE(fs::exists(roomDir() + "/left_50.jpg")) << roomDir() << " (set EDGELOC_DATA_DIR)";
+  std::array<double, 2> heading{{0, 0}}, bearing{{0, 0}}, range{{0, 0}};
+  int k = 0;
+  for (const char* n : {"50", "60"}) {
+    const std::string d = roomDir();
+    const ToolRun r = runTool("--left " + q(d + "/left_" + n + ".jpg") + " --right " +
+                              q(d + "/right_" + n + ".jpg") + " --calib " + q(d) +
+                              " --max-depth 12 --tilt auto --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const YAML::Node j = parseJson(r.out);
+    ASSERT_TRUE(j["camera_pose"]["from_image"].as<bool>());
+    EXPECT_LT(std::abs(j["camera_pose"]["tilt_rad"].as<double>()), deg2rad(10.0));
+    EXPECT_LT(std::abs(j["camera_pose"]["roll_rad"].as<double>()), deg2rad(3.0));
+    ASSERT_TRUE(j["heading"]["valid"].as<bool>()) << "pair " << n << ": " << r.out;
+    heading[k] = j["heading"]["heading_rad"].as<double>();
+    // The tallest edge: the wall corner.
+    double best = 0;
+    for (const auto& e : j["edges"]) {
+      const double h = e["z_top_m"].as<double>() - e["z_bottom_m"].as<double>();
+      if (h > best) {
+        best = h;
+        bearing[k] = e["bearing_rad"].as<double>();
+        range[k] = e["range_m"].as<double>();
+      }
+    }
+    EXPECT_GT(best, 3.0) << "pair " << n;
+    ++k;
+  }
+  std::printf("heading %.2f -> %.2f deg, wall corner bearing %.2f -> %.2f deg at %.2f / %.2f m\n",
+              rad2deg(heading[0]), rad2deg(heading[1]), rad2deg(bearing[0]), rad2deg(bearing[1]),
+              range[0], range[1]);
+  EXPECT_GT(std::abs(rad2deg(heading[1] - heading[0])), 3.0);  // the camera did turn
+  EXPECT_NEAR(rad2deg(heading[1] - heading[0]), -rad2deg(bearing[1] - bearing[0]), 1.5);
+  EXPECT_NEAR(range[0], range[1], 0.5);
 }

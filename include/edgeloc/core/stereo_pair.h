@@ -33,13 +33,24 @@ struct StereoPairOptions {
   /// points' heights; ranges and bearings do not depend on the height.
   double camera_height = 1.0;
   double camera_tilt = 0.0;
+  double camera_roll = 0.0;  ///< about the optical axis, REP-103 body roll [rad], |roll| < pi/2
+  /// Take tilt and roll from the left image instead (gravityFromImage): for a camera whose pose
+  /// nobody measured.
+  bool gravity_from_image = false;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
 
 /// base_link -> left optical frame transform of StereoPairOptions (maps optical coordinates
-/// into base_link): level camera at `height`, looking along base_link x, pitched down by `tilt`.
-Eigen::Isometry3d levelCameraPose(double height, double tilt);
+/// into base_link): camera at `height` looking along base_link x, pitched down by `tilt` and
+/// rolled by `roll` (REP-103 body angles of the camera, as cameraRollPitchFromUp() returns them).
+Eigen::Isometry3d levelCameraPose(double height, double tilt, double roll = 0.0);
+
+/// The camera's tilt and roll relative to gravity from one rectified image: the most vertical
+/// direction of its Manhattan frame without prior (estimateManhattanFrame), taken as up. False
+/// with *why set when no frame is found or its vertical is more than 30 deg from the image's.
+bool gravityFromImage(const cv::Mat& mono8, const StereoModel& model, const EdgeOptions& edges,
+                      double* tilt, double* roll, std::string* why);
 
 /// Reads an image file as mono8. Accepted: 8-bit grey (as it is), 8-bit BGR / BGRA (converted to
 /// grey), 16-bit grey (scaled by 255 / 65535), the encodings the nodelet converts. Returns an
