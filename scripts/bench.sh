@@ -11,7 +11,17 @@ DATA=${EDGELOC_DATA_DIR:-$ROOT/../shared/data}
 JSON=${1:-}
 cd "$ROOT"
 echo "== vp_benchmark (York Urban, $DATA/yud_train)"
-"$T/vp_benchmark" --yud "$DATA/yud_train" $JSON
+"$T/vp_benchmark" --yud "$DATA/yud_train" --floor $JSON
+for half in even odd; do
+  echo "== vp_benchmark, $half half (settings were chosen on the even half)"
+  "$T/vp_benchmark" --yud "$DATA/yud_train" --half $half --floor $JSON
+done
+echo "== edge_stereo_pair (real room pairs, $DATA/real_stereo/rtabmap_room)"
+for k in 50 60; do
+  R="$DATA/real_stereo/rtabmap_room"
+  "$T/edge_stereo_pair" --left "$R/left_$k.jpg" --right "$R/right_$k.jpg" --calib "$R" \
+    --max-depth 12 --repeat 20 $JSON
+done
 echo "== bench_perception (edge stereo vs StereoSGBM)"
 "$T/bench_perception" $JSON
 echo "== bench_localization (registration, global localization in maps/mmw4f)"
