@@ -5,8 +5,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
@@ -213,4 +215,84 @@ TEST(Vanishing, YorkUrbanImagesLooseBound) {
     EXPECT_LT((*v)[v->size() / 2], 2.0);  // the benchmark's median on all 51 is far lower
     EXPECT_LT((*v)[v->size() * 8 / 10], 5.0);
   }
+}
+
+// Edges and their Manhattan groups on real photos: York Urban's hand-labelled segments say which
+// vanishing point each structural line belongs to. Each detected segment lying on a labelled one
+// (both ends within 1.5 px of its line, at least half of it inside the labelled extent) must be
+// grouped with the labelled vanishing point, by the frame estimated from the image itself.
+TEST(Vanishing, YorkUrbanEdgeGroupsAgreeWithLabels) {
+  const std::filesystem::path dir = std::filesystem::path(dataDir()) / "yud_train";
+  ASSERT_TRUE(std::filesystem::exists(dir / "ground_truth.yaml")) << dir;
+  const YAML::Node gt = YAML::LoadFile((dir / "ground_truth.yaml").string());
+  const Intrinsics K{gt["camera"]["fx"].as<double>(), gt["camera"]["fy"].as<double>(),
+                     gt["camera"]["cx"].as<double>(), gt["camera"]["cy"].as<double>()};
+  int on_label = 0, agree = 0, grouped = 0;
+  double labelled_len = 0, covered_len = 0;
+  for (const auto& im : gt["images"]) {
+    const std::string name = im["name"].as<std::string>();
+    const cv::Mat img = cv::imread((dir / (name + ".jpg")).string(), cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(img.empty()) << name;
+    Eigen::Matrix3d T;
+    for (int k = 0; k < 3; ++k)
+      for (int r = 0; r < 3; ++r) T(r, k) = im["vp_dirs"][k][r].as<double>();
+    struct Label {
+      Eigen::Vector2d a, b;
+      int vp;
+    };
+    std::vector<Label> labels;
+    std::ifstream csv((dir / (name + ".segments.csv")).string());
+    std::string line;
+    std::getline(csv, line);
+    while (std::getline(csv, line)) {
+      Label l;
+      if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%d", &l.a.x(), &l.a.y(), &l.b.x(), &l.b.y(),
+                      &l.vp) == 5)
+        labels.push_back(l);
+    }
+    ASSERT_FALSE(labels.empty()) << name;
+    const std::vector<Segment> segs = detectSegments(img, EdgeOptions());
+    const ManhattanFrame f = estimateManhattanFrame(segs, K, ManhattanFrameOptions());
+    ASSERT_TRUE(f.valid) << name;
+    // Estimated directions in the ground truth's order (nearest direction per true one).
+    Eigen::Matrix3d D;
+    for (int k = 0; k < 3; ++k) {
+      int best = 0;
+      for (int c = 1; c < 3; ++c)
+        if (std::abs(f.directions.col(c).dot(T.col(k))) >
+            std::abs(f.directions.col(best).dot(T.col(k))))
+          best = c;
+      D.col(k) = f.directions.col(best);
+    }
+    for (const auto& l : labels) labelled_len += (l.b - l.a).norm();
+    std::vector<char> covered(labels.size(), 0);
+    for (const Segment& s : segs) {
+      int hit = -1;
+      for (size_t i = 0; i < labels.size() && hit < 0; ++i) {
+        const Eigen::Vector2d a = labels[i].a, d = labels[i].b - labels[i].a;
+        const double L = d.norm();
+        if (L < 1.0) continue;
+        const Eigen::Vector2d u = d / L, n(-u.y(), u.x());
+        if (std::abs((s.p1 - a).dot(n)) > 1.5 || std::abs((s.p2 - a).dot(n)) > 1.5) continue;
+        const double t1 = (s.p1 - a).dot(u), t2 = (s.p2 - a).dot(u);
+        const double inside = std::min(L, std::max(t1, t2)) - std::max(0.0, std::min(t1, t2));
+        if (inside >= 0.5 * s.length) hit = static_cast<int>(i);
+      }
+      if (hit < 0) continue;
+      ++on_label;
+      if (!covered[hit]) covered[hit] = 1, covered_len += (labels[hit].b - labels[hit].a).norm();
+      const GroupedSegments g = groupSegments({s}, K, D, 0.035);
+      const int group = !g.vertical.empty() ? 0 : !g.along.empty() ? 1 : !g.across.empty() ? 2 : 3;
+      grouped += group < 3;
+      agree += group == labels[hit].vp;
+    }
+  }
+  std::printf(
+      "York Urban: %d detected segments on labelled lines, %.1f %% grouped, %.1f %% with "
+      "the labelled vanishing point; labelled length touched by a detection %.1f %%\n",
+      on_label, 100.0 * grouped / on_label, 100.0 * agree / on_label,
+      100.0 * covered_len / labelled_len);
+  EXPECT_GT(on_label, 2000);
+  EXPECT_GT(double(agree) / on_label, 0.9);
+  EXPECT_GT(covered_len / labelled_len, 0.6);
 }
