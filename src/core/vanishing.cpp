@@ -397,7 +397,24 @@ HeadingEstimate estimateHeading(const std::vector<Segment>& segments, const Intr
   h.supporting_lines = h.vertical_lines + h.along_lines + h.across_lines;
   h.inlier_fraction = len_h > 0 ? len_in / len_h : 0.0;
 
-  const Eigen::Vector3d a_base = R_base_cam * R.col(1);
+  Eigen::Vector3d along = R.col(1);
+  if (o.refine_along_alone) {
+    // The same settings as ManhattanFrameOptions' per-direction step.
+    // Coarse to fine as there: labels with the group gate, then twice with the fine one.
+    const ManhattanFrameOptions mo;
+    std::vector<int> label(all.size(), -1);
+    Eigen::Vector3d v[3] = {vp[0], vp[1], vp[2]};
+    for (int round = 0; round < 3; ++round) {
+      const double t =
+          round == 0 ? std::max(o.group_tolerance, mo.direction_tolerance) : mo.direction_tolerance;
+      const double sin_t = std::sin(t);
+      for (size_t i = 0; i < all.size(); ++i) label[i] = assign(all[i], v, sin_t);
+      along = refineDirection(all, label, 1, K, R.col(1), mo.refine_iterations, o.line_noise_px,
+                              mo.direction_prior_sigma, mo.direction_length_exponent);
+      v[1] = K.project(along);
+    }
+  }
+  const Eigen::Vector3d a_base = R_base_cam * along;
   const double phi = std::atan2(a_base.y(), a_base.x());
   h.heading = wrapToManhattan(-phi);
   const Eigen::Vector3d u = R.col(0);

@@ -65,7 +65,8 @@ void usage() {
 
 int main(int argc, char** argv) {
   std::string dir;
-  bool json = false, per_image = false, floor = false, gt_segments = false;
+  bool json = false, per_image = false, floor = false, gt_segments = false, heading_mode = false;
+  HeadingOptions ho;
   std::string half;
   EdgeOptions eo;
   ManhattanFrameOptions mo;
@@ -83,6 +84,10 @@ int main(int argc, char** argv) {
         floor = true;
       else if (a == "--gt-segments")
         gt_segments = true;
+      else if (a == "--heading")
+        heading_mode = true;
+      else if (a == "--along-alone")
+        ho.refine_along_alone = true;
       else if (a == "--half") {
         half = next();
         if (half != "even" && half != "odd")
@@ -114,6 +119,7 @@ int main(int argc, char** argv) {
     if (dir.empty()) throw std::invalid_argument("--yud DIR is required");
     eo.validate();
     mo.validate();
+    ho.validate();
   } catch (const std::exception& e) {
     std::cerr << "vp_benchmark: " << e.what() << "\n";
     usage();
@@ -183,6 +189,37 @@ int main(int argc, char** argv) {
     } else {
       segs = detectSegments(img, eo);
     }
+    if (heading_mode) {
+      Eigen::Vector3d up = T.col(0).normalized();
+      if (up.y() > 0) up = -up;  // up is -y in the optical frame
+      // A base whose z is the true up and whose x is the optical axis' horizontal part.
+      Eigen::Vector3d xb = Eigen::Vector3d::UnitZ() - up * up.z();
+      xb.normalize();
+      Eigen::Matrix3d R_base_cam;
+      R_base_cam.row(0) = xb.transpose();
+      R_base_cam.row(2) = up.transpose();
+      R_base_cam.row(1) = up.cross(xb).transpose();
+      const HeadingEstimate h = estimateHeading(segs, K, R_base_cam, ho);
+      total_ms += cpuMs() - t0;
+      ++n_img;
+      // The true horizontal directions' azimuths in this base; the estimate's from its heading
+      // (heading = wrapToManhattan(-azimuth of along)): error modulo 90 deg.
+      double e = 90.0;
+      if (h.valid) {
+        e = 1e9;
+        for (int k = 1; k < 3; ++k) {
+          const Eigen::Vector3d b = R_base_cam * T.col(k);
+          const double truth = wrapToManhattan(-std::atan2(b.y(), b.x()));
+          e = std::min(e, std::abs(rad2deg(wrapToManhattan(h.heading - truth))));
+        }
+      }
+      errs.push_back(e);
+      if (per_image && !json)
+        std::printf("%-10s segs %4zu lines %3d %3d %3d  heading err %6.2f deg%s\n", name.c_str(),
+                    segs.size(), h.vertical_lines, h.along_lines, h.across_lines, e,
+                    h.valid ? "" : (" (no heading: " + h.reason + ")").c_str());
+      continue;
+    }
     const ManhattanFrame f = estimateManhattanFrame(segs, K, mo);
     total_ms += cpuMs() - t0;
     ++n_img;
@@ -231,9 +268,10 @@ int main(int argc, char** argv) {
     std::printf(
         "{\"images\": %d, \"detector\": \"%s\", \"median_deg\": %.4f, \"mean_deg\": %.4f, "
         "\"frac_under_1\": %.4f, \"frac_under_2\": %.4f, \"frac_under_5\": %.4f, "
-        "\"frac_under_10\": %.4f, \"ms_per_image\": %.3f, \"refine_each\": %s",
+        "\"frac_under_10\": %.4f, \"ms_per_image\": %.3f, \"refine_each\": %s, \"heading\": %s",
         n_img, toString(eo.detector), median, mean, frac(1), frac(2), frac(5), frac(10), ms,
-        mo.refine_each_direction ? "true" : "false");
+        mo.refine_each_direction ? "true" : "false",
+        heading_mode ? (ho.refine_along_alone ? "\"along_alone\"" : "\"orthogonal\"") : "null");
     if (floor) {
       const Stats fl = stats(floor_errs);
       std::printf(
@@ -243,13 +281,18 @@ int main(int argc, char** argv) {
     }
     std::printf("}\n");
   } else {
-    std::printf("York Urban (%s): %d images, %zu vanishing directions, detector %s\n", dir.c_str(),
-                n_img, n, toString(eo.detector));
+    std::printf("York Urban (%s): %d images, %zu %s, detector %s\n", dir.c_str(), n_img, n,
+                heading_mode ? "headings (true vertical as the prior)" : "vanishing directions",
+                toString(eo.detector));
     std::printf("  median %.2f deg  mean %.2f deg\n", median, mean);
     std::printf("  under 1 deg %.1f %%  2 deg %.1f %%  5 deg %.1f %%  10 deg %.1f %%\n",
                 100 * frac(1), 100 * frac(2), 100 * frac(5), 100 * frac(10));
-    std::printf("  %.2f ms per image (edges + Manhattan frame%s)\n", ms,
-                mo.refine_each_direction ? ", each direction refined" : ", orthogonal");
+    if (heading_mode)
+      std::printf("  %.2f ms per image (edges + heading%s)\n", ms,
+                  ho.refine_along_alone ? ", along direction refined alone" : "");
+    else
+      std::printf("  %.2f ms per image (edges + Manhattan frame%s)\n", ms,
+                  mo.refine_each_direction ? ", each direction refined" : ", orthogonal");
     if (floor) {
       const Stats fl = stats(floor_errs);
       std::printf(

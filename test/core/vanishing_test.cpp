@@ -164,6 +164,12 @@ TEST(Vanishing, HeadingOfTiltedPannedCamera) {
   EXPECT_NEAR(h.camera_pitch, tilt, deg2rad(0.2));
   EXPECT_NEAR(h.camera_roll, 0.0, deg2rad(0.2));
   EXPECT_GE(h.supporting_lines, 50);
+  // The non-orthogonal final step gives the same heading on an orthogonal scene.
+  HeadingOptions alone;
+  alone.refine_along_alone = true;
+  const HeadingEstimate ha = estimateHeading(segs, kK, R_base_cam, alone);
+  ASSERT_TRUE(ha.valid) << ha.reason;
+  EXPECT_NEAR(rad2deg(ha.heading), 7.0, 0.15);
   // A tf prior that is off by 1 deg in tilt is corrected by the image.
   const HeadingEstimate h2 =
       estimateHeading(segs, kK, baseToCamera(pan, tilt + deg2rad(1.0), 0.0), HeadingOptions());

@@ -97,6 +97,11 @@ struct HeadingOptions {
   double heading_std_floor = 0.002;      ///< added to the statistical std (model error) [rad]
   double line_noise_px = 0.5;            ///< see ManhattanFrameOptions [px], > 0
   int refine_iterations = 6;             ///< >= 0
+  /// The heading from the along direction refined on its own lines (the non-orthogonal final
+  /// step of ManhattanFrameOptions::refine_each_direction, 1 deg gate, length-weighted, 0.05 rad
+  /// prior towards the frame) instead of the orthogonal frame's. Off: the simulator's figures and
+  /// the localizer were measured without it (docs/perception.md).
+  bool refine_along_alone = false;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
