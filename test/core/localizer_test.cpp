@@ -521,10 +521,6 @@ double twinWithOneMapError(unsigned fault_tolerance, int cycles, bool* committed
   *committed = false;
   for (int k = 0; k < cycles; ++k) {
     const auto r = loc.update(mature(world, truth, k, rng, true, vo), odom);
-    if (getenv("TWIN_DEBUG"))
-      printf("%d ft=%u state=%d valid=%d err=%.2f post=%.4f hyp=%d %s\n", k, fault_tolerance,
-             int(r.state), int(r.pose_valid), err(r.pose, truth), r.posterior, r.hypotheses,
-             r.message.c_str());
     if (r.pose_valid && r.state == LocalizerState::Tracking) {
       *committed = true;
       worst = std::max(worst, err(r.pose, truth));
