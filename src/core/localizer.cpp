@@ -171,7 +171,8 @@ GlobalSearchResult Localizer::globalLocalize(const std::vector<FloorPoint>& poin
   return global_->search(points, region);
 }
 
-Localizer::Step Localizer::refine(PlaceHypothesis& h, const MatureMap& m, bool gate_heading) {
+Localizer::Step Localizer::refine(PlaceHypothesis& h, const MatureMap& m, bool gate_heading,
+                                  double independence) {
   Step s;
   const Pose2 pred = h.track.pose();
   const double pvar = gate_heading ? h.track.covariance()(2, 2) : -1.0;
@@ -204,7 +205,8 @@ Localizer::Step Localizer::refine(PlaceHypothesis& h, const MatureMap& m, bool g
   if (!s.good) return s;
   if (!opt_.fuse_odometry) {
     h.track.reset(s.reg.pose, s.reg.covariance, h.track.odom());
-  } else if (!h.track.update(s.reg.pose, s.reg.covariance, opt_.tracker, &s.innovation)) {
+  } else if (!h.track.update(s.reg.pose, s.reg.covariance, opt_.tracker, &s.innovation,
+                             independence)) {
     s.outlier = true;  // a jump onto another door: this cycle on odometry alone
     s.good = false;
   }
@@ -229,7 +231,7 @@ Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool g
     // The predictive likelihood: the view at the predicted pose with its uncertainty, before
     // the registration fits the pose to this very view.
     const ViewEvaluation ev = model_->evaluate(m, h.track.pose(), h.track.covariance());
-    const Step s = refine(h, m, gate_heading);
+    const Step s = refine(h, m, gate_heading, weight);
     h.last = ev;
     ++h.age;
     if (!ev.possible) {

@@ -54,17 +54,26 @@ void PoseTracker::predict(const Pose2& odom, const PoseTrackerOptions& o) {
 }
 
 bool PoseTracker::update(const Pose2& measured, const Eigen::Matrix3d& cov,
-                         const PoseTrackerOptions& o, double* innovation) {
+                         const PoseTrackerOptions& o, double* innovation, double independence) {
   Eigen::Matrix3d R = cov;
   R.topLeftCorner<2, 2>() *= o.measurement_correlation;
   R(0, 0) += o.measurement_floor_xy * o.measurement_floor_xy;
   R(1, 1) += o.measurement_floor_xy * o.measurement_floor_xy;
   const Eigen::Vector3d nu(measured.x - pose_.x, measured.y - pose_.y,
                            angleDiff(measured.theta, pose_.theta));
-  const Eigen::Matrix3d S_inv = (cov_ + R).inverse();
-  const double d2 = nu.dot(S_inv * nu);
+  // The gate judges the registration on its own noise; the update weighs it by how much of it
+  // is new.
+  const double d2 = nu.dot((cov_ + R).inverse() * nu);
   if (innovation) *innovation = d2;
   if (!std::isfinite(d2) || d2 > o.innovation_gate) return false;
+  // x and y only: the heading of a registration is the vanishing point's where there is one,
+  // an observation of each image's own lines.
+  if (std::isfinite(independence) && independence > 0.0 && independence < 1.0) {
+    const double f = 1.0 / std::sqrt(independence);
+    R.topRows<2>() *= f;
+    R.leftCols<2>() *= f;
+  }
+  const Eigen::Matrix3d S_inv = (cov_ + R).inverse();
   const Eigen::Matrix3d K = cov_ * S_inv;
   const Eigen::Vector3d dx = K * nu;
   const Eigen::Matrix3d IK = Eigen::Matrix3d::Identity() - K;

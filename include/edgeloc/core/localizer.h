@@ -205,7 +205,7 @@ class Localizer {
   /// accumulate = false: the view's log-likelihood replaces the weights (a merged standstill
   /// view, which holds all the evidence of the standstill).
   Step advance(const MatureMap& m, const Pose2& odom, bool gate_heading, bool accumulate);
-  Step refine(PlaceHypothesis& h, const MatureMap& m, bool gate_heading);
+  Step refine(PlaceHypothesis& h, const MatureMap& m, bool gate_heading, double independence);
   /// Global (or regional) search of `m`; its distinct places enter the bank at `log_weight`
   /// (relative to the best held), or weighted by their own view when the bank is empty.
   void seed(const MatureMap& m, const Pose2& odom, const SearchRegion* region, double log_weight);

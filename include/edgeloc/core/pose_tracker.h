@@ -49,8 +49,11 @@ class PoseTracker {
   /// Kalman update with a measured pose and its covariance (x, y inflated by
   /// measurement_correlation). False (state unchanged) when the innovation is beyond the gate or
   /// not finite; `innovation` gets its squared Mahalanobis length.
+  /// `independence` in (0, 1]: how much of the measurement is new (the hypothesis layer's
+  /// evidence weight: a mature map 3 cm further on repeats the last one's edges, and with them
+  /// the registration's bias on a surveyed plan); the covariance is divided by it.
   bool update(const Pose2& measured, const Eigen::Matrix3d& cov, const PoseTrackerOptions& o,
-              double* innovation = nullptr);
+              double* innovation = nullptr, double independence = 1.0);
   /// The same with a heading alone (x, y follow through their correlation with theta).
   bool updateHeading(double heading, double variance, const PoseTrackerOptions& o,
                      double* innovation = nullptr);
