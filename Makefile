@@ -5,7 +5,7 @@ ARGS ?=
 CMAKE_FLAGS = -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3
 
-.PHONY: deps build test demo bench format format-check clean
+.PHONY: deps build test demo bench format format-check clean evo
 
 deps:
 	scripts/install_deps.sh
@@ -24,6 +24,10 @@ demo: build
 
 bench: build
 	BUILD=$(BUILD) scripts/bench.sh $(ARGS)
+
+# evo (PyPI) in its own virtual environment, for docs/trajectories.md's evo commands.
+evo: deps
+	EVO_VENV=$(BUILD)/evo-venv scripts/install_evo.sh
 
 format:
 	scripts/format.sh --fix

@@ -18,8 +18,11 @@ def origin(t):
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.stderr.write("usage: b21_urdf.py HEAD_YAML\n")
+    if len(sys.argv) == 2 and sys.argv[1] in ("-h", "--help"):
+        print(__doc__)
+        return 0
+    if len(sys.argv) != 2 or sys.argv[1].startswith("-"):
+        sys.stderr.write("usage: b21_urdf.py HEAD_YAML (b21_urdf.py --help)\n")
         return 2
     path = sys.argv[1]
     try:

@@ -12,6 +12,7 @@ Params: ~out_dir, ~pattern (chessboard|circles), ~size (9x6), ~still_time [s] (0
 Topics: left/image, right/image (sensor_msgs/Image, mono8/bgr8), /ptu/state (JointState).
 """
 import os
+import sys
 
 import cv2
 import message_filters
@@ -93,6 +94,10 @@ class Capture:
 
 
 def main():
+    # A ROS node: its settings are private parameters (~name), not options; --help needs no master.
+    if "-h" in sys.argv[1:] or "--help" in sys.argv[1:]:
+        print("usage: rosrun edgeloc calibration_capture.py [_param:=value ...]\n\n" + __doc__)
+        return 0
     rospy.init_node("calibration_capture")
     try:
         Capture()

@@ -29,9 +29,14 @@ def manhattan(a):
 
 
 def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    if len(args) != 1 or "-h" in sys.argv or "--help" in sys.argv:
+    if "-h" in sys.argv[1:] or "--help" in sys.argv[1:]:
         print(__doc__)
+        return 0
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    unknown = [a for a in sys.argv[1:] if a.startswith("-") and a != "--json"]
+    if len(args) != 1 or unknown:
+        sys.stderr.write(__doc__ + "\nheading_report: expected one RESULT.bag"
+                         + (f" (unknown option {unknown[0]})" if unknown else "") + "\n")
         return 2
     try:
         bag = rosbag.Bag(args[0])

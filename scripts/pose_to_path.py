@@ -3,6 +3,7 @@
 for rviz. Params: ~input (default /ground_truth/pose), ~output (/ground_truth/path),
 ~min_spacing [m] (0.05)."""
 import math
+import sys
 
 import rospy
 from geometry_msgs.msg import PoseStamped
@@ -10,6 +11,10 @@ from nav_msgs.msg import Path
 
 
 def main():
+    # A ROS node: its settings are private parameters (~name), not options; --help needs no master.
+    if "-h" in sys.argv[1:] or "--help" in sys.argv[1:]:
+        print("usage: rosrun edgeloc pose_to_path.py [_param:=value ...]\n\n" + __doc__)
+        return 0
     rospy.init_node("pose_to_path")
     spacing = rospy.get_param("~min_spacing", 0.05)
     pub = rospy.Publisher(rospy.get_param("~output", "/ground_truth/path"), Path, queue_size=1,

@@ -22,6 +22,10 @@ def clamp(v, lo, hi):
 
 
 def main():
+    # A ROS node: its settings are private parameters (~name), not options; --help needs no master.
+    if "-h" in sys.argv[1:] or "--help" in sys.argv[1:]:
+        print("usage: rosrun edgeloc teleop_keyboard.py [_param:=value ...]\n\n" + __doc__)
+        return 0
     rospy.init_node("teleop_keyboard")
     max_speed = rospy.get_param("~max_speed", 0.3)
     max_turn = rospy.get_param("~max_turn", 0.5)
