@@ -21,6 +21,8 @@
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -251,11 +253,18 @@ class LocalizationNodelet : public nodelet::Nodelet {
   }
 
   static constexpr std::size_t kMaxPathPoses = 10000;
+  std::array<ros::Time, 8> sent_stamps_{};  ///< the last map -> odom stamps broadcast
+  std::size_t sent_next_ = 0;
 
   void publishTf(const ros::Time& stamp) {
     if (!std::isfinite(map_to_odom_.x) || !std::isfinite(map_to_odom_.y) ||
         !std::isfinite(map_to_odom_.theta))
       return;  // never: the Localizer returns no non-finite correction; defence in depth
+    // Never the same stamp twice: under sim time the tf timer fires more than once at one
+    // ros::Time::now() when /clock advances by more than its period in one step (a loaded
+    // machine, a fast replay), and every tf listener then prints TF_REPEATED_DATA for odom.
+    if (std::find(sent_stamps_.begin(), sent_stamps_.end(), stamp) != sent_stamps_.end()) return;
+    sent_stamps_[sent_next_++ % sent_stamps_.size()] = stamp;
     geometry_msgs::TransformStamped t;
     t.header.stamp = stamp;
     t.header.frame_id = map_frame_;

@@ -1,16 +1,22 @@
 // rostest node: collects the localizer's poses (/edgeloc/pose) and the bag's ground truth
 // (/ground_truth/pose) while a recorded run replays through the nodelet stack, then checks every
 // pose against ground truth and against 3 sigma of its own covariance (edgeloc::PoseChecker,
-// the same checker the offline runner's test uses), and that map -> base_link is on tf.
+// the same checker the offline runner's test uses), that map -> base_link is on tf, and that no
+// transform on /tf is sent twice with one stamp (what makes every tf listener print
+// TF_REPEATED_DATA, issue 18).
 // Waits on wall time: sim time stands still until /clock arrives.
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <map>
 #include <mutex>
+#include <set>
+#include <string>
 
 #include "edgeloc/core/pose_check.h"
 #include "edgeloc/ros/conversions.h"
@@ -22,6 +28,9 @@ struct Collected {
   edgeloc::PoseChecker* checker = nullptr;
   unsigned truth = 0, poses = 0;
   ros::WallTime last_truth;
+  std::map<std::string, std::set<ros::Time>> tf_stamps;  ///< parent -> child: stamps seen
+  unsigned tf_repeats = 0;
+  std::string first_repeat;
 };
 
 Collected g;
@@ -57,6 +66,17 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
             g.checker->addTruth(m->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(m->pose));
             ++g.truth;
             g.last_truth = ros::WallTime::now();
+          }));
+  ros::Subscriber tf_sub = nh.subscribe<tf2_msgs::TFMessage>(
+      "/tf", 500,
+      boost::function<void(const tf2_msgs::TFMessage::ConstPtr&)>(
+          [](const tf2_msgs::TFMessage::ConstPtr& m) {
+            std::lock_guard<std::mutex> l(g.m);
+            for (const auto& t : m->transforms) {
+              const std::string key = t.header.frame_id + " -> " + t.child_frame_id;
+              if (!g.tf_stamps[key].insert(t.header.stamp).second && g.tf_repeats++ == 0)
+                g.first_repeat = key + " at " + std::to_string(t.header.stamp.toSec());
+            }
           }));
   bool tf_ok = false;
   std::string tf_error = "never looked up";
@@ -100,6 +120,11 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
   for (const auto& s : r.messages) ADD_FAILURE() << s;
   EXPECT_TRUE(r.ok(o));
   EXPECT_TRUE(tf_ok) << "map -> base_link was not available on tf: " << tf_error;
+  std::printf("tf check: %zu transforms, %u sent again with the same stamp\n", g.tf_stamps.size(),
+              g.tf_repeats);
+  EXPECT_EQ(g.tf_repeats, 0u) << "transforms re-sent with a stamp already sent (TF_REPEATED_DATA "
+                                 "in every listener), the first: "
+                              << g.first_repeat;
 }
 
 int main(int argc, char** argv) {
