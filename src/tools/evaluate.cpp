@@ -2,6 +2,7 @@
 // Table 4), from a bag or from CSV files (t,x,y,theta).
 //   rosrun edgeloc evaluate --bag run.bag [--json] [--csv-out rows.csv] [--odometry] [--per-cycle]
 //   rosrun edgeloc evaluate --truth-csv truth.csv --odom-csv odom.csv --estimate-csv est.csv
+//   rosrun edgeloc evaluate --bag run.bag --tum-out run   (run_estimate.tum, run_truth.tum, ...)
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -19,6 +20,7 @@
 
 #include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/evaluation.h"
+#include "edgeloc/core/tum.h"
 #include "edgeloc/ros/bag_reader.h"
 #include "edgeloc/ros/conversions.h"
 
@@ -32,7 +34,7 @@ namespace {
 
 void usage(std::ostream& os) {
   os << "Usage: evaluate (--bag FILE | --truth-csv FILE [--odom-csv FILE] [--estimate-csv FILE])\n"
-        "                [--odometry] [--json] [--csv-out FILE] [options]\n"
+        "                [--odometry] [--json] [--csv-out FILE] [--tum-out PREFIX] [options]\n"
         "Compares the estimated trajectory (map -> base_link) with ground truth and prints the\n"
         "thesis' Table 4: odometry error (aligned to the truth at the start) and localized error\n"
         "every 2 m of travel, then mean / RMS / max errors, time to the first good fix and lost\n"
@@ -53,6 +55,10 @@ void usage(std::ostream& os) {
         "  --json                 print one JSON object with the summary instead of the table\n"
         "  --per-cycle            print every localization cycle, not one row every 2 m\n"
         "  --csv-out FILE         write the per-cycle rows (for scripts/plot_evaluation.py)\n"
+        "  --tum-out PREFIX       write TUM trajectories of the compared cycles (for evo,\n"
+        "                         docs/trajectories.md): PREFIX_estimate.tum, PREFIX_truth.tum\n"
+        "                         (the truth interpolated at each estimate's stamp, as compared)\n"
+        "                         and, with odometry, PREFIX_odometry.tum (aligned at the start)\n"
         "Options:\n"
         "  --good-fix M           good-fix threshold [m] (default 0.3)\n"
         "  --lost M               lost-cycle threshold [m] (default 0.3)\n"
@@ -126,7 +132,7 @@ bool poseOf(const rosbag::MessageInstance& m, edgeloc::StampedPose2* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string bag_path, truth_csv, odom_csv, est_csv, csv_out;
+  std::string bag_path, truth_csv, odom_csv, est_csv, csv_out, tum_out;
   std::string truth_topic = "/ground_truth/pose", odom_topic = "/b21/odom",
               est_topic = "/edgeloc/pose";
   bool odometry_only = false, json = false, per_cycle = false;
@@ -175,6 +181,8 @@ int main(int argc, char** argv) {
         est_csv = v;
       else if (a == "--csv-out")
         csv_out = v;
+      else if (a == "--tum-out")
+        tum_out = v;
       else if (a == "--good-fix")
         opts.good_fix_threshold = parseNumber(a, v);
       else if (a == "--lost")
@@ -271,6 +279,32 @@ int main(int argc, char** argv) {
       std::ofstream out(csv_out);
       if (!out) throw std::runtime_error(csv_out + ": cannot write");
       out << edgeloc::evaluationCsv(r);
+    }
+    if (!tum_out.empty()) {
+      // The cycles evaluate compared, so that evo_ape on these files gives its figures.
+      Trajectory2 t_est, t_truth, t_odom;
+      for (const auto& row : r.rows) {
+        t_est.push_back({row.t, row.estimate});
+        t_truth.push_back({row.t, row.truth});
+        if (row.has_odometry) t_odom.push_back({row.t, row.odometry});
+      }
+      edgeloc::writeTum(
+          tum_out + "_estimate.tum", t_est,
+          "edgeloc evaluate: " + std::string(odometry_only ? "odometry" : "estimate") +
+              " (map -> base_link) from " + source);
+      edgeloc::writeTum(tum_out + "_truth.tum", t_truth,
+                        "edgeloc evaluate: ground truth interpolated at the estimates' stamps, "
+                        "from " +
+                            source);
+      std::cerr << "evaluate: wrote " << tum_out << "_estimate.tum and " << tum_out
+                << "_truth.tum (" << t_est.size() << " poses)";
+      if (!t_odom.empty()) {
+        edgeloc::writeTum(
+            tum_out + "_odometry.tum", t_odom,
+            "edgeloc evaluate: odometry aligned to the truth at the start, from " + source);
+        std::cerr << " and " << tum_out << "_odometry.tum";
+      }
+      std::cerr << "\n";
     }
     std::string invalid;
     if (!r.ok())
