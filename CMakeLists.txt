@@ -51,7 +51,7 @@ endif()
 set(EDGELOC_ROS_DEPS
   roscpp nodelet pluginlib std_msgs std_srvs geometry_msgs sensor_msgs nav_msgs visualization_msgs
   diagnostic_msgs tf2 tf2_msgs tf2_ros tf2_eigen tf2_geometry_msgs cv_bridge image_transport message_filters
-  camera_calibration_parsers rosbag)
+  camera_calibration_parsers rosbag dynamic_reconfigure)
 
 find_package(catkin REQUIRED COMPONENTS ${EDGELOC_ROS_DEPS} message_generation)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d ximgproc highgui)
@@ -70,6 +70,9 @@ if(EDGELOC_SRVS)
   add_service_files(FILES ${EDGELOC_SRVS})
 endif()
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+# Live tuning (docs/live_tuning.md): cfg/<Name>.cfg -> <edgeloc/NameConfig.h>.
+file(GLOB EDGELOC_CFGS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS cfg/*.cfg)
+generate_dynamic_reconfigure_options(${EDGELOC_CFGS})
 
 catkin_package(
   INCLUDE_DIRS include
@@ -98,7 +101,7 @@ file(GLOB EDGELOC_ROS_SRCS CONFIGURE_DEPENDS src/ros/*.cpp)
 add_library(edgeloc_ros SHARED ${EDGELOC_ROS_SRCS})
 target_include_directories(edgeloc_ros PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
 target_link_libraries(edgeloc_ros PUBLIC edgeloc_core ${catkin_LIBRARIES} mrpt::ros1bridge)
-add_dependencies(edgeloc_ros ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(edgeloc_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 file(GLOB EDGELOC_NODELET_SRCS CONFIGURE_DEPENDS src/nodelets/*.cpp)
 if(EDGELOC_NODELET_SRCS)

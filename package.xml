@@ -37,6 +37,7 @@
   <depend>message_filters</depend>
   <depend>camera_calibration_parsers</depend>
   <depend>rosbag</depend>
+  <depend>dynamic_reconfigure</depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
 

@@ -1,5 +1,8 @@
 # EdgeStereo nodelet (src/nodelets/edge_stereo_nodelet.cpp, core: include/edgeloc/core/edge_stereo.h).
 # Every key is optional; the values here are the defaults. Units: m, rad, s, px.
+# Live tuning: the keys of cfg/EdgeStereo.cfg can also be changed while running, with
+# dynamic_reconfigure: rosrun dynamic_reconfigure dynparam set /edgeloc/edge_stereo KEY VALUE
+# (docs/live_tuning.md).
 
 # Line segment detector: canny (the thesis: smoothing, Canny, orthogonal-regression fits), fld
 # (FastLineDetector), lsd or edlines.

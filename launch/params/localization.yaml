@@ -1,6 +1,7 @@
 # Localization nodelet (src/nodelets/localization_nodelet.cpp, core: include/edgeloc/core/localizer.h).
 # Every key is optional; the values here are the defaults. Units: m, rad, s.
 # map_file, frames and the initial pose come from the launch file's arguments.
+# Read once at start: not live-tunable yet (docs/live_tuning.md says why).
 
 # Score (thesis eq. 1, 2, 6).
 sigma_global: 0.05           # Gaussian of a global map vertical edge [m]

@@ -1,5 +1,8 @@
 # MapFusion nodelet (src/nodelets/map_fusion_nodelet.cpp, core: include/edgeloc/core/fusion.h).
 # Every key is optional; the values here are the defaults. Units: m, rad, s.
+# Live tuning: the keys of cfg/MapFusion.cfg can also be changed while running, with
+# dynamic_reconfigure: rosrun dynamic_reconfigure dynparam set /edgeloc/map_fusion KEY VALUE
+# (docs/live_tuning.md).
 max_maps: 3                  # local maps fused into the mature local map (thesis: 3)
 max_travel: 0.5              # path length the kept local maps may span [m] (thesis: 0.5)
 gate_mahalanobis: 3.0        # points closer than this (Mahalanobis) are paired and averaged

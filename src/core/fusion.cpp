@@ -29,6 +29,11 @@ void MapFuserOptions::validate() const {
 
 MapFuser::MapFuser(const MapFuserOptions& opt) : opt_(opt) { opt_.validate(); }
 
+void MapFuser::setOptions(const MapFuserOptions& opt) {
+  opt.validate();
+  opt_ = opt;
+}
+
 void MapFuser::reset() {
   maps_.clear();
   headings_.clear();

@@ -5,6 +5,7 @@
 // are published. Subscribes only while someone listens to an output (lazy, as
 // stereo_image_proc); bad frames are counted, reported (throttled) and skipped.
 #include <cv_bridge/cv_bridge.h>
+#include <edgeloc/EdgeStereoConfig.h>
 #include <edgeloc/HeadingObservation.h>
 #include <edgeloc/LocalEdgeMap.h>
 #include <image_transport/image_transport.h>
@@ -29,6 +30,7 @@
 #include "edgeloc/core/perception_output.h"
 #include "edgeloc/ros/conversions.h"
 #include "edgeloc/ros/image_input.h"
+#include "edgeloc/ros/live_tuning.h"
 #include "edgeloc/ros/msg_conversions.h"
 #include "edgeloc/ros/options.h"
 #include "edgeloc/ros/param_reader.h"
@@ -63,6 +65,14 @@ class EdgeStereoNodelet : public nodelet::Nodelet {
     if (!(slop_ >= 0.0)) throw std::invalid_argument("~approximate_sync_slop must be >= 0 [s]");
     p.finish();
     processor_ = std::make_unique<EdgeStereoProcessor>(o);
+    // Live tuning (cfg/EdgeStereo.cfg): a new processor for the next pair, in this nodelet's
+    // callback queue (never during onFrame).
+    live_ = std::make_unique<LiveOptions<EdgeStereoConfig, EdgeStereoOptions>>(
+        pnh, "edge_stereo", o,
+        [](ParamReader& r, const EdgeStereoOptions& s) { return loadEdgeStereoOptions(r, s); },
+        [this](const EdgeStereoOptions& n) {
+          processor_ = std::make_unique<EdgeStereoProcessor>(n);
+        });
 
     tf_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(30.0));
     listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
@@ -255,6 +265,7 @@ class EdgeStereoNodelet : public nodelet::Nodelet {
   }
 
   std::unique_ptr<EdgeStereoProcessor> processor_;
+  std::unique_ptr<LiveOptions<EdgeStereoConfig, EdgeStereoOptions>> live_;
   std::string base_frame_ = "base_link";
   int queue_size_ = 5;
   double slop_ = 0.02, tf_timeout_ = 0.2, watchdog_period_ = 5.0;

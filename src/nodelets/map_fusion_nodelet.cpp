@@ -3,6 +3,7 @@
 // which is published (and, for rviz, its score grid when someone listens).
 #include <edgeloc/HeadingObservation.h>
 #include <edgeloc/LocalEdgeMap.h>
+#include <edgeloc/MapFusionConfig.h>
 #include <edgeloc/MatureLocalMap.h>
 #include <message_filters/subscriber.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -20,6 +21,7 @@
 #include "edgeloc/core/fusion.h"
 #include "edgeloc/ros/conversions.h"
 #include "edgeloc/ros/float_grid_msgs.h"
+#include "edgeloc/ros/live_tuning.h"
 #include "edgeloc/ros/msg_conversions.h"
 #include "edgeloc/ros/options.h"
 #include "edgeloc/ros/param_reader.h"
@@ -52,6 +54,11 @@ class MapFusionNodelet : public nodelet::Nodelet {
     if (!(watchdog_period_ > 0.0)) throw std::invalid_argument("~watchdog_period must be > 0 [s]");
     p.finish();
     fuser_ = std::make_unique<MapFuser>(o);
+    // Live tuning (cfg/MapFusion.cfg): for the next local map, the maps held kept.
+    live_ = std::make_unique<LiveOptions<MapFusionConfig, MapFuserOptions>>(
+        pnh, "map_fusion", o,
+        [](ParamReader& r, const MapFuserOptions& s) { return loadMapFuserOptions(r, s); },
+        [this](const MapFuserOptions& n) { fuser_->setOptions(n); });
 
     tf_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(tf_buffer));
     listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_, nh);
@@ -134,6 +141,7 @@ class MapFusionNodelet : public nodelet::Nodelet {
   }
 
   std::unique_ptr<MapFuser> fuser_;
+  std::unique_ptr<LiveOptions<MapFusionConfig, MapFuserOptions>> live_;
   ScoreGridOptions grid_opt_;
   std::string odom_frame_ = "odom", base_frame_ = "base_link",
               camera_frame_ = "left_camera_optical_frame";

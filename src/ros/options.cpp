@@ -2,8 +2,8 @@
 
 namespace edgeloc {
 
-EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p) {
-  EdgeStereoOptions o;
+EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p, const EdgeStereoOptions& start) {
+  EdgeStereoOptions o = start;
   std::string detector = toString(o.edges.detector);
   p.get("detector", detector);
   try {
@@ -34,8 +34,8 @@ EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p) {
   return o;
 }
 
-MapFuserOptions loadMapFuserOptions(ParamReader& p) {
-  MapFuserOptions o;
+MapFuserOptions loadMapFuserOptions(ParamReader& p, const MapFuserOptions& start) {
+  MapFuserOptions o = start;
   int max_maps = static_cast<int>(o.max_maps);
   p.get("max_maps", max_maps);
   if (max_maps < 1) throw std::invalid_argument(p.where() + "/max_maps must be >= 1");
@@ -50,8 +50,8 @@ MapFuserOptions loadMapFuserOptions(ParamReader& p) {
   return o;
 }
 
-LocalizerOptions loadLocalizerOptions(ParamReader& p) {
-  LocalizerOptions o;
+LocalizerOptions loadLocalizerOptions(ParamReader& p, const LocalizerOptions& start) {
+  LocalizerOptions o = start;
   p.get("sigma_global", o.score.sigma_global);
   p.get("sigma_local", o.score.sigma_local);
   p.get("max_building_size", o.score.max_building_size);

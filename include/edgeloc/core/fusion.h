@@ -46,6 +46,9 @@ class MapFuser {
   std::size_t mapsHeld() const { return maps_.size(); }
   void reset();
   const MapFuserOptions& options() const { return opt_; }
+  /// New options for the next addLocalMap (live tuning); the maps held are kept. Throws
+  /// std::invalid_argument (validate()) and keeps the old options.
+  void setOptions(const MapFuserOptions& opt);
 
  private:
   struct Entry {

@@ -10,10 +10,11 @@
 
 namespace edgeloc {
 
-/// Reads and validates (throws std::invalid_argument naming the parameter).
-EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p);
-MapFuserOptions loadMapFuserOptions(ParamReader& p);
-LocalizerOptions loadLocalizerOptions(ParamReader& p);
+/// Reads and validates (throws std::invalid_argument naming the parameter). Keys that are not
+/// set keep their value in `start` (the defaults, or the running options for live tuning).
+EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p, const EdgeStereoOptions& start = {});
+MapFuserOptions loadMapFuserOptions(ParamReader& p, const MapFuserOptions& start = {});
+LocalizerOptions loadLocalizerOptions(ParamReader& p, const LocalizerOptions& start = {});
 
 /// Keys in the same files that only the ROS shells read (frames, queues, tf timing): the
 /// offline runner marks them as known.

@@ -26,6 +26,9 @@ class ParamReader {
         where_(pnh.getNamespace()) {}
   /// From a parameter YAML file; throws std::runtime_error naming the file when unreadable.
   ParamReader(const std::string& yaml_file, std::string component);
+  /// From a YAML map in memory (live tuning, live_tuning.h); `where` names its source.
+  ParamReader(const YAML::Node& map, std::string component, std::string where)
+      : yaml_(true), yaml_node_(map), component_(std::move(component)), where_(std::move(where)) {}
 
   /// Reads `key` into `value` when set; leaves the default otherwise. Throws
   /// std::invalid_argument naming the parameter when it is set with the wrong type.
