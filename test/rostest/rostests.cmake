@@ -72,6 +72,10 @@ if(TARGET simulate)
     label:=hallway_people max_position_error:=0.08 check_perception:=false
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_hallway_people)
 
+  # Live tuning (issue 18): max_depth changed with dynamic_reconfigure during the short run.
+  add_rostest(test/rostest/live_tuning.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
+    DEPENDENCIES edgeloc_nodelets live_tuning_node edgeloc_bag_mmw4f_short)
+
   # The rectangle through the nodelets on a surveyed map (issue "Localization integrity"): every
   # pose within 15 cm and its own covariance.
   add_rostest(test/rostest/stack_surveyed.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_rectangle.bag
