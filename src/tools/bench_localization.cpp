@@ -225,8 +225,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
       if (i + 1 >= argc) {
-        std::fprintf(stderr, "bench_localization: %s needs a value\n", a.c_str());
-        usage();
+        std::fprintf(stderr, "bench_localization: %s needs a value (see --help)\n", a.c_str());
         std::exit(2);
       }
       return argv[++i];
@@ -249,8 +248,7 @@ int main(int argc, char** argv) {
       } else if (a == "--seed") {
         seed = static_cast<unsigned>(std::stoul(next()));
       } else {
-        std::fprintf(stderr, "bench_localization: unknown argument '%s'\n", a.c_str());
-        usage();
+        std::fprintf(stderr, "bench_localization: unknown option '%s' (see --help)\n", a.c_str());
         return 2;
       }
     } catch (const std::logic_error&) {

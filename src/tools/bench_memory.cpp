@@ -67,28 +67,32 @@ int main(int argc, char** argv) {
         usage(std::cout);
         return 0;
       }
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value (or unknown option)");
-      const std::string v = argv[++i];
+      // The value of a known option; an unknown one is named as such below.
+      auto v_of = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
       if (a == "--side")
-        side = parseNumber(a, v);
+        side = parseNumber(a, v_of());
       else if (a == "--edges")
-        n_edges = static_cast<int>(parseNumber(a, v));
+        n_edges = static_cast<int>(parseNumber(a, v_of()));
       else if (a == "--layout")
-        layout = v;
+        layout = v_of();
       else if (a == "--seed")
-        seed = static_cast<unsigned>(parseNumber(a, v));
+        seed = static_cast<unsigned>(parseNumber(a, v_of()));
       else if (a == "--keep")
-        keep = v;
+        keep = v_of();
       else
-        throw std::invalid_argument("unknown option " + a);
+        throw std::invalid_argument("unknown option '" + a + "' (see --help)");
     }
     if (!(side >= 10.0 && side <= 5000.0)) throw std::invalid_argument("--side must be 10..5000");
     if (n_edges < 10) throw std::invalid_argument("--edges must be >= 10");
     if (layout != "manhattan" && layout != "uniform")
       throw std::invalid_argument("--layout must be manhattan or uniform");
   } catch (const std::exception& e) {
-    std::cerr << "bench_memory: " << e.what() << "\n\n";
-    usage(std::cerr);
+    const std::string m = e.what();
+    std::cerr << "bench_memory: " << m
+              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
     return 2;
   }
   try {

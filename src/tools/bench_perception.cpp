@@ -105,14 +105,15 @@ int main(int argc, char** argv) {
         usage();
         return 0;
       } else
-        throw std::invalid_argument("unknown argument " + a);
+        throw std::invalid_argument("unknown option '" + a + "' (see --help)");
     }
     if (repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
     if (pairs < 1) throw std::invalid_argument("--pairs must be >= 1");
     opt.validate();
   } catch (const std::exception& e) {
-    std::cerr << "bench_perception: " << e.what() << "\n";
-    usage();
+    const std::string m = e.what();
+    std::cerr << "bench_perception: " << m
+              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
     return 2;
   }
   cv::setNumThreads(threads);

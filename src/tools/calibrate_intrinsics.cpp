@@ -67,7 +67,9 @@ int main(int argc, char** argv) {
     pattern.validate();
     opts.validate();
   } catch (const std::exception& e) {
-    std::cerr << "calibrate_intrinsics: " << e.what() << "\n\n" << kHelp;
+    const std::string m = e.what();
+    std::cerr << "calibrate_intrinsics: " << m
+              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
     if (want_json) jout.print(edgeloc::jsonError("calibrate_intrinsics", e.what()));
     return 2;
   }

@@ -85,7 +85,9 @@ int main(int argc, char** argv) {
     pattern.validate();
     opts.validate();
   } catch (const std::exception& e) {
-    std::cerr << "calibrate_wheel_eye: " << e.what() << "\n\n" << kHelp;
+    const std::string m = e.what();
+    std::cerr << "calibrate_wheel_eye: " << m
+              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
     if (want_json) jout.print(edgeloc::jsonError("calibrate_wheel_eye", e.what()));
     return 2;
   }

@@ -27,7 +27,7 @@
 namespace {
 
 void usage() {
-  std::fprintf(stderr,
+  std::fprintf(stdout,
                "usage: check_poses --bag RESULT.bag [--truth-topic T] [--estimate-topic T]\n"
                "       [--max-position-error M] [--max-heading-error RAD] [--sigma-factor K]\n"
                "       [--settle-time S] [--excuse-start S --excuse-duration S] [--min-poses N]\n"
@@ -94,14 +94,15 @@ int main(int argc, char** argv) {
       } else if (a == "--xml") {
         xml = next();
       } else {
-        throw std::invalid_argument("unknown argument '" + a + "'");
+        throw std::invalid_argument("unknown option '" + a + "' (see --help)");
       }
     }
     if (bag_path.empty()) throw std::invalid_argument("--bag is required");
     o.validate();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "check_poses: %s\n", e.what());
-    usage();
+    const std::string m = e.what();
+    std::fprintf(stderr, "check_poses: %s%s\n", m.c_str(),
+                 m.find("--help") == std::string::npos ? " (see --help)" : "");
     return 2;
   }
 

@@ -163,43 +163,46 @@ int main(int argc, char** argv) {
         per_cycle = true;
         continue;
       }
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value (or unknown option)");
-      const std::string v = argv[++i];
+      // The value of a known option; an unknown one is named as such below.
+      auto v_of = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
       if (a == "--bag")
-        bag_path = v;
+        bag_path = v_of();
       else if (a == "--truth-topic")
-        truth_topic = v;
+        truth_topic = v_of();
       else if (a == "--odom-topic")
-        odom_topic = v;
+        odom_topic = v_of();
       else if (a == "--estimate-topic")
-        est_topic = v;
+        est_topic = v_of();
       else if (a == "--truth-csv")
-        truth_csv = v;
+        truth_csv = v_of();
       else if (a == "--odom-csv")
-        odom_csv = v;
+        odom_csv = v_of();
       else if (a == "--estimate-csv")
-        est_csv = v;
+        est_csv = v_of();
       else if (a == "--csv-out")
-        csv_out = v;
+        csv_out = v_of();
       else if (a == "--tum-out")
-        tum_out = v;
+        tum_out = v_of();
       else if (a == "--good-fix")
-        opts.good_fix_threshold = parseNumber(a, v);
+        opts.good_fix_threshold = parseNumber(a, v_of());
       else if (a == "--lost")
-        opts.lost_threshold = parseNumber(a, v);
+        opts.lost_threshold = parseNumber(a, v_of());
       else if (a == "--spacing")
-        opts.table_spacing = parseNumber(a, v);
+        opts.table_spacing = parseNumber(a, v_of());
       else if (a == "--max-gap")
-        opts.max_interpolation_gap = parseNumber(a, v);
+        opts.max_interpolation_gap = parseNumber(a, v_of());
       else
-        throw std::invalid_argument("unknown option " + a);
+        throw std::invalid_argument("unknown option '" + a + "' (see --help)");
     }
     if (bag_path.empty() == truth_csv.empty())
       throw std::invalid_argument("give either --bag or --truth-csv");
     opts.validate();
   } catch (const std::exception& e) {
-    usage(std::cerr);
-    return fail(2, e.what());
+    const std::string m = e.what();
+    return fail(2, m.find("--help") == std::string::npos ? m + " (see --help)" : m);
   }
 
   try {

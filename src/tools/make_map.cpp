@@ -47,26 +47,29 @@ int main(int argc, char** argv) {
         usage(std::cout);
         return 0;
       }
-      if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value (or unknown option)");
-      const std::string v = argv[++i];
+      // The value of a known option; an unknown one is named as such below.
+      auto v_of = [&]() -> std::string {
+        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
+        return argv[++i];
+      };
       if (a == "--world")
-        world_path = v;
+        world_path = v_of();
       else if (a == "--out")
-        out_path = v;
+        out_path = v_of();
       else if (a == "--survey-noise")
-        pert.noise_sigma = parseNumber(a, v);
+        pert.noise_sigma = parseNumber(a, v_of());
       else if (a == "--missing")
-        pert.missing_fraction = parseNumber(a, v);
+        pert.missing_fraction = parseNumber(a, v_of());
       else if (a == "--extra")
-        pert.extra_fraction = parseNumber(a, v);
+        pert.extra_fraction = parseNumber(a, v_of());
       else if (a == "--seed")
-        pert.seed = static_cast<std::uint32_t>(parseNumber(a, v));
+        pert.seed = static_cast<std::uint32_t>(parseNumber(a, v_of()));
       else if (a == "--merge-distance")
-        opts.merge_distance = parseNumber(a, v);
+        opts.merge_distance = parseNumber(a, v_of());
       else if (a == "--max-building-size")
-        max_building_size = parseNumber(a, v);
+        max_building_size = parseNumber(a, v_of());
       else
-        throw std::invalid_argument("unknown option " + a);
+        throw std::invalid_argument("unknown option '" + a + "' (see --help)");
     }
     if (world_path.empty() || out_path.empty())
       throw std::invalid_argument("--world and --out are required");
@@ -75,8 +78,9 @@ int main(int argc, char** argv) {
     if (!(max_building_size > 0.0) || !std::isfinite(max_building_size))
       throw std::invalid_argument("--max-building-size must be a finite positive number [m]");
   } catch (const std::exception& e) {
-    std::cerr << "make_map: " << e.what() << "\n\n";
-    usage(std::cerr);
+    const std::string m = e.what();
+    std::cerr << "make_map: " << m << (m.find("--help") == std::string::npos ? " (see --help)" : "")
+              << "\n";
     return 2;
   }
   try {

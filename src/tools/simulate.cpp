@@ -187,8 +187,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     auto val = [&](const char* name) -> std::string {
       if (i + 1 >= argc) {
-        std::cerr << "simulate: " << name << " needs a value\n";
-        usage(std::cerr);
+        std::cerr << "simulate: " << name << " needs a value (see --help)\n";
         std::exit(2);
       }
       return argv[++i];
@@ -218,19 +217,16 @@ int main(int argc, char** argv) {
       else if (a == "--quiet")
         quiet = true;
       else {
-        std::cerr << "simulate: unknown argument '" << a << "'\n";
-        usage(std::cerr);
+        std::cerr << "simulate: unknown option '" << a << "' (see --help)\n";
         return 2;
       }
     } catch (const std::logic_error&) {
-      std::cerr << "simulate: " << a << " needs an integer\n";
-      usage(std::cerr);
+      std::cerr << "simulate: " << a << " needs an integer (see --help)\n";
       return 2;
     }
   }
   if (world_path.empty() || scenario_path.empty() || out_path.empty()) {
-    std::cerr << "simulate: --world, --scenario and --out are required\n";
-    usage(std::cerr);
+    std::cerr << "simulate: --world, --scenario and --out are required (see --help)\n";
     return 2;
   }
   try {

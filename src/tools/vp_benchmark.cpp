@@ -70,14 +70,15 @@ int main(int argc, char** argv) {
         usage();
         return 0;
       } else
-        throw std::invalid_argument("unknown argument " + a);
+        throw std::invalid_argument("unknown option '" + a + "' (see --help)");
     }
     if (dir.empty()) throw std::invalid_argument("--yud DIR is required");
     eo.validate();
     mo.validate();
   } catch (const std::exception& e) {
-    std::cerr << "vp_benchmark: " << e.what() << "\n";
-    usage();
+    const std::string m = e.what();
+    std::cerr << "vp_benchmark: " << m
+              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
     return 2;
   }
 

@@ -11,6 +11,9 @@
                       its Debian package is in scripts/install_deps.sh, and its --help (or a dry
                       form) runs; `rosrun edgeloc X` names a tool or script that exists and whose
                       --help exits 0; `roslaunch edgeloc X.launch` names a launch file that exists
+  cli_<tool>          every tool of src/tools (with --bin) answers --help with a usage text on
+                      stdout and exit 0, and an unknown option with exit 2, nothing on stdout and
+                      "<tool>: unknown option '--no-such-option' (see --help)" on stderr
 
 usage: deps_check.py --src DIR [--bin DIR] [--xml FILE] [--evo-venv DIR]
 One JUnit testcase per check (scripts/test_summary.py counts them).
@@ -239,6 +242,28 @@ def check_command(name, src, bin_dir, evo_venv, pkgs, env):
     return errors
 
 
+def check_cli(tool, bin_dir, env):
+    exe = os.path.join(bin_dir, tool)
+    if not os.path.exists(exe):
+        return [f"{exe}: not built"]
+    errors = []
+    p = subprocess.run([exe, "--help"], capture_output=True, timeout=60, stdin=subprocess.DEVNULL,
+                       env=env)
+    if p.returncode != 0 or "usage" not in p.stdout.decode(errors="replace").lower():
+        errors.append(f"{tool} --help: exit {p.returncode}, want 0 and a usage text on stdout")
+    p = subprocess.run([exe, "--no-such-option"], capture_output=True, timeout=60,
+                       stdin=subprocess.DEVNULL, env=env)
+    want = f"{tool}: unknown option '--no-such-option' (see --help)"
+    err = p.stderr.decode(errors="replace")
+    if p.returncode != 2:
+        errors.append(f"{tool} --no-such-option: exit {p.returncode}, want 2 (bad arguments)")
+    if p.stdout:
+        errors.append(f"{tool} --no-such-option printed on stdout: {p.stdout[:200]!r}")
+    if want not in err:
+        errors.append(f"{tool} --no-such-option: stderr {err[-300:]!r}, want '{want}'")
+    return errors
+
+
 def check_python_modules(pkgs, env):
     errors = []
     for mod, pkg in PYTHON_MODULES.items():
@@ -269,6 +294,9 @@ def main():
     for name in sorted(found):
         errs = check_command(name, a.src, a.bin, a.evo_venv, pkgs, env)
         cases.append(("command_" + re.sub(r"\W", "_", name), errs))
+    if a.bin:
+        for tool in sorted(tools):
+            cases.append(("cli_" + tool, check_cli(tool, a.bin, env)))
     failed = skipped = 0
     xml = []
     for case, errs in cases:

@@ -33,7 +33,7 @@ ArgParser::ArgParser(int argc, char** argv, const std::set<std::string>& with_va
       }
       values_[a] = value;
     } else {
-      throw std::invalid_argument("unknown option --" + a + " (see --help)");
+      throw std::invalid_argument("unknown option '--" + a + "' (see --help)");
     }
   }
 }
