@@ -80,6 +80,11 @@ int main(int argc, char** argv) {
                                std::to_string(rf.size()) + " right images (" + right_glob +
                                "); every left image needs its right image");
     std::vector<View> lv, rv;
+    std::vector<std::string> warnings;  // every "warning:" printed, for --json as well
+    auto warn = [&](const std::string& w) {
+      std::cerr << "warning: " << w << "\n";
+      warnings.push_back(w);
+    };
     for (size_t i = 0; i < lf.size(); ++i) {
       View l, r;
       std::string wl, wr;
@@ -88,8 +93,8 @@ int main(int argc, char** argv) {
       std::cerr << "[" << i + 1 << "/" << lf.size() << "] " << baseName(lf[i]) << " + "
                 << baseName(rf[i]) << ": " << (ol && orr ? "pattern found in both" : "pair skipped")
                 << "\n";
-      if (!ol) std::cerr << "warning: " << wl << "\n";
-      if (!orr) std::cerr << "warning: " << wr << "\n";
+      if (!ol) warn(wl);
+      if (!orr) warn(wr);
       if (ol && orr) {
         if (l.width != r.width || l.height != r.height)
           throw std::runtime_error(rf[i] + ": image is " + std::to_string(r.width) + "x" +
@@ -110,9 +115,10 @@ int main(int argc, char** argv) {
     ::mkdir(out_dir.c_str(), 0755);
     saveCameraInfoYaml(out_dir + "/left.yaml", r.left);
     saveCameraInfoYaml(out_dir + "/right.yaml", r.right);
-    for (const auto& w : r.warnings) std::cerr << "warning: " << w << "\n";
+    for (const auto& w : r.warnings) warn(w);
     for (const auto* ci : {&r.left_intrinsics, &r.right_intrinsics}) {
-      for (const auto& w : ci->warnings) std::cerr << "warning: " << w << "\n";
+      const char* side = ci == &r.left_intrinsics ? "left camera: " : "right camera: ";
+      for (const auto& w : ci->warnings) warn(side + w);
       for (const auto& s : ci->rejected) std::cerr << "rejected outlier image: " << s << "\n";
     }
     const Eigen::Vector3d t = r.right_T_left.translation();
@@ -139,7 +145,7 @@ int main(int argc, char** argv) {
           .add("pairs_used", r.pairs_used)
           .add("left_rms_px", r.left_intrinsics.rms_px)
           .add("right_rms_px", r.right_intrinsics.rms_px)
-          .add("warnings", r.warnings)
+          .add("warnings", warnings)
           .addRaw("pairs", jsonArray(pairs))
           .add("left_yaml", out_dir + "/left.yaml")
           .add("right_yaml", out_dir + "/right.yaml");
