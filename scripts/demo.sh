@@ -4,6 +4,7 @@
 # robot_state_publisher, rosbag play under sim time), and write to demo_output/: the Table-4
 # style report, the error-vs-distance plot, the top-view paths and a headless rviz screenshot.
 # Usage: scripts/demo.sh [--site mmw4f] [--scenario hallway_people] [--no-rviz] [--rate 2]
+#        [--keep-bag]   (keep demo_output/run.bag, the rendered run: about 1 GB for the hallway)
 set -eo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=${BUILD:-build}
@@ -12,13 +13,15 @@ SITE=mmw4f
 SCENARIO=hallway_people
 RVIZ=1
 RATE=2.0
+KEEP_BAG=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --site) SITE=$2; shift 2 ;;
     --scenario) SCENARIO=$2; shift 2 ;;
     --no-rviz) RVIZ=0; shift ;;
     --rate) RATE=$2; shift 2 ;;
-    -h|--help) sed -n 2,8p "$0"; exit 0 ;;
+    --keep-bag) KEEP_BAG=1; shift ;;
+    -h|--help) sed -n 2,7p "$0" | sed "s/^# \{0,1\}//"; exit 0 ;;
     *) echo "demo: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -87,9 +90,17 @@ sleep 1
 
 echo "== [3/4] evaluating against ground truth"
 "$TOOLS/evaluate" --bag "$OUT/result.bag" --csv-out "$OUT/cycles.csv" | tee "$OUT/report.txt"
-"$TOOLS/evaluate" --bag "$OUT/result.bag" --json > "$OUT/report.json"
+"$TOOLS/evaluate" --bag "$OUT/result.bag" --json --tum-out "$OUT/trajectory" > "$OUT/report.json"
 
 echo "== [4/4] plots"
 /usr/bin/python3 "$ROOT/scripts/plot_evaluation.py" "$OUT/cycles.csv" --map "$MAP" \
   --title "edgeloc: $SCENARIO in maps/$SITE (nodelet stack, rosbag replay)" --out "$OUT/evaluation.png"
-echo "demo_output/: report.txt report.json $(cd "$OUT" && ls *.png | tr '\n' ' ')"
+echo "demo_output/: report.txt report.json trajectory_*.tum $(cd "$OUT" && ls *.png | tr '\n' ' ')"
+# The rendered run is raw mono8 stereo pairs (about 1 GB for the 163 s hallway run).
+BAG_SIZE=$(du -h "$OUT/run.bag" | cut -f1)
+if [ "$KEEP_BAG" = 1 ]; then
+  echo "demo_output/run.bag ($BAG_SIZE) kept (--keep-bag): replay it with roslaunch edgeloc replay.launch bag:=\$PWD/demo_output/run.bag"
+else
+  rm -f "$OUT/run.bag"
+  echo "demo_output/run.bag ($BAG_SIZE) removed (make demo ARGS=--keep-bag keeps it); result.bag holds the poses"
+fi
