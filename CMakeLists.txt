@@ -181,6 +181,7 @@ if(CATKIN_ENABLE_TESTING)
   include(test/bad_inputs/bad_inputs.cmake)
   # Issue 18: package.xml, install_deps.sh and the documented commands against what is used.
   include(test/deps/deps.cmake)
+  include(test/trajectories/trajectories.cmake)
 endif()
 # Hardening (issue 13): the libFuzzer targets, built by `make -C build-fuzz fuzzers` (see the
 # EDGELOC_FUZZ option above and scripts/fuzz.sh). The parameter fuzzer compiles the two
