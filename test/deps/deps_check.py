@@ -57,7 +57,12 @@ NOT_BY_MAKE_DEPS = {
     "rosdep": "python3-rosdep2 (for a catkin workspace user): until `rosdep update` has run (it "
               "needs the network) rospkg prints 'the rosdep view is empty' on every manifest it "
               "parses, so the project's machines go without it",
+    "rqt_reconfigure": "not packaged in Debian 12 (no rqt); docs/live_tuning.md says to run it "
+                       "from a ROS installation that has it, and shows dynparam, which is",
 }
+# `rosrun PKG EXE` of another package in the docs -> the command word checked for it.
+ROSRUN_OTHER = {("dynamic_reconfigure", "dynparam"): "dynparam",
+                ("rqt_reconfigure", "rqt_reconfigure"): "rqt_reconfigure"}
 # Python modules the README's service calls need from a script (std_srvs from Python).
 PYTHON_MODULES = {"std_srvs.srv": "python3-std-srvs", "dynamic_reconfigure.client":
                   "python3-dynamic-reconfigure", "rosbag": "python3-rosbag"}
@@ -168,8 +173,11 @@ def doc_commands(src, tools):
             found.setdefault(m.group(1), set()).add(f)
         for m in re.finditer(r"rosrun\s+edgeloc\s+([\w.]+)", code):
             found.setdefault("edgeloc:" + m.group(1), set()).add(f)
-        for m in re.finditer(r"rosrun\s+dynamic_reconfigure\s+dynparam", code):
-            found.setdefault("dynparam", set()).add(f)
+        for m in re.finditer(r"rosrun[ \t]+(\w+)[ \t]+([\w.]+)", code):
+            if m.group(1) != "edgeloc":
+                found.setdefault(ROSRUN_OTHER.get((m.group(1), m.group(2)),
+                                                  f"rosrun:{m.group(1)}/{m.group(2)}"),
+                                 set()).add(f)
         for m in re.finditer(r"(?:^|\s)(?:[\w.-]+/)*devel/lib/edgeloc/(\w+)", code, re.M):
             found.setdefault("edgeloc:" + m.group(1), set()).add(f)
         for m in re.finditer(r"(?:^|[\s(])scripts/([\w]+\.(?:py|sh))", code, re.M):
@@ -224,6 +232,9 @@ def check_command(name, src, bin_dir, evo_venv, pkgs, env):
             return ["SKIP: evo is not installed (make evo)"]
         rc, out = run([exe, "-h"], env, timeout=120)
         return [] if rc == 0 else [f"{exe} -h exited {rc}: {out[-300:]}"]
+    if name.startswith("rosrun:"):
+        return [f"`rosrun {name[7:].replace('/', ' ')}` in the docs: add it to ROSRUN_OTHER in "
+                "test/deps/deps_check.py with the package that provides it"]
     if name in NOT_BY_MAKE_DEPS:
         print(f"note: {name}: not installed by make deps: {NOT_BY_MAKE_DEPS[name]}")
         return []
