@@ -90,7 +90,8 @@ global_check_period: 10      # [cycles]
 
 # tf.
 transform_tolerance: 0.1     # map -> odom is stamped this far ahead [s] (amcl's convention)
-tf_publish_rate: 20.0        # map -> odom republish rate [Hz]
+tf_publish_rate: 20.0        # map -> odom republish rate [Hz] (never twice with one stamp: no
+                             # TF_REPEATED_DATA when sim time jumps by more than the period)
 tf_buffer_duration: 60.0     # [s]
 diagnostics_period: 1.0      # [s]
 initial_std_xy: 0.1          # std of an initial pose given by parameters [m]
