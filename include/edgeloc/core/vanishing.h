@@ -35,16 +35,38 @@ struct ManhattanFrame {
   double score = 0;                       ///< RANSAC score of the winning hypothesis
   /// Covariance of a small rotation w (R_true = exp([w]x) R, camera frame) [rad^2].
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+  /// The three vanishing directions, same order as R, each refined on its own inliers when
+  /// ManhattanFrameOptions::refine_each_direction is set (unit columns, not exactly orthogonal:
+  /// real buildings and lenses are not); equal to R otherwise.
+  Eigen::Matrix3d directions = Eigen::Matrix3d::Identity();
 };
 
 struct ManhattanFrameOptions {
-  int ransac_iterations = 3000;  ///< hypotheses (segment triplets), > 0
+  int ransac_iterations = 1000;  ///< hypotheses (segment triplets), > 0
   double inlier_tolerance =
       0.035;  ///< angle of a segment to its vanishing point [rad] (2 deg), > 0
   double refine_tolerance = 0.026;  ///< inlier angle during refinement [rad] (1.5 deg), > 0
   int refine_iterations = 10;       ///< Gauss-Newton iterations, >= 0
   double line_noise_px = 0.5;       ///< end-point noise of a 30 px segment [px], > 0
   unsigned seed = 1;                ///< random seed (results are reproducible)
+  /// After the orthogonal refinement, refine each direction on its own inlier segments (same
+  /// end-point residuals, Huber, 2 degrees of freedom each) into ManhattanFrame::directions;
+  /// R stays the orthogonal frame. York Urban, tuned on the even half, held out on the odd one:
+  /// docs/perception.md.
+  bool refine_each_direction = true;
+  /// Weight each segment's residual by its contrast as well as its length (end-point noise
+  /// scaled by sqrt(contrast_ref / contrast), contrast_ref = 30 grey levels, in both the
+  /// orthogonal and the per-direction refinement).
+  bool weight_by_contrast = false;
+  /// refine_each_direction: each direction is held to the orthogonal frame's by a prior of this
+  /// standard deviation [rad], > 0 (a direction with few lines stays near the frame).
+  double direction_prior_sigma = 0.05;
+  /// refine_each_direction: each segment's squared angle to its vanishing point weighs as its
+  /// length to this power, in [0, 3]; 3 is the end-point noise model of the orthogonal
+  /// refinement (end-point noise independent of the length).
+  double direction_length_exponent = 1.0;
+  /// refine_each_direction: inlier angle of a segment to its direction [rad], > 0.
+  double direction_tolerance = 0.0175;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
@@ -75,6 +97,11 @@ struct HeadingOptions {
   double heading_std_floor = 0.002;      ///< added to the statistical std (model error) [rad]
   double line_noise_px = 0.5;            ///< see ManhattanFrameOptions [px], > 0
   int refine_iterations = 6;             ///< >= 0
+  /// The heading from the along direction refined on its own lines (the non-orthogonal final
+  /// step of ManhattanFrameOptions::refine_each_direction, 1 deg gate, length-weighted, 0.05 rad
+  /// prior towards the frame) instead of the orthogonal frame's. Off: the simulator's figures and
+  /// the localizer were measured without it (docs/perception.md).
+  bool refine_along_alone = false;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
