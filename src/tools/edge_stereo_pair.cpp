@@ -109,7 +109,9 @@ int main(int argc, char** argv) {
     if (repeat < 1 || repeat > 10000) throw std::invalid_argument("--repeat must be 1 to 10000");
     opt.validate();
   } catch (const std::exception& e) {
-    std::cerr << "edge_stereo_pair: " << e.what() << "\n" << kHelp;
+    const std::string m = e.what();
+    std::cerr << "edge_stereo_pair: " << m
+              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
     return 2;
   }
   cv::setNumThreads(1);  // the step's cost on one core, as the benchmark measures it

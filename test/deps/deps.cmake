@@ -10,4 +10,4 @@ endforeach()
 # run_tests.py runs the COMMAND through the shell: one string.
 catkin_run_tests_target(deps check deps-check.xml
   COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/deps/deps_check.py --src ${CMAKE_CURRENT_SOURCE_DIR} --bin ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME} --evo-venv ${CMAKE_BINARY_DIR}/evo-venv --xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/deps-check.xml"
-  DEPENDENCIES ${_deps_tools} bench_integrity)
+  DEPENDENCIES ${_deps_tools} bench_integrity edge_stereo_pair)
