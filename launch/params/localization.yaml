@@ -1,6 +1,7 @@
 # Localization nodelet (src/nodelets/localization_nodelet.cpp, core: include/edgeloc/core/localizer.h).
 # Every key is optional; the values here are the defaults. Units: m, rad, s.
 # map_file, frames and the initial pose come from the launch file's arguments.
+# Read once at start: not live-tunable yet (docs/live_tuning.md says why).
 
 # Score (thesis eq. 1, 2, 6).
 sigma_global: 0.05           # Gaussian of a global map vertical edge [m]
@@ -92,7 +93,8 @@ global_check_period: 10      # [cycles]
 
 # tf.
 transform_tolerance: 0.1     # map -> odom is stamped this far ahead [s] (amcl's convention)
-tf_publish_rate: 20.0        # map -> odom republish rate [Hz]
+tf_publish_rate: 20.0        # map -> odom republish rate [Hz] (never twice with one stamp: no
+                             # TF_REPEATED_DATA when sim time jumps by more than the period)
 tf_buffer_duration: 60.0     # [s]
 diagnostics_period: 1.0      # [s]
 initial_std_xy: 0.1          # std of an initial pose given by parameters [m]
