@@ -60,11 +60,12 @@ if(TARGET simulate)
     label:=unknown_start_sweep settle_time:=0.0
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_unknown_start_sweep)
   # The kidnapping (maps/mmw4f/scenarios/kidnap.yaml): carried 2 m along the corridor without
-  # odometry at t = 36 s, from an unknown start. Poses in [36 s, 38 s) are excused; every pose
-  # after that must be right again (the localizer needs 1.4 s offline: ambiguous, with a covering
-  # covariance, from 0.4 s; see docs/localization.md).
+  # odometry at t = 36 s, from an unknown start. Poses in [36 s, 39 s) are excused; every pose
+  # after that must be right again (the localizer needs 1.8 s offline: ambiguous, with a covering
+  # covariance, from 0.4 s; the switch must survive a map error, which takes a few views; the live
+  # stack may drop frames: 3 s; see docs/localization.md).
   add_rostest(test/rostest/stack_global.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_kidnap.bag
-    label:=kidnap excuse_start:=36.0 excuse_duration:=2.0
+    label:=kidnap excuse_start:=36.0 excuse_duration:=3.0
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_kidnap)
   # The demo's 23 m hallway out and back with three people, odometry drifting 1.2 m: every pose
   # within 8 cm and 2 deg (issue targets) and its covariance.
@@ -109,7 +110,7 @@ if(TARGET simulate)
   # The second site (L-shaped office corridor with a person), known start.
   edgeloc_offline_test(office_short office_l_short --map ${src}/maps/office_l/map.yaml
     --initial 1.0,0.9,0 -- --min-poses 20)
-  edgeloc_offline_test(kidnap mmw4f_kidnap -- --settle-time 8 --excuse-start 36 --excuse-duration 2
+  edgeloc_offline_test(kidnap mmw4f_kidnap -- --settle-time 8 --excuse-start 36 --excuse-duration 3
     --max-position-error 0.15 --max-heading-error 0.05 --min-poses 10)
   # The hallway with people on two surveyed maps (seed 2 is the one where a look-alike place 3 m
   # ahead explains the views better for 2 s): every pose within 15 cm and its covariance.
