@@ -35,6 +35,13 @@ void MapFuser::reset() {
 }
 
 void MapFuser::addLocalMap(const LocalMap& map, const Pose2& odom_T_base) {
+  // Nothing non-finite gets into the fusion: one inf odometry would poison every map kept.
+  if (!std::isfinite(odom_T_base.x) || !std::isfinite(odom_T_base.y) ||
+      !std::isfinite(odom_T_base.theta) || !std::isfinite(map.stamp))
+    throw std::invalid_argument(
+        "MapFuser::addLocalMap: odometry or stamp not finite (odom_T_base " +
+        std::to_string(odom_T_base.x) + ", " + std::to_string(odom_T_base.y) + ", " +
+        std::to_string(odom_T_base.theta) + "): local map refused, check the odometry driver's tf");
   if (!maps_.empty() && map.stamp < maps_.back().map.stamp)
     throw std::invalid_argument("MapFuser::addLocalMap: local map stamp " +
                                 std::to_string(map.stamp) + " is older than the newest kept (" +

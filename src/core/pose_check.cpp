@@ -18,6 +18,8 @@ void PoseCheckOptions::validate() const {
   if (settle_time < 0) throw std::invalid_argument("settle_time must be >= 0");
   if (excuse_start < 0 || excuse_duration < 0)
     throw std::invalid_argument("excuse_start and excuse_duration must be >= 0 [s]");
+  if (!(confident_sigma >= 0) || !(max_confident_error > 0))
+    throw std::invalid_argument("confident_sigma must be >= 0 and max_confident_error > 0 [m]");
 }
 
 std::string covarianceProblem(const Eigen::Matrix3d& cov) {
@@ -115,9 +117,20 @@ PoseCheckResult PoseChecker::check() const {
       note(buf);
       continue;
     }
-    if (e.t - t0 < o_.settle_time) continue;
     Pose2 truth;
     if (!truthAt(e.t, &truth)) continue;
+    if (o_.confident_sigma > 0) {
+      const double sxy = std::sqrt(std::max(e.cov(0, 0), e.cov(1, 1)));
+      const double pe = (e.p.translation() - truth.translation()).norm();
+      if (sxy < o_.confident_sigma && pe > o_.max_confident_error) {
+        ++r.confident_failures;  // never excused: a tight covariance on a wrong pose
+        std::snprintf(buf, sizeof buf,
+                      "t=%.2f: confidently wrong: %.3f m off with sigma %.3f m (< %.3f m)", e.t, pe,
+                      sxy, o_.confident_sigma);
+        note(buf);
+      }
+    }
+    if (e.t - t0 < o_.settle_time) continue;
     const double since_truth = e.t - truth0;
     if (since_truth >= o_.excuse_start && since_truth < o_.excuse_start + o_.excuse_duration) {
       ++r.excused;

@@ -2,6 +2,9 @@
 // covariance-weighted averaging, unpaired points added, unseen points dropped.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "edgeloc/core/fusion.h"
 
 using namespace edgeloc;
@@ -123,4 +126,26 @@ TEST(Fusion, ValidateNamesField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("max_travel"), std::string::npos);
   }
+}
+
+// Issue 13: an odometry tf with y = inf must not get into the fusion (it poisoned every map
+// kept, so the mature maps carried non-finite points until the maps aged out).
+TEST(Fusion, NonFiniteOdometryIsRefusedAndTheFusionStaysFinite) {
+  MapFuserOptions o;
+  o.min_observations = 1;
+  MapFuser f(o);
+  const double inf = std::numeric_limits<double>::infinity();
+  f.addLocalMap(lm(0.0, {pt(2.0, 0.5)}), Pose2(0.0, 0.0, 0.0));
+  try {
+    f.addLocalMap(lm(0.1, {pt(2.0, 0.5)}), Pose2(0.01, inf, 0.0));
+    FAIL() << "inf odometry accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(f.addLocalMap(lm(0.2, {}), Pose2(std::nan(""), 0.0, 0.0)), std::invalid_argument);
+  f.addLocalMap(lm(0.3, {pt(1.98, 0.5)}), Pose2(0.02, 0.0, 0.0));
+  const MatureMap m = f.mature();
+  EXPECT_EQ(m.maps_merged, 2u);
+  for (const auto& p : m.points) EXPECT_TRUE(p.p.allFinite() && p.cov.allFinite());
+  EXPECT_TRUE(std::isfinite(m.distance_travelled));
 }

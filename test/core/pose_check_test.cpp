@@ -173,3 +173,28 @@ TEST(PoseCheck, NonFiniteTruthFails) {
   EXPECT_EQ(r.position_failures, 0u);  // the NaN sample is not interpolated into the others
   EXPECT_FALSE(r.ok(o));
 }
+
+// Issue 13's late-start target: a pose far off with a tight sigma is a failure even inside the
+// settle time and the excused window; the same error with a covering sigma is not.
+TEST(PoseCheck, ConfidentlyWrongPoseFailsEvenWhenSettlingOrExcused) {
+  PoseCheckOptions o;
+  o.settle_time = 100.0;  // nothing is checked the usual way
+  o.excuse_start = 0.0;
+  o.excuse_duration = 100.0;
+  o.min_poses = 0;
+  o.confident_sigma = 0.3;
+  o.max_confident_error = 0.3;
+  auto r = makeRun(o, 3.1, 0.026).check();  // the issue's 3.1 m off with sigma 2.6 cm
+  EXPECT_EQ(r.confident_failures, 1u);
+  EXPECT_FALSE(r.ok(o));
+  ASSERT_FALSE(r.messages.empty());
+  EXPECT_NE(r.messages[0].find("confidently wrong"), std::string::npos) << r.messages[0];
+  r = makeRun(o, 3.1, 1.5).check();  // covering sigma: honest
+  EXPECT_EQ(r.confident_failures, 0u);
+  EXPECT_TRUE(r.ok(o));
+  o.confident_sigma = 0.0;  // off by default
+  EXPECT_EQ(makeRun(o, 3.1, 0.026).check().confident_failures, 0u);
+  o.max_confident_error = 0.0;
+  o.confident_sigma = 0.3;
+  EXPECT_THROW(PoseChecker{o}, std::invalid_argument);
+}

@@ -24,6 +24,12 @@ struct PoseCheckOptions {
   double excuse_start = 0.0;
   double excuse_duration = 0.0;
   unsigned min_poses = 3;  ///< fewer checked poses than this is a failure
+  /// A confidently wrong pose: position sigma (largest of the x, y covariance) under
+  /// confident_sigma [m] and more than max_confident_error [m] from ground truth. Checked for
+  /// every pose with ground truth, also in the settle time and the excused window (issue 13's
+  /// late-start target: no pose 0.3 m off with a sigma under 0.3 m). 0: not checked.
+  double confident_sigma = 0.0;
+  double max_confident_error = 0.3;
   void validate() const;
 };
 
@@ -33,6 +39,7 @@ struct PoseCheckResult {
   unsigned position_failures = 0;
   unsigned heading_failures = 0;
   unsigned covariance_failures = 0;
+  unsigned confident_failures = 0;  ///< confidently wrong poses (PoseCheckOptions)
   /// Estimates with a non-finite position or heading, or a covariance that is non-finite, not
   /// symmetric or not positive definite. Always checked (also in the settle time, the excused
   /// window and outside the truth's span): such a pose must never be published.
@@ -44,7 +51,8 @@ struct PoseCheckResult {
   std::vector<std::string> messages;  ///< one line per failing pose (first 20)
   bool ok(const PoseCheckOptions& o) const {
     return checked >= o.min_poses && position_failures == 0 && heading_failures == 0 &&
-           covariance_failures == 0 && invalid_estimates == 0 && invalid_truth == 0;
+           covariance_failures == 0 && confident_failures == 0 && invalid_estimates == 0 &&
+           invalid_truth == 0;
   }
 };
 
