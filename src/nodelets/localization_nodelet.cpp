@@ -27,6 +27,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "edgeloc/core/initial_pose.h"
 #include "edgeloc/core/localizer.h"
 #include "edgeloc/core/map_source.h"
 #include "edgeloc/core/wall_grid.h"
@@ -68,6 +69,12 @@ class LocalizationNodelet : public nodelet::Nodelet {
     p.get("initial_yaw", iyaw);
     p.get("initial_std_xy", istd_xy);
     p.get("initial_std_yaw", istd_yaw);
+    // An initial pose whose odometry is missing at its time is widened by what the robot may
+    // have driven in the gap, or refused above initial_pose_max_std (core/initial_pose.h).
+    p.get("initial_pose_max_speed", anchor_.max_speed);
+    p.get("initial_pose_max_yaw_rate", anchor_.max_yaw_rate);
+    p.get("initial_pose_max_std", anchor_.max_std_xy);
+    anchor_.validate();
     double tf_buffer = 60.0;
     p.get("tf_buffer_duration", tf_buffer);
     if (map_file_.empty())
@@ -77,20 +84,22 @@ class LocalizationNodelet : public nodelet::Nodelet {
       throw std::invalid_argument("~transform_tolerance must be >= 0 [s]");
     p.finish();
 
-    map_ = loadMapSource(map_file_);  // throws a message naming the file and key
+    // Throws a message naming the file and key; the configured size bound, not the default.
+    map_ = loadMapSource(map_file_, o.score.max_building_size);
     localizer_ = std::make_unique<Localizer>(map_, o);
     NODELET_INFO_STREAM("localization: global map " << map_file_ << ": " << map_.edges.size()
                                                     << " vertical edges, " << map_.walls.size()
                                                     << " walls");
     if (initial_known) {
-      // The pose holds where the robot stood when the stack started: it is applied with the
-      // first odometry seen (the tf timer looks for it), so that motion before the first mature
-      // map (cameras that start late while the robot drives) is not lost.
+      // The pose holds where the robot stood when the stack started (the first clock time the
+      // tf timer sees): it is tied to the odometry of that time (resolveParamInitialPose), so
+      // that motion before the first mature map (cameras that start late while the robot
+      // drives) is not lost, and widened or refused when the odometry tf starts later.
       Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
       cov(0, 0) = cov(1, 1) = istd_xy * istd_xy;
       cov(2, 2) = istd_yaw * istd_yaw;
       const Pose2 p0(ix, iy, iyaw);
-      localizer_->setInitialPose(p0, cov);  // validates it (throws on NaN)
+      localizer_->setInitialPose(p0, cov);  // validates it (throws on NaN); replaced below
       param_initial_pending_ = true;
       param_initial_pose_ = p0;
       param_initial_cov_ = cov;
@@ -188,15 +197,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
   void onMatureMap(const edgeloc::MatureLocalMap::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex_);
     const double t = m->header.stamp.toSec();
-    if (t + 1.0 < last_stamp_) {
-      NODELET_WARN_STREAM("localization: time jumped back by " << last_stamp_ - t
-                                                               << " s (bag restarted?): tf "
-                                                                  "buffer cleared, searching "
-                                                                  "globally");
-      tf_->clear();
-      localizer_->requestGlobalLocalization();
-      path_.poses.clear();
-    }
+    if (t + 1.0 < last_stamp_) onTimeJump(last_stamp_ - t, "mature map stamps");
     last_stamp_ = t;
     Pose2 odom_T_base;
     try {
@@ -207,9 +208,12 @@ class LocalizationNodelet : public nodelet::Nodelet {
       return;
     }
     if (param_initial_pending_) {
-      param_initial_pending_ = false;
-      if (first_odom_known_)
-        localizer_->setInitialPose(param_initial_pose_, param_initial_cov_, first_odom_);
+      resolveParamInitialPose(ros::Time::now());
+      if (param_initial_pending_) {
+        problems_.report("initial", "waiting for the odometry tf " + odom_frame_ + " -> " +
+                                        base_frame_ + " at the initial pose's time: cycle skipped");
+        return;
+      }
     }
     if (!std::isfinite(odom_T_base.x) || !std::isfinite(odom_T_base.y) ||
         !std::isfinite(odom_T_base.theta)) {
@@ -264,17 +268,62 @@ class LocalizationNodelet : public nodelet::Nodelet {
     broadcaster_.sendTransform(t);
   }
 
+  // The clock went back (a looped bag, a restarted simulation): odometry, tf and the old
+  // correction belong to another time line. Forget them and search globally; map -> odom is not
+  // broadcast again until a new pose is committed.
+  void onTimeJump(double seconds, const char* seen_in) {
+    NODELET_WARN_STREAM("localization: time jumped back by "
+                        << seconds << " s (in the " << seen_in
+                        << "; bag looped or restarted?): tf buffer cleared, map -> odom withdrawn, "
+                           "searching globally");
+    tf_->clear();
+    localizer_->requestGlobalLocalization();
+    path_.poses.clear();
+    have_correction_ = false;
+    last_state_ = LocalizerState::GlobalSearch;
+    param_initial_pending_ = false;  // it held at a time of the old time line
+    last_stamp_ = 0.0;
+  }
+
+  // Ties the initial pose from the parameters to the odometry at its time (the first clock
+  // time seen); when the odometry tf starts later, to the first odometry, widened by the gap or
+  // refused (anchorInitialPose). Waits while no odometry at or after that time is known.
+  void resolveParamInitialPose(const ros::Time& now) {
+    if (!param_initial_pending_) return;
+    if (param_initial_time_.isZero()) {
+      if (now.isZero()) return;  // sim time: no /clock yet
+      param_initial_time_ = now;
+    }
+    geometry_msgs::TransformStamped odom;
+    try {
+      odom = tf_->lookupTransform(odom_frame_, base_frame_, param_initial_time_);
+    } catch (const tf2::TransformException&) {
+      try {
+        odom = tf_->lookupTransform(odom_frame_, base_frame_, ros::Time(0));
+      } catch (const tf2::TransformException&) {
+        return;  // no odometry yet
+      }
+      if (odom.header.stamp < param_initial_time_) return;  // not yet at the pose's time
+    }
+    param_initial_pending_ = false;
+    const InitialPoseAnchor a = anchorInitialPose(
+        param_initial_pose_, param_initial_cov_, param_initial_time_.toSec(),
+        ros_conv::pose2FromTransform(odom.transform), odom.header.stamp.toSec(), anchor_,
+        "the initial pose from the parameters (initial_x, initial_y, initial_yaw)");
+    if (!a.message.empty()) NODELET_WARN_STREAM("localization: " << a.message);
+    if (a.accepted)
+      localizer_->setInitialPose(a.pose, a.covariance, a.odom);
+    else
+      localizer_->requestGlobalLocalization();
+  }
+
   void onTfTimer(const ros::TimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (param_initial_pending_ && !first_odom_known_) {
-      try {
-        first_odom_ = ros_conv::pose2FromTransform(
-            tf_->lookupTransform(odom_frame_, base_frame_, ros::Time(0)).transform);
-        first_odom_known_ = std::isfinite(first_odom_.x) && std::isfinite(first_odom_.y) &&
-                            std::isfinite(first_odom_.theta);
-      } catch (const tf2::TransformException&) {
-      }
-    }
+    const ros::Time now = ros::Time::now();
+    if (!last_timer_time_.isZero() && now + ros::Duration(1.0) < last_timer_time_)
+      onTimeJump((last_timer_time_ - now).toSec(), "clock");
+    last_timer_time_ = now;
+    resolveParamInitialPose(now);
     // While lost or searching the last correction is no longer vouched for: it is not
     // re-broadcast as if valid (the diagnostics say why).
     const bool valid =
@@ -293,19 +342,44 @@ class LocalizationNodelet : public nodelet::Nodelet {
     const Pose2 pose = ros_conv::pose2FromPose(m->pose.pose);
     Eigen::Matrix3d cov = ros_conv::planarCovariance(m->pose);
     if (cov.isZero()) cov.diagonal() << 0.25 * 0.25, 0.25 * 0.25, 0.1 * 0.1;
+    // Tied to the odometry of the pose's own stamp (now when the stamp is 0), or the latest
+    // odometry widened by the gap (anchorInitialPose).
+    const ros::Time at = m->header.stamp.isZero() ? ros::Time::now() : m->header.stamp;
+    geometry_msgs::TransformStamped odom;
+    bool have_odom = true;
     try {
+      odom = tf_->lookupTransform(odom_frame_, base_frame_, at);
+    } catch (const tf2::TransformException&) {
       try {
-        const Pose2 odom = ros_conv::pose2FromTransform(
-            tf_->lookupTransform(odom_frame_, base_frame_, ros::Time(0)).transform);
-        localizer_->setInitialPose(pose, cov, odom);
+        odom = tf_->lookupTransform(odom_frame_, base_frame_, ros::Time(0));
+        // A stamp a little ahead of the latest odometry (rviz stamps with now): the same time.
+        if (odom.header.stamp < at && (at - odom.header.stamp).toSec() < 0.5)
+          odom.header.stamp = at;
       } catch (const tf2::TransformException&) {
-        localizer_->setInitialPose(pose, cov);
+        have_odom = false;
+      }
+    }
+    try {
+      if (have_odom) {
+        const InitialPoseAnchor a = anchorInitialPose(
+            pose, cov, at.toSec(), ros_conv::pose2FromTransform(odom.transform),
+            odom.header.stamp.toSec(), anchor_, "the initial pose on /initialpose");
+        if (!a.accepted) {
+          NODELET_WARN_STREAM("localization: " << a.message
+                                               << " (check the /initialpose publisher)");
+          return;
+        }
+        if (!a.message.empty()) NODELET_WARN_STREAM("localization: " << a.message);
+        localizer_->setInitialPose(a.pose, a.covariance, a.odom);
+      } else {
+        localizer_->setInitialPose(pose, cov);  // no odometry yet: held until it comes
       }
     } catch (const std::invalid_argument& e) {
       NODELET_WARN_STREAM("localization: initial pose refused: "
                           << e.what() << " (check the /initialpose publisher)");
       return;
     }
+    param_initial_pending_ = false;  // the newer pose wins
     NODELET_INFO("localization: initial pose (%.2f, %.2f, %.1f deg) set", pose.x, pose.y,
                  rad2deg(pose.theta));
   }
@@ -429,9 +503,11 @@ class LocalizationNodelet : public nodelet::Nodelet {
   ros::WallTimer diag_timer_;
   nav_msgs::Path path_;
   bool have_correction_ = false;
-  // The initial pose from parameters, applied with the first odometry seen.
-  bool param_initial_pending_ = false, first_odom_known_ = false;
-  Pose2 param_initial_pose_, first_odom_;
+  // The initial pose from parameters, tied to the odometry of the first clock time seen.
+  bool param_initial_pending_ = false;
+  ros::Time param_initial_time_, last_timer_time_;
+  InitialPoseAnchorOptions anchor_;
+  Pose2 param_initial_pose_;
   Eigen::Matrix3d param_initial_cov_ = Eigen::Matrix3d::Identity();
   Pose2 map_to_odom_;
   ros::WallTime last_correction_wall_;

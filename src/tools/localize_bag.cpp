@@ -278,7 +278,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "localize_bag: warning: unknown parameter %s/%s ignored\n",
                      p->where().c_str(), k.c_str());
     }
-    const GlobalMap map = loadMapSource(a.map);
+    const GlobalMap map = loadMapSource(a.map, lo.score.max_building_size);
     if (a.initial) {
       const Eigen::Vector4d b = map.bounds();
       const double margin = 5.0;

@@ -562,6 +562,34 @@ def main():
     cases.append(Case("cp_xml_on_read_error", cp(J("nothing.bag"), "--xml", J("cp_missing.xml")),
                       ["nothing.bag"], check=xml_written))
 
+    # --- the configured building size reaches the map loader ------------------------------
+    # A 600 m map (the office plus one far edge) with max_building_size 1000 in the parameters
+    # loads; with the loader's default bound (500 m) it was refused although configured larger.
+    def params_with(name, size):
+        d = J(name)
+        shutil.copytree(params, d)
+        with open(os.path.join(d, "localization.yaml")) as f:
+            txt = f.read()
+        txt = re.sub(r"(?m)^max_building_size:.*$", f"max_building_size: {size}", txt)
+        with open(os.path.join(d, "localization.yaml"), "w") as f:
+            f.write(txt)
+        return d
+    with open(mp) as f:
+        big = f.read().replace("edges:\n", "edges:\n  - {p: [600, 3], source: far_test_edge}\n", 1)
+    with open(J("map_600m.yaml"), "w") as f:
+        f.write(big)
+    big_args = ["--map", J("map_600m.yaml"), "--calib", calib, "--params",
+                params_with("params_size_1000", 1000.0), "--quiet"]
+    cases.append(lb("lb_max_building_size_reaches_map_loader", base_bag, [],
+                    extra=["--initial", "1.0,1.0,0"], rc="ok", args=big_args,
+                    check=lambda o, e, r: "largest building" in o + e and
+                    "a 600 m map was refused with max_building_size 1000" or None))
+    small_args = ["--map", mp, "--calib", calib, "--params", params_with("params_size_10", 10.0),
+                  "--quiet"]
+    cases.append(lb("lb_map_beyond_max_building_size", base_bag,
+                    ["map.yaml", "largest building accepted (10 m", "max_building_size"],
+                    extra=["--initial", "1.0,1.0,0"], args=small_args))
+
     ev = lambda *x: [tool("evaluate")] + list(x) + ["--json"]  # noqa: E731
     cases.append(Case("ev_nan_estimate", ev("--bag", J("res_nan_x.bag")),
                       ["invalid estimate", "non-finite position"], json_mode=True,

@@ -85,6 +85,10 @@ if(TARGET simulate)
     initial_y:=0.9 check_perception:=false
     DEPENDENCIES ${deps} edgeloc_bag_office_l_short)
 
+  # The Localization nodelet passes max_building_size to its map loader: a 600 m map loads
+  # with max_building_size 1000 (no bag; a few seconds).
+  add_rostest(test/rostest/map_size.test DEPENDENCIES edgeloc_nodelets)
+
   # The offline runner (localize_bag, the nodelets' core objects) on the same bags, checked by
   # check_poses: the same PoseChecker as the rostests.
   set(EDGELOC_BIN ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
