@@ -3,14 +3,25 @@
 // pose against ground truth and against 3 sigma of its own covariance (edgeloc::PoseChecker,
 // the same checker the offline runner's test uses), and that map -> base_link is on tf.
 // Waits on wall time: sim time stands still until /clock arrives.
+// Live faults (issue 13): every map -> odom on /tf must be finite; with confident_sigma > 0 no
+// pose may be more than max_confident_error off with a sigma under confident_sigma (settle time
+// included); with expect_time_jumps > 0 (a looped bag), the poses after the jump back are checked
+// by a second checker of their own, at least min_poses of them must come (the stack
+// relocalized), and no map -> odom of the new time line may be broadcast before the first pose
+// of the new time line (the old correction is not re-broadcast as if valid).
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <algorithm>
+#include <cmath>
+#include <memory>
 #include <mutex>
+#include <vector>
 
 #include "edgeloc/core/pose_check.h"
 #include "edgeloc/ros/conversions.h"
@@ -20,11 +31,20 @@ namespace {
 struct Collected {
   std::mutex m;
   edgeloc::PoseChecker* checker = nullptr;
-  unsigned truth = 0, poses = 0;
+  edgeloc::PoseCheckOptions after_opts;
+  std::unique_ptr<edgeloc::PoseChecker> after_jump;  ///< poses after the first jump back
+  unsigned truth = 0, poses = 0, poses_after_jump = 0, jumps = 0, nonfinite_tf = 0;
   ros::WallTime last_truth;
+  double last_truth_stamp = 0.0, max_truth_stamp = 0.0, jump_stamp = 0.0;
+  double first_new_pose_stamp = -1.0;  ///< first pose of the new time line
+  std::vector<double> new_line_tf;     ///< stamps of map -> odom of the new time line
+  std::string nonfinite_example;
 };
 
 Collected g;
+// A stamp this much [s] before the latest ground truth belongs to the looped pass (the bag is
+// longer than this; the stack never lags this far).
+constexpr double kNewLine = 5.0;
 
 }  // namespace
 
@@ -32,7 +52,9 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
   ros::NodeHandle nh, pnh("~");
   edgeloc::PoseCheckOptions o;
   double timeout = 240.0, idle = 4.0;
-  int min_poses = 10;
+  int min_poses = 10, expect_jumps = 0;
+  double after_jump = 20.0;
+  std::string map_frame = "map", odom_frame = "odom";
   pnh.param("max_position_error", o.max_position_error, o.max_position_error);
   pnh.param("max_heading_error", o.max_heading_error, o.max_heading_error);
   pnh.param("sigma_factor", o.sigma_factor, o.sigma_factor);
@@ -43,9 +65,16 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
   pnh.param("min_poses", min_poses, min_poses);
   pnh.param("timeout", timeout, timeout);
   pnh.param("idle_end", idle, idle);
+  pnh.param("confident_sigma", o.confident_sigma, o.confident_sigma);
+  pnh.param("max_confident_error", o.max_confident_error, o.max_confident_error);
+  pnh.param("expect_time_jumps", expect_jumps, expect_jumps);
+  pnh.param("after_jump_duration", after_jump, after_jump);
+  pnh.param("map_frame", map_frame, map_frame);
+  pnh.param("odom_frame", odom_frame, odom_frame);
   o.min_poses = static_cast<unsigned>(min_poses);
   edgeloc::PoseChecker checker(o);
   g.checker = &checker;
+  g.after_opts = o;
 
   tf2_ros::Buffer tf(ros::Duration(60));
   tf2_ros::TransformListener listener(tf);
@@ -54,9 +83,41 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
       boost::function<void(const geometry_msgs::PoseStamped::ConstPtr&)>(
           [](const geometry_msgs::PoseStamped::ConstPtr& m) {
             std::lock_guard<std::mutex> l(g.m);
-            g.checker->addTruth(m->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(m->pose));
+            const double t = m->header.stamp.toSec();
+            const edgeloc::Pose2 p = edgeloc::ros_conv::pose2FromPose(m->pose);
+            if (g.truth > 0 && t + 1.0 < g.last_truth_stamp) {  // the bag looped
+              if (++g.jumps == 1) {
+                g.after_jump = std::make_unique<edgeloc::PoseChecker>(g.after_opts);
+                g.jump_stamp = t;
+              }
+            }
+            g.checker->addTruth(t, p);
+            if (g.after_jump) g.after_jump->addTruth(t, p);
+            g.last_truth_stamp = t;
+            g.max_truth_stamp = std::max(g.max_truth_stamp, t);
             ++g.truth;
             g.last_truth = ros::WallTime::now();
+          }));
+  ros::Subscriber tf_sub = nh.subscribe<tf2_msgs::TFMessage>(
+      "/tf", 200,
+      boost::function<void(const tf2_msgs::TFMessage::ConstPtr&)>(
+          [&](const tf2_msgs::TFMessage::ConstPtr& m) {
+            std::lock_guard<std::mutex> l(g.m);
+            for (const auto& t : m->transforms) {
+              if (t.header.frame_id != map_frame || t.child_frame_id != odom_frame) continue;
+              const auto& v = t.transform.translation;
+              const auto& q = t.transform.rotation;
+              if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) ||
+                  !std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) ||
+                  !std::isfinite(q.w)) {
+                if (g.nonfinite_tf++ == 0)
+                  g.nonfinite_example = "at t=" + std::to_string(t.header.stamp.toSec()) + ": (" +
+                                        std::to_string(v.x) + ", " + std::to_string(v.y) + ")";
+              }
+              // A map -> odom of the new time line (a stamp well before the latest truth).
+              if (g.jumps > 0 && t.header.stamp.toSec() + kNewLine < g.max_truth_stamp)
+                g.new_line_tf.push_back(t.header.stamp.toSec());
+            }
           }));
   bool tf_ok = false;
   std::string tf_error = "never looked up";
@@ -66,8 +127,15 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
           [&](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
             const Eigen::Matrix3d cov = edgeloc::ros_conv::planarCovariance(m->pose);
             std::lock_guard<std::mutex> l(g.m);
-            g.checker->addEstimate(m->header.stamp.toSec(),
-                                   edgeloc::ros_conv::pose2FromPose(m->pose.pose), cov);
+            const double t = m->header.stamp.toSec();
+            const edgeloc::Pose2 p = edgeloc::ros_conv::pose2FromPose(m->pose.pose);
+            if (g.after_jump && t + kNewLine < g.max_truth_stamp) {  // of the new time line
+              g.after_jump->addEstimate(t, p, cov);
+              ++g.poses_after_jump;
+              if (g.first_new_pose_stamp < 0) g.first_new_pose_stamp = t;
+            } else {
+              g.checker->addEstimate(t, p, cov);
+            }
             ++g.poses;
             try {
               tf.lookupTransform("map", "base_link", ros::Time(0));
@@ -84,6 +152,9 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
     ros::WallDuration(0.2).sleep();
     std::lock_guard<std::mutex> l(g.m);
     if (g.truth > 0 && (ros::WallTime::now() - g.last_truth).toSec() > idle) break;  // bag ended
+    if (expect_jumps > 0 && static_cast<int>(g.jumps) >= expect_jumps &&
+        g.last_truth_stamp - g.jump_stamp >= after_jump)
+      break;  // enough of the looped pass
   }
   spinner.stop();
   std::lock_guard<std::mutex> l(g.m);
@@ -99,6 +170,33 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
       r.covariance_failures);
   for (const auto& s : r.messages) ADD_FAILURE() << s;
   EXPECT_TRUE(r.ok(o));
+  if (o.confident_sigma > 0)
+    std::printf("pose check: %u confidently wrong (sigma < %.2f m, error > %.2f m)\n",
+                r.confident_failures, o.confident_sigma, o.max_confident_error);
+  EXPECT_EQ(g.nonfinite_tf, 0u) << "non-finite " << map_frame << " -> " << odom_frame << " on /tf "
+                                << g.nonfinite_example;
+  if (expect_jumps > 0) {
+    ASSERT_GE(static_cast<int>(g.jumps), expect_jumps)
+        << "the ground truth never jumped back: did rosbag play --loop run?";
+    ASSERT_TRUE(g.after_jump);
+    const edgeloc::PoseCheckResult a = g.after_jump->check();
+    std::printf(
+        "pose check after the jump back: %u poses, %u checked, mean %.3f m, max %.3f m, "
+        "failures: position %u heading %u covariance %u confident %u\n",
+        g.poses_after_jump, a.checked, a.mean_position_error, a.max_position_error,
+        a.position_failures, a.heading_failures, a.covariance_failures, a.confident_failures);
+    for (const auto& s : a.messages) ADD_FAILURE() << "after the jump back: " << s;
+    EXPECT_TRUE(a.ok(o)) << "the stack did not relocalize correctly after the bag looped";
+    unsigned early = 0;
+    for (double t : g.new_line_tf)
+      if (g.first_new_pose_stamp < 0 || t < g.first_new_pose_stamp) ++early;
+    std::printf(
+        "after the jump back: %zu map -> odom of the new time line, %u before its first "
+        "pose (t=%.2f)\n",
+        g.new_line_tf.size(), early, g.first_new_pose_stamp);
+    EXPECT_EQ(early, 0u) << "map -> odom was broadcast after the time jump before any new pose: "
+                            "the old correction was re-broadcast as if valid";
+  }
   EXPECT_TRUE(tf_ok) << "map -> base_link was not available on tf: " << tf_error;
 }
 

@@ -85,6 +85,50 @@ if(TARGET simulate)
     initial_y:=0.9 check_perception:=false
     DEPENDENCIES ${deps} edgeloc_bag_office_l_short)
 
+  # Live faults (issue 13): fault bags written at test-build time from the rendered bags by
+  # scripts/fault_bag.py (never committed), replayed through the nodelet stack by
+  # stack_fault.test. Each checks every pose and its covariance, no pose more than 0.3 m off
+  # with a sigma under 0.3 m (also while settling) and no non-finite map -> odom on /tf.
+  set(EDGELOC_FAULT_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fault_bag.py)
+  # edgeloc_fault_bag(<name> <base bag> <fault> [fault_bag.py options...])
+  function(edgeloc_fault_bag name base fault)
+    set(bag ${EDGELOC_TEST_BAGS}/${name}.bag)
+    add_custom_command(OUTPUT ${bag}
+      COMMAND /usr/bin/python3 ${EDGELOC_FAULT_SCRIPT} --in ${EDGELOC_TEST_BAGS}/${base}.bag
+              --out ${bag} --fault ${fault} ${ARGN}
+      DEPENDS ${EDGELOC_FAULT_SCRIPT} ${EDGELOC_TEST_BAGS}/${base}.bag
+      COMMENT "Fault bag ${name} (${fault} on ${base})")
+    add_custom_target(edgeloc_bag_${name} DEPENDS ${bag})
+    add_dependencies(edgeloc_bag_${name} edgeloc_bag_${base})
+    add_dependencies(tests edgeloc_bag_${name})
+  endfunction()
+  # edgeloc_fault_test(<fault>): stack_fault.test picks the fault's settings.
+  function(edgeloc_fault_test fault)
+    add_rostest(test/rostest/stack_fault.test ARGS bag:=${EDGELOC_TEST_BAGS}/fault_${fault}.bag
+      fault:=${fault} DEPENDENCIES ${deps} edgeloc_bag_fault_${fault})
+  endfunction()
+  # Cameras start 20 s after odometry while the robot drives 2.9 m (the issue's 3.1 m off with
+  # sigma 2.6 cm): the launch-parameter pose is tied to the odometry of the stack's start.
+  edgeloc_fault_bag(fault_late_cameras mmw4f_rectangle late_cameras --start 20 --end 34)
+  edgeloc_fault_test(late_cameras)
+  # The odometry tf starts 6 s late while the robot drives 0.8 m: the pose is widened by what
+  # the robot may have driven (anchorInitialPose) and searched for, never applied tight.
+  edgeloc_fault_bag(fault_late_tf mmw4f_short late_tf --start 6)
+  edgeloc_fault_test(late_tf)
+  # odom -> base_link with y = inf for 0.5 s (tf2 takes inf, not NaN).
+  edgeloc_fault_bag(fault_inf_odom mmw4f_short inf_odom --start 8 --duration 0.5)
+  edgeloc_fault_test(inf_odom)
+  # /initialpose with a NaN position, orientation and covariance at 5, 6 and 7 s: refused.
+  edgeloc_fault_bag(fault_nan_initialpose mmw4f_short nan_initialpose --start 5)
+  edgeloc_fault_test(nan_initialpose)
+  # The right camera silent for 4 s, then back.
+  edgeloc_fault_bag(fault_dead_camera mmw4f_short dead_camera --start 8 --duration 4)
+  edgeloc_fault_test(dead_camera)
+  # A looped bag under sim time (rosbag play --loop over the first 25 s of the unknown start):
+  # after the jump back the stack withdraws map -> odom, searches globally and relocalizes.
+  edgeloc_fault_bag(fault_looped mmw4f_unknown_start none --end 25)
+  edgeloc_fault_test(looped)
+
   # The Localization nodelet passes max_building_size to its map loader: a 600 m map loads
   # with max_building_size 1000 (no bag; a few seconds).
   add_rostest(test/rostest/map_size.test DEPENDENCIES edgeloc_nodelets)
