@@ -282,7 +282,8 @@ class LocalizationNodelet : public nodelet::Nodelet {
     have_correction_ = false;
     last_state_ = LocalizerState::GlobalSearch;
     param_initial_pending_ = false;  // it held at a time of the old time line
-    last_stamp_ = 0.0;
+    last_stamp_ = 0.0;               // seen once: by the clock or the mature maps, not both
+    last_timer_time_ = ros::Time::now();
   }
 
   // Ties the initial pose from the parameters to the odometry at its time (the first clock
