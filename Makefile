@@ -41,10 +41,16 @@ FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 600
 BAGS_FROM ?=
 
-.PHONY: test-sanitize fuzz
+.PHONY: test-sanitize fuzz soak
 
 test-sanitize: deps
 	BUILD=$(ASAN_BUILD) JOBS=$(JOBS) BAGS_FROM=$(BAGS_FROM) scripts/test_sanitize.sh
 
 fuzz: deps
 	BUILD=$(FUZZ_BUILD) JOBS=$(JOBS) FUZZ_SECONDS=$(FUZZ_SECONDS) scripts/fuzz.sh $(ARGS)
+
+# The 30-minute soak (issue 13, not part of make test): a looped bag through the nodelet stack,
+# resident memory, threads and fds of the manager recorded (scripts/soak.sh; SOAK_MINUTES=...).
+soak: build
+	$(MAKE) -C $(BUILD) edgeloc_bag_mmw4f_short
+	BUILD=$(BUILD) scripts/soak.sh $(ARGS)
