@@ -64,10 +64,10 @@ if not base or not last:
     sys.exit("soak: too short to measure (needs WARMUP_MINUTES + 10 min)")
 b, l = max(r[1] for r in base), max(r[1] for r in last)
 after = [r for r in rows if r[0] >= warm]
-print(f"soak: {end / 60:.1f} min, {len(rows)} samples; RSS {rows[0][1] / 1024:.1f} MB at start, "
-      f"{b / 1024:.1f} MB after warm-up (max of {warm / 60:.0f}-{warm / 60 + 5:.0f} min), "
-      f"{l / 1024:.1f} MB at the end (max of the last 5 min): growth {(l - b) / 1024:+.2f} MB "
-      f"(limit {limit / 1024:.1f} MB)")
+print(f"soak: {end / 60:.1f} min, {len(rows)} samples; RSS {rows[0][1] / 1024:.1f} MiB at start, "
+      f"{b / 1024:.1f} MiB after warm-up (max of {warm / 60:.0f}-{warm / 60 + 5:.0f} min), "
+      f"{l / 1024:.1f} MiB at the end (max of the last 5 min): growth {(l - b) / 1024:+.2f} MiB "
+      f"(limit {limit / 1024:.1f} MiB)")
 print(f"soak: threads {min(r[2] for r in after)}..{max(r[2] for r in after)}, "
       f"fds {min(r[3] for r in after)}..{max(r[3] for r in after)} after warm-up; "
       f"{poses} poses on /edgeloc/pose in the last minute")
