@@ -99,6 +99,9 @@ if(TARGET simulate)
       DEPENDS ${EDGELOC_FAULT_SCRIPT} ${EDGELOC_TEST_BAGS}/${base}.bag
       COMMENT "Fault bag ${name} (${fault} on ${base})")
     add_custom_target(edgeloc_bag_${name} DEPENDS ${bag})
+    # The base bag's render rule is pulled into this target by DEPENDS too; the target
+    # dependency makes it run once, before (then it is up to date here), and a re-rendered base
+    # bag rewrites the fault bag.
     add_dependencies(edgeloc_bag_${name} edgeloc_bag_${base})
     add_dependencies(tests edgeloc_bag_${name})
   endfunction()
