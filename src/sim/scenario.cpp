@@ -120,7 +120,10 @@ Scenario parse(const YAML::Node& root, const Reader& r) {
   if (root["site"]) sc.site = r.str(root["site"], "site");
   if (root["seed"]) {
     const double s = r.num(root["seed"], "seed");
-    if (s < 0 || s != std::floor(s)) r.fail("seed", "must be a non-negative integer");
+    // Up to 2^53: every such integer is exact in a double and fits uint64_t (a larger one made
+    // the cast undefined: the scenario fuzzer's seed 2e49).
+    if (s < 0 || s != std::floor(s) || s > 9007199254740992.0)
+      r.fail("seed", "must be an integer from 0 to 2^53 (9007199254740992)");
     sc.seed = static_cast<uint64_t>(s);
   }
   if (!root["start"]) r.fail("start", "missing (the true start pose {x, y, theta_deg})");

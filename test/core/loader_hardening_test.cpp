@@ -237,3 +237,19 @@ TEST(LoaderHardening, ScenarioKidnapAfterTheRunIsRefusedByTheLoader) {
     EXPECT_EQ(std::string(e.what()).rfind(path + ": kidnap", 0), 0u) << e.what();
   }
 }
+
+TEST(LoaderHardening, ScenarioSeedBeyondUint64IsRefused) {
+  // scenario_fuzzer (session 5): seed 2e49 was cast to uint64_t unchecked (undefined; UBSan's
+  // float-cast-overflow). Seeds up to 2^53 are exact and accepted, larger ones refused by name.
+  const std::string path =
+      (fs::path(EDGELOC_SOURCE_DIR) / "test/fuzz/regressions/scenario_seed_too_large.yaml")
+          .string();
+  try {
+    sim::loadScenarioYaml(path);
+    FAIL() << "accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": seed: must be an integer from 0 to 2^53", 0),
+              0u)
+        << e.what();
+  }
+}
