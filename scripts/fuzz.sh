@@ -9,6 +9,9 @@ cd "$(dirname "$0")/.."
 BUILD=${BUILD:-build-fuzz}
 JOBS=${JOBS:-$(nproc)}
 FUZZ_SECONDS=${FUZZ_SECONDS:-600}
+# Per-input limit [s]. 10 s flaked at nice 19 on the loaded 2-core machine (a map input that runs
+# in 0.8 s alone timed out inside ASan's free quarantine); a real hang still stops the run.
+FUZZ_TIMEOUT=${FUZZ_TIMEOUT:-30}
 export PATH=/usr/bin:$PATH
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(world map scenario calibration param stereo)
@@ -68,7 +71,7 @@ for t in "${targets[@]}"; do
   echo "fuzz: ${t} for ${FUZZ_SECONDS} s"
   rc=0
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "${BUILD}/fuzz/${t}_fuzzer" -max_total_time="${FUZZ_SECONDS}" -timeout=10 -rss_limit_mb=2048 \
+    "${BUILD}/fuzz/${t}_fuzzer" -max_total_time="${FUZZ_SECONDS}" -timeout="${FUZZ_TIMEOUT}" -rss_limit_mb=2048 \
     -max_len=40000 -print_final_stats=1 -artifact_prefix="${art}/" "${corpus}" "${seeds}/${t}" \
     > "${log}" 2>&1 || rc=$?
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "${log}" | grep -o '[0-9]*$' || true)
