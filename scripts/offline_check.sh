@@ -12,4 +12,16 @@ while [ $# -gt 0 ] && [ "$1" != "--" ]; do loc+=("$1"); shift; done
 mkdir -p "$(dirname "$xml")"
 # localize_bag exits 1 when it wrote no pose; check_poses then says so in the result.
 "$bin/localize_bag" --bag "$in" --out "$out" --quiet "${loc[@]}" || true
+# With --tum-out PREFIX, both TUM files must hold poses (evo reads them; docs/trajectories.md).
+for ((k = 0; k < ${#loc[@]}; ++k)); do
+  if [ "${loc[k]}" = "--tum-out" ]; then
+    for f in "${loc[k+1]}_estimate.tum" "${loc[k+1]}_truth.tum"; do
+      n=$(grep -vc '^#' "$f" 2>/dev/null || true)
+      if [ "${n:-0}" -lt 10 ]; then
+        echo "offline_check: $f: ${n:-no} poses (localize_bag --tum-out)" >&2
+        exit 1
+      fi
+    done
+  fi
+done
 exec "$bin/check_poses" --bag "$out" --name "$name" --xml "$xml" "$@"

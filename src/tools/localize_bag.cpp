@@ -15,6 +15,7 @@
 // of order are skipped; invalid transforms are dropped; no non-finite pose is written. With
 // --json, stdout carries exactly one JSON object (`{"error": ...}` and a non-zero exit on failure).
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -43,6 +44,7 @@
 #include "edgeloc/core/map_source.h"
 #include "edgeloc/core/perception_output.h"
 #include "edgeloc/core/pose_check.h"
+#include "edgeloc/core/tum.h"
 #include "edgeloc/ros/bag_reader.h"
 #include "edgeloc/ros/conversions.h"
 #include "edgeloc/ros/image_input.h"
@@ -54,7 +56,7 @@ using namespace edgeloc;
 namespace {
 
 struct Args {
-  std::string bag, out, map, calib, params;
+  std::string bag, out, map, calib, params, tum_out;
   std::string left = "/stereo/left", right = "/stereo/right", odom_frame = "odom",
               base_frame = "base_link";
   bool initial = false, json = false, quiet = false;
@@ -77,6 +79,9 @@ void usage() {
       "  --initial X,Y,YAW initial pose at the bag's start [m, m, rad]; without it the localizer\n"
       "                    searches globally\n"
       "  --max-frames N    stop after N stereo pairs\n"
+      "  --tum-out PREFIX  also write PREFIX_estimate.tum (every published pose) and\n"
+      "                    PREFIX_truth.tum (the bag's /ground_truth/pose) for evo\n"
+      "                    (docs/trajectories.md)\n"
       "  --json            print the summary as one JSON object on stdout (everything else on\n"
       "                    stderr; {\"error\": ...} on failure)\n"
       "  --quiet           no progress line\n"
@@ -109,6 +114,8 @@ bool parse(int argc, char** argv, Args* a) {
       a->base_frame = next();
     else if (k == "--max-frames")
       a->max_frames = parseCount(k, next());
+    else if (k == "--tum-out")
+      a->tum_out = next();
     else if (k == "--json")
       a->json = true;
     else if (k == "--quiet")
@@ -429,6 +436,7 @@ int main(int argc, char** argv) {
     std::map<ros::Time, Pending> pending;
     Rectifier rect_l, rect_r;
     std::vector<double> t_perc, t_fuse, t_loc;
+    Trajectory2 tum_truth, tum_estimate;  // --tum-out
     const auto wall0 = std::chrono::steady_clock::now();
     auto ms = [](auto a0, auto a1) {
       return std::chrono::duration<double, std::milli>(a1 - a0).count();
@@ -555,6 +563,7 @@ int main(int argc, char** argv) {
       pm.header.frame_id = "map";
       pm.pose = ros_conv::toPoseWithCovariance(res.pose, res.covariance);
       out.write("/edgeloc/pose", stamp, pm);
+      if (!a.tum_out.empty()) tum_estimate.push_back({stamp.toSec(), res.pose});
       tf2_msgs::TFMessage tm;
       tm.transforms.push_back(stamped(res.map_to_odom.toIsometry(), "map", a.odom_frame, stamp));
       out.write("/tf", stamp, tm);
@@ -623,6 +632,12 @@ int main(int argc, char** argv) {
             out.write(t, m.getTime(), clean);
           return;
         }
+        if (!a.tum_out.empty() && t == "/ground_truth/pose")
+          if (auto gt = in.as<geometry_msgs::PoseStamped>(m)) {
+            const Pose2 g = ros_conv::pose2FromPose(gt->pose);
+            if (std::isfinite(g.x) && std::isfinite(g.y) && std::isfinite(g.theta))
+              tum_truth.push_back({gt->header.stamp.toSec(), g});
+          }
         out.write(t, m.getTime(), m, m.getConnectionHeader());
         return;
       }
@@ -693,6 +708,22 @@ int main(int argc, char** argv) {
       return v[v.size() / 2];
     };
     if (!a.quiet) std::fputc('\n', stderr);
+    if (!a.tum_out.empty()) {
+      std::sort(tum_truth.begin(), tum_truth.end(),
+                [](const StampedPose2& x, const StampedPose2& y) { return x.t < y.t; });
+      // The truth is recorded at every odometry and image stamp: one pose a stamp.
+      tum_truth.erase(
+          std::unique(tum_truth.begin(), tum_truth.end(),
+                      [](const StampedPose2& x, const StampedPose2& y) { return x.t == y.t; }),
+          tum_truth.end());
+      writeTum(a.tum_out + "_estimate.tum", tum_estimate,
+               "edgeloc localize_bag: /edgeloc/pose (map -> base_link) of " + a.bag);
+      writeTum(a.tum_out + "_truth.tum", tum_truth,
+               "edgeloc localize_bag: /ground_truth/pose of " + a.bag);
+      std::fprintf(stderr,
+                   "localize_bag: wrote %s_estimate.tum (%zu poses) and %s_truth.tum (%zu)\n",
+                   a.tum_out.c_str(), tum_estimate.size(), a.tum_out.c_str(), tum_truth.size());
+    }
     for (const auto& pr : problems)
       std::fprintf(stderr, "localize_bag: %ld x %s\n", pr.second, pr.first.c_str());
     std::string error;

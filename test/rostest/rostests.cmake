@@ -155,7 +155,8 @@ if(TARGET simulate)
       COMMAND "${src}/scripts/offline_check.sh ${EDGELOC_BIN} ${EDGELOC_TEST_BAGS}/${bag}.bag ${EDGELOC_TEST_BAGS}/${bag}_offline_result.bag ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/${xml} offline_${name} ${args}"
       DEPENDENCIES localize_bag check_poses edgeloc_bag_${bag})
   endfunction()
-  edgeloc_offline_test(short mmw4f_short --initial 1.0,1.0,0 -- --min-poses 20)
+  edgeloc_offline_test(short mmw4f_short --initial 1.0,1.0,0
+    --tum-out ${EDGELOC_TEST_BAGS}/mmw4f_short_offline -- --min-poses 20)
   edgeloc_offline_test(hallway_people mmw4f_hallway_people --initial 1.0,1.0,0 --
     --max-position-error 0.08 --min-poses 20)
   # The second site (L-shaped office corridor with a person), known start.
