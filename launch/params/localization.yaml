@@ -99,3 +99,9 @@ tf_buffer_duration: 60.0     # [s]
 diagnostics_period: 1.0      # [s]
 initial_std_xy: 0.1          # std of an initial pose given by parameters [m]
 initial_std_yaw: 0.05        # [rad]
+# An initial pose (parameters, /initialpose) whose odometry starts later than its time is widened
+# by what the robot may have driven in the gap, and refused beyond initial_pose_max_std
+# (core/initial_pose.h, docs/hardening.md).
+initial_pose_max_speed: 0.5     # [m/s]
+initial_pose_max_yaw_rate: 0.5  # [rad/s]
+initial_pose_max_std: 5.0       # [m]

@@ -139,7 +139,10 @@ void allowRosKeys(ParamReader& p) {
                         "initial_pose_known",
                         "initial_x",
                         "initial_y",
-                        "initial_yaw"})
+                        "initial_yaw",
+                        "initial_pose_max_speed",
+                        "initial_pose_max_yaw_rate",
+                        "initial_pose_max_std"})
     p.allow(k);
 }
 
