@@ -64,6 +64,13 @@ std::uint32_t HypothesisBank::add(const PoseTracker& t, double log_weight, bool 
   PlaceHypothesis h;
   h.track = t;
   h.log_weight = log_weight;
+  // During a standstill: as far above the base as the best is (the merged view that follows
+  // replaces what the standstill gave; the new place was not weighed on it yet).
+  const int top = best();
+  h.standstill_base =
+      top >= 0 && std::isfinite(h_[top].standstill_base) && std::isfinite(h_[top].log_weight)
+          ? log_weight + h_[top].standstill_base - h_[top].log_weight
+          : log_weight;
   h.id = next_id_++;
   h_.push_back(h);
   return h.id;
@@ -99,10 +106,12 @@ void HypothesisBank::normalize(std::uint32_t keep) {
     for (auto& k : kept)
       if (samePlace(k.track.pose(), h.track.pose(), opt_)) {
         k.log_weight = logSumExp(k.log_weight, h.log_weight);
+        k.standstill_base = logSumExp(k.standstill_base, h.standstill_base);
         if (h.id == keep) {  // the kept identity survives the merge
-          const double w = k.log_weight;
+          const double w = k.log_weight, base = k.standstill_base;
           k = h;
           k.log_weight = w;
+          k.standstill_base = base;
         }
         merged = true;
         break;
@@ -114,7 +123,10 @@ void HypothesisBank::normalize(std::uint32_t keep) {
   double top = -std::numeric_limits<double>::infinity();
   for (const auto& h : h_) top = std::max(top, h.log_weight);
   if (!std::isfinite(top)) top = 0.0;
-  for (auto& h : h_) h.log_weight = std::isfinite(h.log_weight) ? h.log_weight - top : -1e9;
+  for (auto& h : h_) {
+    h.log_weight = std::isfinite(h.log_weight) ? h.log_weight - top : -1e9;
+    h.standstill_base = std::isfinite(h.standstill_base) ? h.standstill_base - top : -1e9;
+  }
   // A place stays while its odds against the best, with the best's lead reduced by what map
   // errors could explain (faultMargin), are above -prune_log_ratio: a twin that only a map
   // error puts behind must live on to be weighed.
@@ -122,8 +134,10 @@ void HypothesisBank::normalize(std::uint32_t keep) {
   std::vector<PlaceHypothesis> out;
   for (const auto& h : h_)
     if (h.id == keep || h.log_weight >= -opt_.prune_log_ratio ||
-        (std::isfinite(h.log_weight) &&
-         h.log_weight + faultMargin(top_id, h.id) >= -opt_.prune_log_ratio))
+        (std::isfinite(h.log_weight) && h.log_weight + positionExcess(top_id, h.id) -
+                                                positionExcess(h.id, top_id) +
+                                                faultMargin(top_id, h.id) >=
+                                            -opt_.prune_log_ratio))
       out.push_back(h);
   // Beyond max_hypotheses: the least likely go (sorted best first already), never `keep`.
   while (out.size() > opt_.max_hypotheses) {
@@ -133,19 +147,29 @@ void HypothesisBank::normalize(std::uint32_t keep) {
   }
   h_ = std::move(out);
   // The books of pairs whose hypotheses are gone (pruned, or merged into another identity).
-  for (auto it = exclusive_.begin(); it != exclusive_.end();)
-    it = find(it->first.first) < 0 || find(it->first.second) < 0 ? exclusive_.erase(it) : ++it;
+  for (auto* books : {&exclusive_, &exclusive_base_})
+    for (auto it = books->begin(); it != books->end();)
+      it = find(it->first.first) < 0 || find(it->first.second) < 0 ? books->erase(it) : ++it;
+}
+
+void HypothesisBank::beginStandstill() {
+  for (auto& h : h_) {
+    h.standstill_base = h.log_weight;
+    h.matched_base = h.matched_total;
+    h.missed_base = h.missed;
+  }
+  exclusive_base_ = exclusive_;
 }
 
 void HypothesisBank::recordEvidence(double weight, bool accumulate) {
   if (!std::isfinite(weight) || weight < 0.0) weight = 0.0;
-  if (!accumulate) exclusive_.clear();
+  if (!accumulate) exclusive_ = exclusive_base_;
   const auto usable = [](const PlaceHypothesis& h) {
     return std::isfinite(h.log_weight) && h.last.possible &&
            h.last.point_gain.size() == h.last.point_edge.size();
   };
   for (auto& h : h_) {
-    if (!accumulate) h.missed.clear();
+    if (!accumulate) h.missed = h.missed_base;
     if (!usable(h)) continue;
     for (int e : h.last.missed_edges) h.missed[e] += -weight * h.last.miss_term;
   }
@@ -155,17 +179,28 @@ void HypothesisBank::recordEvidence(double weight, bool accumulate) {
     const std::size_t n = a.last.point_edge.size();
     for (const auto& b : h_) {
       if (&a == &b || !usable(b) || b.last.point_edge.size() != n) continue;
-      std::unordered_map<int, double>* book = nullptr;
+      std::unordered_map<int, EdgeBook>* book = nullptr;
+      const bool have_var = a.last.point_var.size() == n && a.last.position_var > 0.0;
       for (std::size_t j = 0; j < n; ++j) {
         const int e = a.last.point_edge[j];
         if (e < 0) continue;
         // b explains the point as well (or better) with its own part of the map: no error of
         // the map is needed for a to explain it; b sees it behind a wall: a missing edge at b
         // would not explain it either, and the wall term is the plan's walls, not its edges.
-        const double excess = a.last.point_gain[j] - std::max(b.last.point_gain[j], 0.0);
+        const double gb = b.last.point_gain[j];
+        const double excess = a.last.point_gain[j] - std::max(gb, 0.0);
         if (!(excess > 0.0)) continue;
         if (!book) book = &exclusive_[{a.id, b.id}];
-        (*book)[e] += weight * excess;
+        EdgeBook& eb = (*book)[e];
+        if (b.last.point_edge[j] >= 0 && gb > 0.0) {
+          // Both explain it: the excess is how close each plan puts an edge.
+          const double v = have_var ? a.last.point_var[j] / a.last.position_var : 0.0;
+          eb.weight += weight;
+          eb.excess += weight * excess;
+          eb.sightings += weight * (1.0 + (std::isfinite(v) ? v : 0.0));
+        } else {
+          eb.presence += weight * excess;
+        }
       }
     }
   }
@@ -177,7 +212,7 @@ double HypothesisBank::faultMargin(std::uint32_t a, std::uint32_t b) const {
   const int ib = find(b);
   std::vector<double> items;
   if (const auto it = exclusive_.find({a, b}); it != exclusive_.end())
-    for (const auto& [edge, v] : it->second) items.push_back(v);
+    for (const auto& [edge, v] : it->second) items.push_back(v.item());
   if (ib >= 0)
     for (const auto& [edge, v] : h_[ib].missed) items.push_back(v);
   const std::size_t top = std::min<std::size_t>(k, items.size());
@@ -188,9 +223,24 @@ double HypothesisBank::faultMargin(std::uint32_t a, std::uint32_t b) const {
   return m;
 }
 
+double HypothesisBank::EdgeBook::position() const {
+  if (!(weight > 0.0)) return 0.0;
+  return excess * std::min(1.0, sightings / (weight * weight));
+}
+
+double HypothesisBank::positionExcess(std::uint32_t a, std::uint32_t b) const {
+  if (opt_.fault_tolerance == 0) return 0.0;
+  const auto it = exclusive_.find({a, b});
+  if (it == exclusive_.end()) return 0.0;
+  double over = 0.0;
+  for (const auto& [edge, v] : it->second) over += v.excess - v.position();
+  return std::isfinite(over) ? over : 0.0;
+}
+
 double HypothesisBank::robustLogOdds(std::size_t i, std::size_t j) const {
-  const double d = h_[j].log_weight - h_[i].log_weight;
+  double d = h_[j].log_weight - h_[i].log_weight;
   if (!std::isfinite(d)) return d;
+  d += positionExcess(h_[i].id, h_[j].id) - positionExcess(h_[j].id, h_[i].id);
   // Forgiving map errors can take i's lead away (parity), not turn it into j's.
   return std::min(d + faultMargin(h_[i].id, h_[j].id), std::max(d, 0.0));
 }

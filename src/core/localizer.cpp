@@ -123,6 +123,7 @@ void Localizer::setInitialPose(const Pose2& p, const Eigen::Matrix3d& cov, const
 void Localizer::enterSearch(LocalizerState s) {
   state_ = s;
   sweep_valid_ = false;
+  merging_ = false;
   searched_points_ = 0;
   since_check_ = 0;
   outliers_in_row_ = 0;
@@ -243,10 +244,11 @@ Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool g
       h.log_weight += bank_.kidnapLogWeight();  // as unlikely as a kidnap
     } else {
       const double ll = weight * ev.log_likelihood;
-      h.log_weight = accumulate ? h.log_weight + ll : ll;
+      h.log_weight = accumulate ? h.log_weight + ll : h.standstill_base + ll;
     }
     // Independent evidence: a point seen again from 3 cm further on is not a new point.
-    h.matched_total = accumulate ? h.matched_total + weight * ev.matched : ev.matched;
+    h.matched_total =
+        accumulate ? h.matched_total + weight * ev.matched : h.matched_base + ev.matched;
     if (ev.points > 0)
       h.explained =
           h.age > 1 ? 0.7 * h.explained + 0.3 * ev.explainedFraction() : ev.explainedFraction();
@@ -488,7 +490,9 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
 void Localizer::onSearching(const MatureMap& mature, const Pose2& odom, LocalizationResult& r) {
   // At a standstill the mature maps of a head sweep are merged into one wide view (the fuser
   // keeps only the last few local maps) and weighed afresh each cycle: it holds all the evidence
-  // of the standstill, so summing would count the same edges again. Moving on starts afresh.
+  // of the standstill, so summing would count the same edges again. It replaces what the
+  // standstill's earlier views gave, on top of what the drive before it gave
+  // (HypothesisBank::beginStandstill). Moving on starts afresh.
   const Pose2 since = sweep_odom_.inverse() * odom;
   const bool standing = sweep_valid_ && std::hypot(since.x, since.y) < opt_.sweep_max_travel &&
                         std::abs(since.theta) < opt_.sweep_max_turn;
@@ -510,6 +514,8 @@ void Localizer::onSearching(const MatureMap& mature, const Pose2& odom, Localiza
   m.points = sweep_points_;
   m.views = sweep_views_;
   const bool merged = standing && opt_.sweep_merge;
+  if (merged && !merging_) bank_.beginStandstill();
+  merging_ = merged;
 
   // New places: a fresh search when the bank is empty, the view widened, at a standstill, and
   // every global_check_period cycles (then under the kidnap prior).
@@ -545,7 +551,8 @@ void Localizer::onSearching(const MatureMap& mature, const Pose2& odom, Localiza
       seed(m, odom, nullptr, w);
     }
   }
-  // Standing, the merged view holds all the evidence: it replaces the weights.
+  // Standing, the merged view holds all the standstill's evidence: it replaces what the
+  // standstill gave so far.
   advance(m, odom, false, !merged);
   r.hypotheses = static_cast<int>(bank_.size());
   const int b = committable(mature, r);
@@ -577,6 +584,7 @@ void Localizer::onSearching(const MatureMap& mature, const Pose2& odom, Localiza
               : was_lost ? "lost: search recovered the pose"
                          : "global search committed to the most likely place";
   sweep_valid_ = false;
+  merging_ = false;
   since_check_ = 0;
   outliers_in_row_ = 0;
   publish(h, st, odom, r);

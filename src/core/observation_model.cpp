@@ -228,6 +228,8 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
   ev.points = static_cast<int>(points.size());
   ev.point_edge.assign(points.size(), -1);
   ev.point_gain.assign(points.size(), 0.0);
+  ev.point_var.assign(points.size(), 0.0);
+  ev.position_var = opt_.position_sigma * opt_.position_sigma;
   if (!isFree(pose.translation()) || !std::isfinite(pose.theta)) {
     ev.possible = false;
     ev.log_likelihood = -std::numeric_limits<double>::infinity();
@@ -297,6 +299,7 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
       J << 1.0, 0.0, -rp.y(), 0.0, 1.0, rp.x();
       S += J * pose_cov * J.transpose();
     }
+    ev.point_var[j] = std::max(0.0, 0.5 * S.trace() - sigma2);
     // A point on a wall's face may lie a little behind it (stereo range noise, 8 cm at 4 m):
     // the sight line stops 2.5 sigma short of it.
     const double slack = std::clamp(2.5 * std::sqrt(S.trace()), kSightShort, 0.3);

@@ -132,7 +132,8 @@ TEST(HypothesisBank, ALeadThatOneMapErrorExplainsIsNotTrusted) {
   const ViewEvaluation va = view({{1, 3}, {2, 3}, {3, 3}, {4, 3}, {5, 3}, {42, 3}});
   const ViewEvaluation vt = view({{11, 3}, {12, 3}, {13, 3}, {14, 3}, {15, 3}, {-1, 0}});
   weigh(b, {va, vt}, 10);
-  const int ia = b.find(a), it = b.find(t);
+  const int ia = b.find(a);
+  ASSERT_GE(b.find(t), 0);
   EXPECT_GT(b.posterior(ia), 1.0 - 1e-12) << "30 nats of lead: the plain posterior is sure";
   EXPECT_NEAR(b.faultMargin(a, t), 30.0, 1e-9) << "all of it on map edge 42";
   EXPECT_NEAR(b.robustPosterior(ia), 0.5, 1e-9) << "one map error explains it all";
@@ -189,4 +190,82 @@ TEST(HypothesisBank, AnExpectedEdgeTheRivalKeepsMissingIsOneMapError) {
   HypothesisBankOptions bad;
   bad.fault_tolerance = 9;
   EXPECT_THROW(HypothesisBank{bad}, std::invalid_argument);
+}
+
+namespace {
+// `view` with every point's own variance `var` [m^2] and the map's position_sigma of 3 cm.
+ViewEvaluation withVariance(ViewEvaluation v, double var) {
+  v.point_var.assign(v.point_edge.size(), var);
+  v.position_var = 0.03 * 0.03;
+  return v;
+}
+}  // namespace
+
+TEST(HypothesisBank, TheSameMapEdgesSurveyErrorIsOneErrorHoweverOftenItIsSeen) {
+  // Twins in a symmetric building whose plans differ by centimetres of survey noise: both
+  // explain the same eight points with their own edges, a slightly better on every edge (0.4
+  // nats each, the same edges view after view). Forty independent views of that: 128 nats of
+  // plain lead, but each edge's position is one survey error.
+  HypothesisBank b;
+  const auto a = b.add(at(0, 0), 0.0);
+  const auto t = b.add(at(6, 0, kPi), 0.0);
+  std::vector<std::pair<int, double>> ga, gt;
+  for (int e = 0; e < 8; ++e) {
+    ga.push_back({e, 2.4});
+    gt.push_back({100 + e, 2.0});
+  }
+  // The points' own noise equals position_sigma: an edge is worth two sightings.
+  const double var = 0.03 * 0.03;
+  weigh(b, {withVariance(view(ga), var), withVariance(view(gt), var)}, 40);
+  const int ia = b.find(a);
+  ASSERT_GE(b.find(t), 0) << "a lead that survey errors explain must not prune the twin";
+  EXPECT_NEAR(b.hypotheses()[ia].log_weight - b.hypotheses()[b.find(t)].log_weight, 128.0, 1e-6);
+  // Per edge: 40 views of 0.4 nats count for 2 sightings: 0.8 of the 16 nats.
+  EXPECT_NEAR(b.positionExcess(a, t), 8 * (16.0 - 0.8), 1e-6);
+  EXPECT_NEAR(b.positionExcess(t, a), 0.0, 1e-12);
+  // What is left (6.4 nats) less the best edge's 0.8 (fault tolerance): 5.6 nats, not 128.
+  EXPECT_NEAR(b.robustPosterior(ia), 1.0 / (1.0 + std::exp(-5.6)), 1e-6);
+  // A point the twin does not explain at all is presence, not position: not capped.
+  HypothesisBank p;
+  const auto pa = p.add(at(0, 0), 0.0);
+  const auto pt = p.add(at(6, 0, kPi), 0.0);
+  weigh(p,
+        {withVariance(view({{1, 3}, {2, 3}, {3, 3}}), var),
+         withVariance(view({{11, 3}, {12, 3}, {-1, 0}}), var)},
+        4);
+  EXPECT_NEAR(p.positionExcess(pa, pt), 0.0, 1e-12);
+  EXPECT_NEAR(p.faultMargin(pa, pt), 12.0, 1e-9);
+  // Without fault tolerance nothing is booked or corrected.
+  HypothesisBankOptions o;
+  o.fault_tolerance = 0;
+  HypothesisBank plain(o);
+  const auto xa = plain.add(at(0, 0), 0.0);
+  const auto xt = plain.add(at(6, 0, kPi), 0.0);
+  weigh(plain, {withVariance(view(ga), var), withVariance(view(gt), var)}, 3);
+  EXPECT_DOUBLE_EQ(plain.positionExcess(xa, xt), 0.0);
+}
+
+TEST(HypothesisBank, AStandstillReplacesOnlyItsOwnEvidence) {
+  // Driving gave the right place a 6-nat lead. The robot stops: each merged view of the
+  // standstill replaces the previous one, on top of what the drive gave, not instead of it.
+  HypothesisBank b;
+  const auto a = b.add(at(0, 0), 0.0);
+  const auto t = b.add(at(6, 0, kPi), -6.0);
+  b.normalize(a);
+  b.beginStandstill();
+  for (int k = 0; k < 5; ++k) {
+    for (auto& h : b.hypotheses()) {
+      h.last = view({{h.id == a ? 1 : 11, 2.0}});  // the standstill's view: alike at both
+      h.log_weight = h.standstill_base + h.last.log_likelihood;
+    }
+    b.recordEvidence(1.0, false);
+    b.normalize(a);
+  }
+  EXPECT_NEAR(b.hypotheses()[b.find(a)].log_weight - b.hypotheses()[b.find(t)].log_weight, 6.0,
+              1e-9);
+  // A place found during the standstill enters level with the best before the merged view.
+  const auto n = b.add(at(20, 0), 0.0);
+  const PlaceHypothesis& hn = b.hypotheses()[b.find(n)];
+  const PlaceHypothesis& ha = b.hypotheses()[b.find(a)];
+  EXPECT_NEAR(hn.standstill_base - hn.log_weight, ha.standstill_base - ha.log_weight, 1e-12);
 }

@@ -300,7 +300,9 @@ TEST(Localizer, VagueInitialPoseIsSearched) {
   LocalizationResult r;
   for (unsigned k = 0; k < loc.options().global_confirm_cycles; ++k) {
     r = loc.update(mature(map, truth, k, rng, true, vo), Pose2());
-    if (k + 1 < loc.options().global_confirm_cycles) EXPECT_FALSE(r.pose_valid) << r.message;
+    if (k + 1 < loc.options().global_confirm_cycles) {
+      EXPECT_FALSE(r.pose_valid) << r.message;
+    }
   }
   EXPECT_EQ(r.state, LocalizerState::Tracking) << r.message;
   EXPECT_LT(err(r.pose, truth), 0.1);

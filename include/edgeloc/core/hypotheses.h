@@ -42,7 +42,8 @@ struct HypothesisBankOptions {
   double evidence_turn = deg2rad(30.0);  ///< [rad] of turn per independent view, > 0
   double min_evidence_weight = 0.05;     ///< standing still (new images, same view) (0, 1]
   /// The most a merged standstill view (a head sweep) may weigh; it holds all the evidence of
-  /// the standstill and replaces the weights instead of adding to them. It weighs
+  /// the standstill and replaces what the standstill's earlier views gave instead of adding
+  /// to it (beginStandstill). It weighs
   /// min_evidence_weight per cycle standing plus its pan range / evidence_turn, up to this
   /// (0, 1].
   double merged_view_weight = 1.0;
@@ -79,6 +80,12 @@ struct PlaceHypothesis {
   /// Per map edge (index): the evidence-weighted penalty of its expected, unmatched sightings,
   /// -sum w log(1 - p_d) [nats] >= 0: what the place would regain were that edge spurious.
   std::unordered_map<int, double> missed;
+  /// At a standstill the merged view replaces only its own evidence: the weight, points
+  /// explained and missed penalties the hypothesis had when the standstill began (or when it
+  /// was added during it), to which each merged view is added (HypothesisBank::beginStandstill).
+  double standstill_base = 0.0;
+  double matched_base = 0.0;
+  std::unordered_map<int, double> missed_base;
 };
 
 /// Where a hypothesis stands against the others.
@@ -128,29 +135,54 @@ class HypothesisBank {
   /// posterior-weighted mean covariance plus d d^T for each such rival at offset d (x, y, theta),
   /// so that every rival lies within one sigma of the published pose, whatever its weight.
   Rivalry rivalry(std::uint32_t id, double min_posterior) const;
+  /// A standstill begins: what every hypothesis holds now (weight, points explained, the
+  /// books of recordEvidence) becomes the base that each merged standstill view is added to,
+  /// so that the view replaces what earlier views of the same standstill gave, not what the
+  /// drive before it gave.
+  void beginStandstill();
   /// Books the view each hypothesis has just been weighed on (its `last`; one view for all,
   /// weighed with `weight`): per map edge, the missed penalties, and for every ordered pair
   /// (a, b) the gain of a's points matched to that edge beyond what b explains of the same
-  /// points. `accumulate` false: the view replaces what was booked (a merged standstill view).
+  /// points. `accumulate` false: the view replaces what was booked since beginStandstill (a
+  /// merged standstill view).
   void recordEvidence(double weight, bool accumulate);
   /// How much of a's lead over b (log-weight difference) fault_tolerance map errors could
   /// explain [nats], >= 0: the sum of the largest booked items, each one map edge: a's gain on
   /// it beyond b (an edge missing from b's part of the plan) or b's missed penalty on it (a
   /// spurious edge in b's part).
   double faultMargin(std::uint32_t a, std::uint32_t b) const;
-  /// Posterior of hypothesis i with its lead over every other reduced by faultMargin; equal to
-  /// posterior(i) with fault_tolerance 0.
+  /// Of a's lead over b, what the position of the same map edges gave beyond what their
+  /// survey errors allow [nats], >= 0. Where both places explain a point, a's excess gain
+  /// comes from how close each plan puts an edge; that plan error is one error however often
+  /// the edge is seen, so per (pair, map edge) the booked excess counts for at most
+  /// 1 + point_var / position_var sightings (ViewEvaluation), not for every view. Twins whose
+  /// plans differ only by centimetres of survey noise then stay alike. 0 with fault_tolerance 0.
+  double positionExcess(std::uint32_t a, std::uint32_t b) const;
+  /// Posterior of hypothesis i with every lead corrected by positionExcess and then reduced by
+  /// faultMargin; equal to posterior(i) with fault_tolerance 0.
   double robustPosterior(std::size_t i) const;
   const HypothesisBankOptions& options() const { return opt_; }
 
  private:
-  /// Log-odds of j against i with i's lead reduced by faultMargin(i, j), down to parity.
+  /// Log-odds of j against i corrected by positionExcess, with i's lead then reduced by
+  /// faultMargin(i, j), down to parity.
   double robustLogOdds(std::size_t i, std::size_t j) const;
+  /// Per (pair, map edge): what a's points matched to the edge gained beyond b.
+  struct EdgeBook {
+    double presence = 0.0;   ///< on points b does not explain [nats]
+    double weight = 0.0;     ///< evidence weight of the views with a position excess
+    double excess = 0.0;     ///< weighted excess on points b explains too [nats]
+    double sightings = 0.0;  ///< weighted effective sightings (1 + point_var / position_var)
+    /// The position excess that counts: excess * min(1, sightings / weight^2).
+    double position() const;
+    double item() const { return presence + position(); }
+  };
 
   HypothesisBankOptions opt_;
   std::vector<PlaceHypothesis> h_;
   /// (a id, b id) -> map edge -> a's gain beyond b on the points matched to it [nats].
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::unordered_map<int, double>> exclusive_;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::unordered_map<int, EdgeBook>> exclusive_;
+  decltype(exclusive_) exclusive_base_;  ///< exclusive_ when the standstill began
   std::uint32_t next_id_ = 1;
 };
 

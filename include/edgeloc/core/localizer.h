@@ -239,6 +239,7 @@ class Localizer {
   Pose2 last_odom_;  ///< odometry of the previous update (the evidence weight's increment)
   std::size_t searched_points_ = 0;  ///< mature-map edges of the search the bank came from
   bool sweep_valid_ = false;
+  bool merging_ = false;  ///< the last searching cycle weighed a merged standstill view
   Pose2 sweep_odom_;
   std::vector<FloorPoint> sweep_points_;  ///< the merged view of a standstill search
   std::vector<ViewCone> sweep_views_;

@@ -93,6 +93,13 @@ struct ViewEvaluation {
   /// map error could explain a place's lead (HypothesisBank::robustPosterior).
   std::vector<int> point_edge;
   std::vector<double> point_gain;
+  /// Per observed point: the variance of its own position per axis [m^2] (stereo, the pose's
+  /// uncertainty), without the map's position_sigma; and that position_sigma^2 [m^2]. A map
+  /// edge's survey error is one error however often the edge is seen: repeated sightings
+  /// average the point's own noise against it, so the evidence of where an edge lies saturates
+  /// at about 1 + point_var / position_var sightings (HypothesisBank::recordEvidence).
+  std::vector<double> point_var;
+  double position_var = 0.0;
   /// Indices of the expected map edges that were not matched. Every expected edge adds
   /// miss_term to log_likelihood and a match of one takes it back in its gain, so
   /// log_likelihood = sum(point_gain) + expected * miss_term (+ the heading term).
