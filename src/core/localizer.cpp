@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -87,7 +88,7 @@ Localizer::Localizer(const GlobalMap& map, const LocalizerOptions& opt)
   global_ = std::make_shared<const GlobalSearcher>(map_, registrar_, opt_.global);
   opt_.model.min_heading_std = std::max(opt_.min_heading_std, 1e-6);
   opt_.model.map_axis_offset = opt_.map_axis_offset;
-  model_ = std::make_shared<const ObservationModel>(map_, opt_.model);
+  model_ = std::make_shared<ObservationModel>(map_, opt_.model);
 }
 
 namespace {
@@ -654,6 +655,60 @@ LocalizationResult Localizer::step(const MatureMap& m, const Pose2& odom, Locali
     r.message += "; result not finite: not published";
   }
   return r;
+}
+
+// Live tuning: see the header for what is live and what is refused, and why.
+void Localizer::setOptions(const LocalizerOptions& opt) {
+  LocalizerOptions n = opt;
+  n.validate();
+  n.model.min_heading_std = std::max(n.min_heading_std, 1e-6);  // as the constructor
+  n.model.map_axis_offset = n.map_axis_offset;
+  struct Field {
+    const char* key;
+    double now, next;  // bools, ints and unsigneds compare exactly as doubles too
+  };
+  const auto fixed = [](const char* why, std::initializer_list<Field> fields) {
+    for (const Field& f : fields)
+      if (!(f.now == f.next))
+        throw std::invalid_argument(std::string("LocalizerOptions.") + f.key +
+                                    " is not live-tunable (" + why +
+                                    "): restart the localization with the new value");
+  };
+#define EDGELOC_F(part, field) \
+  Field{#part "." #field, double(opt_.part.field), double(n.part.field)}
+  fixed(
+      "the score grids are built from it",
+      {EDGELOC_F(score, resolution), EDGELOC_F(score, sigma_global), EDGELOC_F(score, sigma_local),
+       EDGELOC_F(score, max_score), EDGELOC_F(score, cutoff_sigmas), EDGELOC_F(score, margin),
+       EDGELOC_F(score, fast_resolution), EDGELOC_F(score, max_building_size)});
+  fixed("the registrar is shared with the global search and its grid pyramid",
+        {EDGELOC_F(registration, window_xy), EDGELOC_F(registration, step_initial),
+         EDGELOC_F(registration, step_final), EDGELOC_F(registration, window_theta),
+         EDGELOC_F(registration, step_theta_initial), EDGELOC_F(registration, step_theta_final),
+         EDGELOC_F(registration, coarse_lattice), EDGELOC_F(registration, max_iterations),
+         EDGELOC_F(registration, cov_step_xy), EDGELOC_F(registration, cov_step_theta),
+         EDGELOC_F(registration, restarts), EDGELOC_F(registration, cov_log_floor),
+         EDGELOC_F(registration, cov_floor_theta), EDGELOC_F(registration, cov_max_std_xy),
+         EDGELOC_F(registration, cov_max_std_theta), EDGELOC_F(registration, peak_ring_sigmas)});
+  fixed("the global search's grid pyramid is built from it",
+        {EDGELOC_F(global, resolution), EDGELOC_F(global, sigma), EDGELOC_F(global, depth),
+         EDGELOC_F(global, angular_step), EDGELOC_F(global, heading_window),
+         EDGELOC_F(global, margin), EDGELOC_F(global, min_score),
+         EDGELOC_F(global, candidate_ratio), EDGELOC_F(global, ambiguity_ratio),
+         EDGELOC_F(global, distinct_distance), EDGELOC_F(global, distinct_angle),
+         EDGELOC_F(global, max_hypotheses), EDGELOC_F(global, max_occluded_fraction)});
+  fixed("the map-change detector keeps its own",
+        {EDGELOC_F(changes, unexplained_gate), EDGELOC_F(changes, association_gate),
+         EDGELOC_F(changes, min_observations), EDGELOC_F(changes, promote_after),
+         EDGELOC_F(changes, forget_after)});
+  fixed("the free-space grid is built from it",
+        {EDGELOC_F(model, robot_radius), EDGELOC_F(model, door_close_radius),
+         EDGELOC_F(model, free_space_resolution)});
+#undef EDGELOC_F
+  // Validated above: neither setter throws, so nothing is half-applied.
+  model_->setOptions(n.model);
+  bank_.setOptions(n.hypotheses);
+  opt_ = n;
 }
 
 }  // namespace edgeloc

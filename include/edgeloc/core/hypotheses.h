@@ -142,6 +142,12 @@ class HypothesisBank {
   /// posterior(i) with fault_tolerance 0.
   double robustPosterior(std::size_t i) const;
   const HypothesisBankOptions& options() const { return opt_; }
+  /// Live tuning (Localizer::setOptions): validated, then in force from the next view, new
+  /// place and normalize; the hypotheses and the booked evidence are kept.
+  void setOptions(const HypothesisBankOptions& o) {
+    o.validate();
+    opt_ = o;
+  }
 
  private:
   /// Log-odds of j against i with i's lead reduced by faultMargin(i, j), down to parity.

@@ -177,6 +177,22 @@ class Localizer {
   const ObservationModel& model() const { return *model_; }
   const HypothesisBank& hypotheses() const { return bank_; }
   const LocalizerOptions& options() const { return opt_; }
+  /// Live tuning (cfg/Localization.cfg, docs/live_tuning.md): new options from the next
+  /// update on, keeping the pose, its covariance, the hypothesis bank (and its booked
+  /// evidence), the retroactive correction, the map changes and the state. Validated first:
+  /// on refusal (std::invalid_argument naming the field) nothing changes.
+  /// Live: every scalar of LocalizerOptions (thresholds, gates, lost / kidnap / commit /
+  /// sweep settings, covariance floors, map_axis_offset), tracker (passed to each EKF step;
+  /// the covariances held grow with the new noise from the next prediction), hypotheses (from
+  /// the next view, new place and normalize; fault_tolerance raised from 0 books pairs from
+  /// the next view on) and the model's probabilities and match settings (next evaluation).
+  /// Refused as "not live-tunable" (built into grids or shared objects at construction; change
+  /// them with a restart): score.* (sigma_global, sigma_local, max_building_size: the score
+  /// grids), registration.* (window_xy, step_initial, step_final, window_theta: the registrar
+  /// is shared with the global search's grid pyramid), global.* (that pyramid), changes.*
+  /// (the map-change detector keeps its own) and the model's free-space grid (robot_radius,
+  /// door_close_radius, free_space_resolution).
+  void setOptions(const LocalizerOptions& opt);
   /// Global search of the whole map (with the Manhattan headings when `heading` is valid).
   GlobalSearchResult globalLocalize(const std::vector<FloorPoint>& points,
                                     const HeadingObs& heading) const;
@@ -224,7 +240,7 @@ class Localizer {
   std::shared_ptr<const FastScorer> scorer_;
   std::shared_ptr<const Registrar> registrar_;
   std::shared_ptr<const GlobalSearcher> global_;
-  std::shared_ptr<const ObservationModel> model_;
+  std::shared_ptr<ObservationModel> model_;  ///< not const: setOptions tunes it
   MapChangeDetector changes_;
   RetroactiveCorrection correction_;
   HypothesisBank bank_;

@@ -129,6 +129,16 @@ class ObservationModel {
   /// False when the map's walls do not close the building (the outside test is then off).
   bool outsideKnown() const { return outside_known_; }
   const ObservationModelOptions& options() const { return opt_; }
+  /// Live tuning (Localizer::setOptions): the options evaluate() reads, validated, from the
+  /// next evaluation. The free-space grid keeps the robot_radius, door_close_radius and
+  /// free_space_resolution it was built with (Localizer::setOptions refuses changes of those).
+  void setOptions(ObservationModelOptions o) {
+    o.robot_radius = opt_.robot_radius;
+    o.door_close_radius = opt_.door_close_radius;
+    o.free_space_resolution = opt_.free_space_resolution;
+    o.validate();
+    opt_ = o;
+  }
 
  private:
   void indexCandidates(const Eigen::Vector2d& center, double radius, std::vector<int>* edges,
