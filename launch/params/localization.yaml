@@ -1,7 +1,10 @@
 # Localization nodelet (src/nodelets/localization_nodelet.cpp, core: include/edgeloc/core/localizer.h).
 # Every key is optional; the values here are the defaults. Units: m, rad, s.
 # map_file, frames and the initial pose come from the launch file's arguments.
-# Read once at start: not live-tunable yet (docs/live_tuning.md says why).
+# Live tuning: the keys of cfg/Localization.cfg can also be changed while running (the pose and
+# the place hypotheses kept), with dynamic_reconfigure:
+# rosrun dynamic_reconfigure dynparam set /edgeloc/localization KEY VALUE (docs/live_tuning.md).
+# The score, registration and free-space keys, map_axis_offset and the ROS keys are read once.
 
 # Score (thesis eq. 1, 2, 6).
 sigma_global: 0.05           # Gaussian of a global map vertical edge [m]

@@ -6,6 +6,7 @@
 // Interfaces as amcl: initialpose, global_localization (std_srvs/Empty); save_map_changes
 // (std_srvs/Trigger) writes the promoted new edges next to the original map, never over it.
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <edgeloc/LocalizationConfig.h>
 #include <edgeloc/MatureLocalMap.h>
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <message_filters/subscriber.h>
@@ -35,6 +36,7 @@
 #include "edgeloc/core/wall_grid.h"
 #include "edgeloc/ros/conversions.h"
 #include "edgeloc/ros/grid_conversions.h"
+#include "edgeloc/ros/live_tuning.h"
 #include "edgeloc/ros/msg_conversions.h"
 #include "edgeloc/ros/options.h"
 #include "edgeloc/ros/param_reader.h"
@@ -89,6 +91,16 @@ class LocalizationNodelet : public nodelet::Nodelet {
     // Throws a message naming the file and key; the configured size bound, not the default.
     map_ = loadMapSource(map_file_, o.score.max_building_size);
     localizer_ = std::make_unique<Localizer>(map_, o);
+    // Live tuning (cfg/Localization.cfg): from the next mature map, the pose, hypotheses and
+    // map -> odom kept; under the lock of every other callback (the manager may run them on
+    // several threads). Grid-built options are refused by setOptions (not in the .cfg anyway).
+    live_ = std::make_unique<LiveOptions<LocalizationConfig, LocalizerOptions>>(
+        pnh, "localization", o,
+        [](ParamReader& r, const LocalizerOptions& s) { return loadLocalizerOptions(r, s); },
+        [this](const LocalizerOptions& n) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          localizer_->setOptions(n);
+        });
     NODELET_INFO_STREAM("localization: global map " << map_file_ << ": " << map_.edges.size()
                                                     << " vertical edges, " << map_.walls.size()
                                                     << " walls");
@@ -501,6 +513,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
   double transform_tolerance_ = 0.1, tf_rate_ = 20.0, diag_period_ = 1.0;
   GlobalMap map_;
   std::unique_ptr<Localizer> localizer_;
+  std::unique_ptr<LiveOptions<LocalizationConfig, LocalizerOptions>> live_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;
   tf2_ros::TransformBroadcaster broadcaster_;

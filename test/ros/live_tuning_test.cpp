@@ -2,9 +2,11 @@
 // reaches the options struct through the parameter-file loader, and what validate() refuses
 // is refused with a message naming the field (the caller keeps the old options). No master.
 #include <edgeloc/EdgeStereoConfig.h>
+#include <edgeloc/LocalizationConfig.h>
 #include <edgeloc/MapFusionConfig.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "edgeloc/core/fusion.h"
@@ -34,6 +36,8 @@ const std::function<EdgeStereoOptions(ParamReader&, const EdgeStereoOptions&)> k
     [](ParamReader& p, const EdgeStereoOptions& s) { return loadEdgeStereoOptions(p, s); };
 const std::function<MapFuserOptions(ParamReader&, const MapFuserOptions&)> kFusion =
     [](ParamReader& p, const MapFuserOptions& s) { return loadMapFuserOptions(p, s); };
+const std::function<LocalizerOptions(ParamReader&, const LocalizerOptions&)> kLoc =
+    [](ParamReader& p, const LocalizerOptions& s) { return loadLocalizerOptions(p, s); };
 
 }  // namespace
 
@@ -122,4 +126,53 @@ TEST(LiveTuning, ChangesAreListedKeyByKey) {
   const auto ch = configChanges(msgOf(a), msgOf(b));
   ASSERT_EQ(ch.size(), 1u);
   EXPECT_EQ(ch[0], "min_contrast 6 -> 9");
+}
+
+// Localization.cfg: its defaults are launch/params/localization.yaml's values (which round a few
+// radians: the file is what runs), every key is one the loader reads (an unread key would look
+// live and do nothing), a change reaches the options and what validate() refuses is refused.
+TEST(LiveTuning, LocalizationCfgIsTheParameterFilesLiveSubset) {
+  ParamReader file(
+      (std::filesystem::path(EDGELOC_SOURCE_DIR) / "launch/params/localization.yaml").string(),
+      "localization");
+  const LocalizerOptions running = loadLocalizerOptions(file);
+  const dynamic_reconfigure::Config defaults = msgOf(LocalizationConfig::__getDefault__());
+  EXPECT_EQ(valuesOf(applyLive(kLoc, running, defaults, "l", "t"), kLoc), valuesOf(running, kLoc));
+  ParamReader cfg(configToYaml(defaults), "localization", "cfg");
+  loadLocalizerOptions(cfg);
+  EXPECT_TRUE(cfg.finish().empty()) << "a Localization.cfg key the loader does not read";
+  // The keys left out of the .cfg (read once at start: docs/live_tuning.md).
+  for (const char* k : {"sigma_global", "sigma_local", "max_building_size", "window_xy",
+                        "step_initial", "step_final", "window_theta", "robot_radius",
+                        "door_close_radius", "map_axis_offset", "global_on_start"})
+    EXPECT_FALSE(configToYaml(defaults)[k]) << k << " is in Localization.cfg";
+
+  LocalizationConfig c = LocalizationConfig::__getDefault__();
+  c.innovation_gate = 20.0;
+  c.fault_tolerance = 2;
+  c.kidnap_check = false;
+  const LocalizerOptions o = applyLive(kLoc, running, msgOf(c), "localization", "/l");
+  EXPECT_DOUBLE_EQ(o.tracker.innovation_gate, 20.0);
+  EXPECT_EQ(o.hypotheses.fault_tolerance, 2u);
+  EXPECT_FALSE(o.kidnap_check);
+  EXPECT_DOUBLE_EQ(o.registration.window_theta, running.registration.window_theta);
+
+  auto refused = [&](const LocalizationConfig& bad, const std::string& field) {
+    try {
+      applyLive(kLoc, running, msgOf(bad), "localization", "/l");
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      return true;
+    }
+    return false;
+  };
+  c = LocalizationConfig::__getDefault__();
+  c.detection_probability = 1.5;
+  EXPECT_TRUE(refused(c, "detection_probability"));
+  c = LocalizationConfig::__getDefault__();
+  c.switch_posterior = 0.0005;  // below ambiguous_posterior
+  EXPECT_TRUE(refused(c, "switch_posterior"));
+  c = LocalizationConfig::__getDefault__();
+  c.lost_after = -1;
+  EXPECT_TRUE(refused(c, "lost_after"));
 }
