@@ -141,6 +141,11 @@ if(TARGET simulate)
   # with max_building_size 1000 (no bag; a few seconds).
   add_rostest(test/rostest/map_size.test DEPENDENCIES edgeloc_nodelets)
 
+  # Live tuning of the Localization nodelet (issue 18): covariance_floor_xy changed with
+  # dynamic_reconfigure while it tracks synthetic mature maps (no bag; about 10 s).
+  add_rostest(test/rostest/live_tuning_localization.test
+    DEPENDENCIES edgeloc_nodelets localization_tuning_node)
+
   # The offline runner (localize_bag, the nodelets' core objects) on the same bags, checked by
   # check_poses: the same PoseChecker as the rostests.
   set(EDGELOC_BIN ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
