@@ -256,17 +256,21 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
   ev.miss_term = log_miss;
   const unsigned need =
       std::min<unsigned>(opt_.min_views_expected, static_cast<unsigned>(vm.size()));
+  // A plan's edge and the wall faces it stands on are surveyed apart: with its survey error an
+  // edge at a corner may lie a little inside the wall it bounds. The sight line to it stops
+  // 2.5 position_sigma short, so that only a wall well before the edge hides it.
+  const double sight_short = std::max(kSightShort, 2.5 * opt_.position_sigma);
   std::vector<char> assignable(edges.size(), 0), expected(edges.size(), 0);
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const Eigen::Vector2d& e = map_->edges[edges[i]].p;
-    assignable[i] = !crosses(walls, cam, shortened(cam, e, kSightShort));
+    assignable[i] = !crosses(walls, cam, shortened(cam, e, sight_short));
     if (vm.empty()) continue;
     unsigned in = 0;
     for (std::size_t k = 0; k < vm.size(); ++k) {
       if (!vm[k].contains(e, opt_.view_margin_angle, opt_.view_margin_depth)) continue;
       const bool newest = k + 1 == vm.size();
       if (newest ? assignable[i]
-                 : !crosses(walls, vm[k].origin, shortened(vm[k].origin, e, kSightShort)))
+                 : !crosses(walls, vm[k].origin, shortened(vm[k].origin, e, sight_short)))
         ++in;
     }
     if (in >= need) {
