@@ -210,6 +210,25 @@ bool ObservationModel::crosses(const std::vector<int>& walls, const Eigen::Vecto
   return false;
 }
 
+bool ObservationModel::inSight(const std::vector<int>& walls, const Eigen::Vector2d& from,
+                               const Eigen::Vector2d& e) const {
+  // A plan's edge and the wall faces it bounds are surveyed apart: with its survey error an
+  // edge at a corner may lie a few centimetres inside its own wall, and a sight line that
+  // grazes that face crosses it far before the edge for a millimetre of tilt. So a wall hides
+  // the edge only when the edge lies more than 2.5 position_sigma from it: the edge's own faces
+  // never hide it, a wall in front of it does (a pillar's back corner stays hidden behind the
+  // 0.4 m of its front face).
+  const double tol = std::max(kSightShort, 2.5 * opt_.position_sigma);
+  const Eigen::Vector2d end = shortened(from, e, kSightShort);
+  if ((end - from).squaredNorm() == 0.0) return true;
+  for (int i : walls) {
+    const MapWall& w = map_->walls[i];
+    if (segmentCrossesSegment(from, end, w.a, w.b) && pointSegmentDistance(e, w.a, w.b) > tol)
+      return false;
+  }
+  return true;
+}
+
 bool ObservationModel::occluded(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
   std::vector<int> walls;
   indexCandidates(0.5 * (a + b), 0.5 * (b - a).norm() + cell_, nullptr, &walls);
@@ -256,22 +275,16 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
   ev.miss_term = log_miss;
   const unsigned need =
       std::min<unsigned>(opt_.min_views_expected, static_cast<unsigned>(vm.size()));
-  // A plan's edge and the wall faces it stands on are surveyed apart: with its survey error an
-  // edge at a corner may lie a little inside the wall it bounds. The sight line to it stops
-  // 2.5 position_sigma short, so that only a wall well before the edge hides it.
-  const double sight_short = std::max(kSightShort, 2.5 * opt_.position_sigma);
   std::vector<char> assignable(edges.size(), 0), expected(edges.size(), 0);
   for (std::size_t i = 0; i < edges.size(); ++i) {
     const Eigen::Vector2d& e = map_->edges[edges[i]].p;
-    assignable[i] = !crosses(walls, cam, shortened(cam, e, sight_short));
+    assignable[i] = inSight(walls, cam, e);
     if (vm.empty()) continue;
     unsigned in = 0;
     for (std::size_t k = 0; k < vm.size(); ++k) {
       if (!vm[k].contains(e, opt_.view_margin_angle, opt_.view_margin_depth)) continue;
       const bool newest = k + 1 == vm.size();
-      if (newest ? assignable[i]
-                 : !crosses(walls, vm[k].origin, shortened(vm[k].origin, e, sight_short)))
-        ++in;
+      if (newest ? assignable[i] : inSight(walls, vm[k].origin, e)) ++in;
     }
     if (in >= need) {
       expected[i] = 1;

@@ -215,3 +215,32 @@ TEST(ObservationModel, PerPointBooksAddUpToTheLikelihood) {
   for (double g : ev.point_gain) sum += g;
   EXPECT_NEAR(sum, ev.log_likelihood, 1e-9) << "no heading: the books are the whole likelihood";
 }
+
+TEST(ObservationModel, ASurveyedEdgeALittleInsideItsOwnWallIsStillInSight) {
+  // A 0.4 m pillar, its faces surveyed apart from its corner edges: the north-east corner edge
+  // lies 2 cm inside the pillar. From (2, 3.5) the north face is seen at a grazing angle, and
+  // the sight line to that edge crosses the north face 24 cm before it: the edge's own face,
+  // which must not hide it. The south-east corner, behind the pillar's 0.4 m west face, stays
+  // hidden.
+  auto walls = room();
+  walls.push_back({{4.3, 3.0}, {4.3, 3.4}});  // west face
+  walls.push_back({{4.3, 3.4}, {4.7, 3.4}});  // north face
+  walls.push_back({{4.7, 3.4}, {4.7, 3.0}});  // east face
+  walls.push_back({{4.7, 3.0}, {4.3, 3.0}});  // south face
+  const Eigen::Vector2d grazing(4.68, 3.39), back(4.7, 3.0);
+  const auto map = makeMap({grazing, back}, walls);
+  const ObservationModel model(map);
+  const Pose2 pose(2.0, 3.5, 0.0);
+  const ViewEvaluation none = model.evaluate({}, kViews, pose);
+  EXPECT_EQ(none.expected, 1) << "the grazing edge is expected, the back corner is not";
+  ASSERT_EQ(none.missed_edges.size(), 1u);
+  EXPECT_EQ(map->edges[none.missed_edges[0]].p, grazing);
+  // Seen, it is explained.
+  const ViewEvaluation seen =
+      model.evaluate({point(pose.inverse() * Eigen::Vector2d(4.69, 3.405))}, kViews, pose);
+  EXPECT_EQ(seen.matched, 1);
+  EXPECT_EQ(seen.missed, 0);
+  // Head-on from the west the back corner is hidden too (0.4 m behind the west face).
+  const ViewEvaluation west = model.evaluate({}, kViews, Pose2(2.0, 3.2, 0.0));
+  for (int e : west.missed_edges) EXPECT_NE(map->edges[e].p, back);
+}

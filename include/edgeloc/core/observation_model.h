@@ -152,6 +152,10 @@ class ObservationModel {
                        std::vector<int>* walls) const;
   bool crosses(const std::vector<int>& walls, const Eigen::Vector2d& a,
                const Eigen::Vector2d& b) const;
+  /// True when the map edge at `e` can be seen from `from` past `walls` (its own wall faces,
+  /// within 2.5 position_sigma of it, never hide it).
+  bool inSight(const std::vector<int>& walls, const Eigen::Vector2d& from,
+               const Eigen::Vector2d& e) const;
 
   std::shared_ptr<const GlobalMap> map_;
   ObservationModelOptions opt_;
