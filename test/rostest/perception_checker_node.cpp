@@ -37,7 +37,11 @@ TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
   // Against the world's true edges (0 disables): precision of the local-map points and recall of
   // the visible edges at 1 m to 4 m.
   double min_true_precision = 0.85, min_true_recall = 0.45;
-  std::string calib_dir;  // default: <repo>/calib/b21 next to the bag's maps/<site>/world.yaml
+  std::string calib_dir;  // default: <repo>/calib/b21 next to the world file
+  // The sites' directory (the bag names its site and the world file it was rendered from; a
+  // bag rendered in another checkout names a path that may be gone): <maps_dir>/<site>/world.yaml
+  // when set, else the path the bag names.
+  std::string maps_dir;
   pnh.getParam("map_file", map_file);
   pnh.param("timeout", timeout, timeout);
   pnh.param("idle_end", idle, idle);
@@ -49,6 +53,7 @@ TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
   pnh.param("min_true_precision", min_true_precision, min_true_precision);
   pnh.param("min_true_recall", min_true_recall, min_true_recall);
   pnh.param("calib_dir", calib_dir, calib_dir);
+  pnh.param("maps_dir", maps_dir, maps_dir);
   ASSERT_FALSE(map_file.empty()) << "~map_file not set";
   const edgeloc::GlobalMap map = edgeloc::loadMapSource(map_file);
   edgeloc::PoseChecker truth(edgeloc::PoseCheckOptions{});
@@ -152,7 +157,10 @@ TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
   if (min_true_precision <= 0 && min_true_recall <= 0) return;
   ASSERT_FALSE(world_msg.empty()) << "no /ground_truth/world: not a simulated bag?";
   ASSERT_FALSE(joints.empty()) << "no /ptu/state";
-  const std::string world_path = world_msg.substr(world_msg.find(' ') + 1);
+  const std::string site = world_msg.substr(0, world_msg.find(' '));
+  const std::string world_path =
+      maps_dir.empty() ? world_msg.substr(world_msg.find(' ') + 1)
+                       : (std::filesystem::path(maps_dir) / site / "world.yaml").string();
   const edgeloc::PerceptionTruth world_truth =
       edgeloc::perceptionTruthFromWorld(edgeloc::loadWorldYaml(world_path));
   if (calib_dir.empty())
