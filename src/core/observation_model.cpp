@@ -214,19 +214,18 @@ bool ObservationModel::inSight(const std::vector<int>& walls, const Eigen::Vecto
                                const Eigen::Vector2d& e) const {
   // A plan's edge and the wall faces it bounds are surveyed apart: with its survey error an
   // edge at a corner may lie a few centimetres inside its own wall, and a sight line that
-  // grazes that face crosses it far before the edge for a millimetre of tilt. So a wall hides
-  // the edge only when the edge lies more than 2.5 position_sigma from it: the edge's own faces
-  // never hide it, a wall in front of it does (a pillar's back corner stays hidden behind the
-  // 0.4 m of its front face).
+  // grazes a face crosses it far before the edge for a millimetre of tilt. The edge is in sight
+  // when the line to it, stopping 2.5 position_sigma short, is clear, or the line to a point
+  // 2.5 position_sigma to either side of it (a thick ray): only a wall that covers the edge
+  // and its surroundings hides it (a pillar's back corner stays hidden behind 0.4 m of pillar).
   const double tol = std::max(kSightShort, 2.5 * opt_.position_sigma);
-  const Eigen::Vector2d end = shortened(from, e, kSightShort);
-  if ((end - from).squaredNorm() == 0.0) return true;
-  for (int i : walls) {
-    const MapWall& w = map_->walls[i];
-    if (segmentCrossesSegment(from, end, w.a, w.b) && pointSegmentDistance(e, w.a, w.b) > tol)
-      return false;
-  }
-  return true;
+  if (!crosses(walls, from, shortened(from, e, tol))) return true;
+  const Eigen::Vector2d d = e - from;
+  const double n = d.norm();
+  if (!(n > tol)) return false;
+  const Eigen::Vector2d side = Eigen::Vector2d(-d.y(), d.x()) * (tol / n);
+  return !crosses(walls, from, shortened(from, e + side, kSightShort)) ||
+         !crosses(walls, from, shortened(from, e - side, kSightShort));
 }
 
 bool ObservationModel::occluded(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {

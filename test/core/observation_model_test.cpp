@@ -219,9 +219,9 @@ TEST(ObservationModel, PerPointBooksAddUpToTheLikelihood) {
 TEST(ObservationModel, ASurveyedEdgeALittleInsideItsOwnWallIsStillInSight) {
   // A 0.4 m pillar, its faces surveyed apart from its corner edges: the north-east corner edge
   // lies 2 cm inside the pillar. From (2, 3.5) the north face is seen at a grazing angle, and
-  // the sight line to that edge crosses the north face 24 cm before it: the edge's own face,
-  // which must not hide it. The south-east corner, behind the pillar's 0.4 m west face, stays
-  // hidden.
+  // the sight line to that edge crosses the north face 24 cm before it; a line to a point
+  // 7.5 cm beside the edge (2.5 position_sigma, its survey error) is clear: in sight. The
+  // south-east corner, 8.5 cm inside the pillar's outline seen from there, stays hidden.
   auto walls = room();
   walls.push_back({{4.3, 3.0}, {4.3, 3.4}});  // west face
   walls.push_back({{4.3, 3.4}, {4.7, 3.4}});  // north face
@@ -240,7 +240,8 @@ TEST(ObservationModel, ASurveyedEdgeALittleInsideItsOwnWallIsStillInSight) {
       model.evaluate({point(pose.inverse() * Eigen::Vector2d(4.69, 3.405))}, kViews, pose);
   EXPECT_EQ(seen.matched, 1);
   EXPECT_EQ(seen.missed, 0);
-  // Head-on from the west the back corner is hidden too (0.4 m behind the west face).
-  const ViewEvaluation west = model.evaluate({}, kViews, Pose2(2.0, 3.2, 0.0));
-  for (int e : west.missed_edges) EXPECT_NE(map->edges[e].p, back);
+  // Nearer, from (3, 3.5), the back corner is 14 cm inside the outline: hidden.
+  const ViewEvaluation nearer = model.evaluate({}, kViews, Pose2(3.0, 3.5, 0.0));
+  for (int e : nearer.missed_edges) EXPECT_NE(map->edges[e].p, back);
+  EXPECT_TRUE(model.occluded(Eigen::Vector2d(3.0, 3.5), back));
 }

@@ -152,8 +152,8 @@ class ObservationModel {
                        std::vector<int>* walls) const;
   bool crosses(const std::vector<int>& walls, const Eigen::Vector2d& a,
                const Eigen::Vector2d& b) const;
-  /// True when the map edge at `e` can be seen from `from` past `walls` (its own wall faces,
-  /// within 2.5 position_sigma of it, never hide it).
+  /// True when the map edge at `e` can be seen from `from` past `walls`, or could be were it
+  /// 2.5 position_sigma to either side (a thick ray: its survey error).
   bool inSight(const std::vector<int>& walls, const Eigen::Vector2d& from,
                const Eigen::Vector2d& e) const;
 
