@@ -19,10 +19,11 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_strin
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=${supp}:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 start=$(date +%s)
-if [ ! -f "${BUILD}/Makefile" ]; then
-  cmake -S . -B "${BUILD}" -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DEDGELOC_SANITIZE=ON -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3
-fi
+# Configured every time: the test list is globbed, and an old build-asan/ would not know a test
+# added since (make: "No rule to make target ...").
+cmake -S . -B "${BUILD}" -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DEDGELOC_SANITIZE=ON -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
+  > /dev/null
 # The gtests, the two offline tools and the four bags the offline tests replay.
 mapfile -t gtests < <(ls test/core/*_test.cpp test/ros/*_test.cpp | xargs -n1 basename | sed 's/\.cpp$//')
 bags=(edgeloc_bag_mmw4f_short edgeloc_bag_mmw4f_hallway_people edgeloc_bag_office_l_short
