@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include "wait_for.h"
 
 namespace {
 
@@ -23,19 +24,6 @@ struct Seen {
   ros::WallTime change_time, last_map;
 };
 Seen g;
-
-bool waitFor(double seconds, const std::function<bool()>& done) {
-  const ros::WallTime start = ros::WallTime::now();
-  while (ros::ok() && (ros::WallTime::now() - start).toSec() < seconds) {
-    {
-      std::lock_guard<std::mutex> l(g.m);
-      if (done()) return true;
-    }
-    ros::WallDuration(0.1).sleep();
-  }
-  std::lock_guard<std::mutex> l(g.m);
-  return done();
-}
 
 }  // namespace
 
@@ -62,7 +50,8 @@ TEST(LiveTuning, StereoRangeChangeTakesEffectAndInvalidChangeIsRefused) {
           }));
   ros::AsyncSpinner spinner(2);
   spinner.start();
-  ASSERT_TRUE(waitFor(120.0, [] { return g.maps >= 30; }))
+  ASSERT_TRUE(edgeloc_test::waitFor(
+      120.0, g.m, [] { return g.maps >= 30; }, 0.1))
       << "only " << g.maps << " local maps on /edgeloc/local_map: did the bag play?";
 
   dynamic_reconfigure::Client<edgeloc::EdgeStereoConfig> client("/edgeloc/edge_stereo");
@@ -85,10 +74,13 @@ TEST(LiveTuning, StereoRangeChangeTakesEffectAndInvalidChangeIsRefused) {
   EXPECT_DOUBLE_EQ(bad.min_depth, 1.0) << "an invalid min_depth was accepted";
   EXPECT_DOUBLE_EQ(bad.max_depth, 1.6) << "the refusal lost the earlier change";
 
-  waitFor(120.0, [] {
-    return g.maps_after >= 30 ||
-           (g.maps_after > 0 && (ros::WallTime::now() - g.last_map).toSec() > 4);
-  });
+  edgeloc_test::waitFor(
+      120.0, g.m,
+      [] {
+        return g.maps_after >= 30 ||
+               (g.maps_after > 0 && (ros::WallTime::now() - g.last_map).toSec() > 4);
+      },
+      0.1);
   spinner.stop();
   std::lock_guard<std::mutex> l(g.m);
   std::printf(

@@ -19,6 +19,7 @@
 #include "edgeloc/core/map_source.h"
 #include "edgeloc/core/synthetic_scenes.h"
 #include "edgeloc/ros/msg_conversions.h"
+#include "wait_for.h"
 
 namespace {
 
@@ -28,19 +29,6 @@ struct Seen {
   double last_var_x = 0.0, last_error = 0.0;
 };
 Seen g;
-
-bool waitFor(double seconds, const std::function<bool()>& done) {
-  const ros::WallTime start = ros::WallTime::now();
-  while (ros::ok() && (ros::WallTime::now() - start).toSec() < seconds) {
-    {
-      std::lock_guard<std::mutex> l(g.m);
-      if (done()) return true;
-    }
-    ros::WallDuration(0.05).sleep();
-  }
-  std::lock_guard<std::mutex> l(g.m);
-  return done();
-}
 
 }  // namespace
 
@@ -95,7 +83,7 @@ TEST(LiveTuning, LocalizationChangeAppliedWhileTrackingAndInvalidChangeRefused) 
   ros::AsyncSpinner spinner(2);
   spinner.start();
 
-  ASSERT_TRUE(waitFor(40.0, [] { return g.poses >= 5; }))
+  ASSERT_TRUE(edgeloc_test::waitFor(40.0, g.m, [] { return g.poses >= 5; }))
       << "only " << g.poses << " poses on /edgeloc/pose: is the localization tracking?";
   double var_before = 0.0;
   unsigned poses_before = 0;
@@ -117,7 +105,7 @@ TEST(LiveTuning, LocalizationChangeAppliedWhileTrackingAndInvalidChangeRefused) 
   ASSERT_TRUE(client.setConfiguration(c));
   EXPECT_DOUBLE_EQ(c.covariance_floor_xy, 0.2) << "the server did not take covariance_floor_xy";
   // Poses of cycles that ran before the change may still arrive: wait for a widened one.
-  EXPECT_TRUE(waitFor(10.0, [] { return g.last_var_x > 0.04; }))
+  EXPECT_TRUE(edgeloc_test::waitFor(10.0, g.m, [] { return g.last_var_x > 0.04; }))
       << "published x variance " << g.last_var_x << " after covariance_floor_xy 0.2";
 
   edgeloc::LocalizationConfig bad = c;
@@ -132,7 +120,7 @@ TEST(LiveTuning, LocalizationChangeAppliedWhileTrackingAndInvalidChangeRefused) 
     std::lock_guard<std::mutex> l(g.m);
     poses_after_change = g.poses;
   }
-  EXPECT_TRUE(waitFor(10.0, [&] { return g.poses >= poses_after_change + 5; }))
+  EXPECT_TRUE(edgeloc_test::waitFor(10.0, g.m, [&] { return g.poses >= poses_after_change + 5; }))
       << "poses stopped after the refused change";
   spinner.stop();
   std::lock_guard<std::mutex> l(g.m);
