@@ -77,6 +77,15 @@ ambiguous_posterior: 0.001   # a rival this probable: state ambiguous, covarianc
 switch_posterior: 0.999      # a rival replaces the tracked place at this posterior
 commit_posterior: 0.999      # a search (global, lost, vague initial pose) commits at this
 min_explained_fraction: 0.5  # ... and only if it explains this fraction of the view's points
+# Before a first commit (or a kidnap switch) to a place, the map is searched wide for the view's
+# look-alikes; the places found compete until the views tell them apart.
+lookalike_check: true
+lookalike_history: 8            # a place found late is weighed on this many past views (one per 0.5 m or 30 deg)
+lookalike_candidate_ratio: 0.4  # the wide search keeps places scoring this fraction of the best
+lookalike_max_hypotheses: 16    # and reports this many
+# The ordinary global search (a fresh search, the kidnap check).
+global_candidate_ratio: 0.7
+global_max_hypotheses: 6
 
 # Global search at a standstill: successive mature maps are merged into one view (a head sweep
 # then shows the search all around the robot) while odometry moves less than these.

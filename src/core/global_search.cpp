@@ -39,6 +39,12 @@ void GlobalSearchOptions::validate() const {
     throw std::invalid_argument("GlobalSearchOptions.max_hypotheses must be at least 1");
   if (!(max_occluded_fraction >= 0.0 && max_occluded_fraction <= 1.0))
     throw std::invalid_argument("GlobalSearchOptions.max_occluded_fraction must be in [0, 1]");
+  if (!(lookalike_candidate_ratio > 0.0 && lookalike_candidate_ratio <= candidate_ratio))
+    throw std::invalid_argument(
+        "GlobalSearchOptions.lookalike_candidate_ratio must be in (0, candidate_ratio]");
+  if (lookalike_max_hypotheses < max_hypotheses)
+    throw std::invalid_argument(
+        "GlobalSearchOptions.lookalike_max_hypotheses must be >= max_hypotheses");
 }
 
 SearchRegion SearchRegion::wholeMap(const GlobalMap& map, double margin) {
@@ -186,8 +192,10 @@ double GlobalSearcher::occludedFraction(const std::vector<FloorPoint>& points,
 }
 
 GlobalSearchResult GlobalSearcher::search(const std::vector<FloorPoint>& points,
-                                          const SearchRegion& region) const {
+                                          const SearchRegion& region, bool wide) const {
   GlobalSearchResult out;
+  const double ratio = wide ? opt_.lookalike_candidate_ratio : opt_.candidate_ratio;
+  const int max_hypotheses = wide ? opt_.lookalike_max_hypotheses : opt_.max_hypotheses;
   if (points.empty()) return out;
   const double res = opt_.resolution;
   // Angles.
@@ -249,7 +257,7 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<FloorPoint>& points,
   // Candidates bounded below candidate_ratio * min_score are never descended (the threshold
   // below never falls under it): not kept, so memory follows the places near edges, not the
   // map's area.
-  const double floor_score = opt_.candidate_ratio * opt_.min_score;
+  const double floor_score = ratio * opt_.min_score;
   for (std::size_t a = 0; a < angles.size(); ++a)
     for (int oy = oy0; oy <= oy1; oy += (1 << D))
       for (int ox = ox0; ox <= ox1; ox += (1 << D)) {
@@ -262,9 +270,7 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<FloorPoint>& points,
 
   double best = 0.0;
   std::vector<Cand> leaves;
-  auto threshold = [&]() {
-    return std::max(opt_.candidate_ratio * opt_.min_score, opt_.candidate_ratio * best);
-  };
+  auto threshold = [&]() { return std::max(ratio * opt_.min_score, ratio * best); };
   std::function<void(std::vector<Cand>&)> descend = [&](std::vector<Cand>& cands) {
     for (const Cand& c : cands) {
       if (c.score < threshold()) break;
@@ -311,7 +317,7 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<FloorPoint>& points,
     const Pose2 p(x0_ + (c.ox + 0.5) * res, y0_ + (c.oy + 0.5) * res, angles[c.a]);
     if (!distinct(p, raw)) continue;
     raw.push_back({p, c.score});
-    if (static_cast<int>(raw.size()) >= 2 * opt_.max_hypotheses) break;
+    if (static_cast<int>(raw.size()) >= 2 * max_hypotheses) break;
   }
   // Refinement, the wall constraint, and a second clustering (refinement may merge).
   std::vector<Hypothesis> refined;
@@ -329,7 +335,7 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<FloorPoint>& points,
   for (const auto& h : refined) {
     if (!distinct(h.pose, out.hypotheses)) continue;
     out.hypotheses.push_back(h);
-    if (static_cast<int>(out.hypotheses.size()) >= opt_.max_hypotheses) break;
+    if (static_cast<int>(out.hypotheses.size()) >= max_hypotheses) break;
   }
   if (out.hypotheses.empty() || out.hypotheses[0].score < opt_.min_score) return out;
   out.found = true;

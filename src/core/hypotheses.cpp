@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -221,6 +222,48 @@ double HypothesisBank::faultMargin(std::uint32_t a, std::uint32_t b) const {
   double m = 0.0;
   for (std::size_t i = 0; i < top; ++i) m += std::isfinite(items[i]) ? items[i] : 0.0;
   return m;
+}
+
+bool LeadBook::add(const ViewEvaluation& a, const ViewEvaluation& b, double weight) {
+  if (!a.possible || !b.possible || !std::isfinite(a.log_likelihood) ||
+      !std::isfinite(b.log_likelihood) || !std::isfinite(weight) || weight <= 0.0)
+    return false;
+  lead += weight * (a.log_likelihood - b.log_likelihood);
+  const std::size_t n = a.point_gain.size();
+  if (a.point_edge.size() == n && b.point_gain.size() == n)
+    for (std::size_t j = 0; j < n; ++j)
+      if (a.point_edge[j] >= 0) {
+        const double excess = a.point_gain[j] - std::max(b.point_gain[j], 0.0);
+        if (excess > 0.0 && std::isfinite(excess)) a_excess[a.point_edge[j]] += weight * excess;
+      }
+  if (b.miss_term < 0.0)
+    for (int e : b.missed_edges) b_missed[e] += -weight * b.miss_term;
+  ++views;
+  return true;
+}
+
+double HypothesisBank::robustLead(const LeadBook& book) const {
+  if (!(book.lead > 0.0)) return 0.0;
+  const unsigned k = opt_.fault_tolerance;
+  if (k == 0) return book.lead;
+  std::vector<double> items;
+  for (const auto* m : {&book.a_excess, &book.b_missed})
+    for (const auto& [edge, v] : *m) items.push_back(v);
+  const std::size_t top = std::min<std::size_t>(k, items.size());
+  std::partial_sort(items.begin(), items.begin() + static_cast<std::ptrdiff_t>(top), items.end(),
+                    std::greater<double>());
+  double forgive = 0.0;
+  for (std::size_t i = 0; i < top; ++i) forgive += items[i];
+  return std::max(0.0, book.lead - forgive);
+}
+
+double HypothesisBank::robustViewLead(const ViewEvaluation& a, const ViewEvaluation& b) const {
+  if (!b.possible || !std::isfinite(b.log_likelihood))
+    return a.possible && std::isfinite(a.log_likelihood) ? std::numeric_limits<double>::infinity()
+                                                         : 0.0;
+  LeadBook book;
+  book.add(a, b);
+  return robustLead(book);
 }
 
 double HypothesisBank::EdgeBook::position() const {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -48,6 +49,8 @@ void LocalizerOptions::validate() const {
     throw std::invalid_argument("LocalizerOptions.research_growth must be >= 1");
   if (global_confirm_cycles < 1)
     throw std::invalid_argument("LocalizerOptions.global_confirm_cycles must be >= 1 [cycles]");
+  if (lookalike_history > 64)
+    throw std::invalid_argument("LocalizerOptions.lookalike_history must be <= 64 [views]");
   if (global_check_period < 1)
     throw std::invalid_argument("LocalizerOptions.global_check_period must be >= 1 [cycles]");
   if (!(ambiguous_posterior >= 0.0 && ambiguous_posterior < 1.0))
@@ -128,6 +131,7 @@ void Localizer::enterSearch(LocalizerState s) {
   searched_points_ = 0;
   since_check_ = 0;
   outliers_in_row_ = 0;
+  lookalike_checked_.clear();
   if (s == LocalizerState::GlobalSearch) {
     bank_.clear();
     committed_ = 0;
@@ -164,13 +168,13 @@ RegistrationResult Localizer::registerNear(const MatureMap& m, const Pose2& pred
 }
 
 GlobalSearchResult Localizer::globalLocalize(const std::vector<FloorPoint>& points,
-                                             const HeadingObs& heading) const {
+                                             const HeadingObs& heading, bool wide) const {
   const SearchRegion region =
       heading.valid ? SearchRegion::wholeMapWithHeading(*map_, opt_.global.margin,
                                                         heading.heading + opt_.map_axis_offset,
                                                         opt_.global.heading_window)
                     : SearchRegion::wholeMap(*map_, opt_.global.margin);
-  return global_->search(points, region);
+  return global_->search(points, region, wide);
 }
 
 Localizer::Step Localizer::refine(PlaceHypothesis& h, const MatureMap& m, bool gate_heading,
@@ -290,8 +294,18 @@ double Localizer::mergedViewWeight() const {
   return std::clamp(w, o.min_evidence_weight, o.merged_view_weight);
 }
 
+namespace {
+/// A place proposed by a search: its tracker starts at 5 cm and 2 deg.
+Eigen::Matrix3d newPlaceCovariance() {
+  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+  c(0, 0) = c(1, 1) = 0.05 * 0.05;
+  c(2, 2) = std::pow(deg2rad(2.0), 2);
+  return c;
+}
+}  // namespace
+
 void Localizer::seed(const MatureMap& m, const Pose2& odom, const SearchRegion* region,
-                     double log_weight) {
+                     NewPlace how) {
   if (m.points.size() < opt_.min_points) return;
   const GlobalSearchResult gr =
       region ? global_->search(m.points, *region) : globalLocalize(m.points, m.heading);
@@ -301,18 +315,130 @@ void Localizer::seed(const MatureMap& m, const Pose2& odom, const SearchRegion* 
     ++diag_.global_searches;
   searched_points_ = std::max(searched_points_, m.points.size());
   if (!gr.found) return;
-  Eigen::Matrix3d cov0 = Eigen::Matrix3d::Zero();
-  cov0(0, 0) = cov0(1, 1) = 0.05 * 0.05;
-  cov0(2, 2) = std::pow(deg2rad(2.0), 2);
-  for (const Hypothesis& h : gr.hypotheses) {
-    if (!model_->isFree(h.pose.translation())) {
+  addPlaces(gr, m, odom, how, false, nullptr);
+}
+
+int Localizer::addPlaces(const GlobalSearchResult& gr, const MatureMap& view, const Pose2& odom,
+                         NewPlace how, bool skip_held, double* nearest) {
+  const int top = bank_.best();
+  const double base = top >= 0 ? bank_.hypotheses()[top].log_weight : 0.0;
+  const Pose2 best_pose = top >= 0 ? bank_.hypotheses()[top].track.pose() : Pose2();
+  // Against the best: as likely, less what this view says against the new place beyond what
+  // fault_tolerance map errors could give (its earlier views are unknown: the benefit of the
+  // doubt). At a standstill the next merged view weighs every place on all of it: at par.
+  const bool weigh = how == NewPlace::AgainstBest && top >= 0 && !merging_;
+  const GlobalSearchOptions& go = opt_.global;
+  const auto held = [&](const Pose2& p) {
+    for (const PlaceHypothesis& k : bank_.hypotheses())
+      if (std::hypot(p.x - k.track.pose().x, p.y - k.track.pose().y) <= go.distinct_distance &&
+          std::abs(angleDiff(p.theta, k.track.pose().theta)) <= go.distinct_angle)
+        return true;
+    return false;
+  };
+  const Eigen::Matrix3d cov0 = newPlaceCovariance();
+  int added = 0;
+  if (nearest) *nearest = std::numeric_limits<double>::infinity();
+  for (const Hypothesis& g : gr.hypotheses) {
+    if (!model_->isFree(g.pose.translation())) {
       ++diag_.impossible;
       continue;
     }
+    if (skip_held && held(g.pose)) continue;
+    double w = how == NewPlace::KidnapPrior ? bank_.kidnapLogWeight() : base;
+    if (weigh) {
+      const double lead = leadOverViews(best_pose, g.pose, view, odom);
+      if (!std::isfinite(lead)) continue;
+      w -= lead;
+    }
     const std::size_t before = bank_.size();
-    bank_.add(PoseTracker(h.pose, cov0, odom), log_weight);
-    if (bank_.size() > before) ++diag_.places_added;
+    bank_.add(PoseTracker(g.pose, cov0, odom), w);
+    if (bank_.size() == before) continue;
+    ++added;
+    ++diag_.places_added;
+    if (nearest)
+      *nearest = std::min(*nearest, std::hypot(g.pose.x - best_pose.x, g.pose.y - best_pose.y));
   }
+  return added;
+}
+
+double Localizer::leadOverViews(const Pose2& best, const Pose2& other, const MatureMap& view,
+                                const Pose2& odom) const {
+  LeadBook book;
+  const ViewEvaluation now_b = model_->evaluate(view, other);
+  if (!now_b.possible || !std::isfinite(now_b.log_likelihood))
+    return std::numeric_limits<double>::infinity();
+  book.add(model_->evaluate(view, best), now_b);
+  // The past views at the poses odometry puts each place at then. A place whose path back
+  // runs inside a wall or out of the building could not have been followed there (a tracked
+  // place is dropped when it does); a view the best's own path back misses is skipped (drift).
+  const double reach = past_travel_ - 4.0 * opt_.lookalike_history *
+                                          bank_.options().evidence_distance;  // older views:
+  for (const PastView& v : past_views_) {
+    if (v.travel < reach) continue;
+    const Pose2 back = odom.inverse() * v.odom;
+    const ViewEvaluation eb = model_->evaluate(v.map, best * back);
+    if (!eb.possible) continue;
+    const ViewEvaluation eo = model_->evaluate(v.map, other * back);
+    if (!eo.possible) return std::numeric_limits<double>::infinity();
+    book.add(eb, eo);
+  }
+  return bank_.robustLead(book);
+}
+
+void Localizer::rememberView(const MatureMap& m, const Pose2& odom) {
+  if (opt_.lookalike_history == 0) {
+    past_views_.clear();
+    return;
+  }
+  if (have_last_odom_) {
+    const Pose2 d = last_odom_.inverse() * odom;
+    if (std::isfinite(d.x) && std::isfinite(d.y)) past_travel_ += std::hypot(d.x, d.y);
+  }
+  if (m.points.size() < opt_.min_points) return;
+  if (!past_views_.empty()) {
+    const Pose2 d = past_views_.back().odom.inverse() * odom;
+    const HypothesisBankOptions& o = bank_.options();
+    if (std::hypot(d.x, d.y) < o.evidence_distance && std::abs(d.theta) < o.evidence_turn) return;
+  }
+  past_views_.push_back({m, odom, past_travel_});
+  while (past_views_.size() > opt_.lookalike_history) past_views_.pop_front();
+}
+
+SearchRegion Localizer::initialRegion(const Pose2& odom) const {
+  const double radius = std::max(opt_.lost_search_radius,
+                                 3.0 * std::sqrt(std::max(initial_cov_(0, 0), initial_cov_(1, 1))));
+  const Pose2 p =
+      initial_has_odom_ ? initial_pose_ * (initial_odom_.inverse() * odom) : initial_pose_;
+  return SearchRegion::around(p, radius, opt_.lost_search_angle);
+}
+
+bool Localizer::holdLookalikes(int index, const MatureMap& view, const Pose2& odom,
+                               double min_posterior, LocalizationResult& r) {
+  if (!opt_.lookalike_check || index < 0 || index >= static_cast<int>(bank_.size())) return false;
+  const PlaceHypothesis& h = bank_.hypotheses()[index];
+  if (h.id == committed_ || view.points.size() < opt_.min_points ||
+      std::find(lookalike_checked_.begin(), lookalike_checked_.end(), h.id) !=
+          lookalike_checked_.end())
+    return false;
+  lookalike_checked_.push_back(h.id);
+  // A vague initial pose bounds where the robot can be: its look-alikes are searched there.
+  const GlobalSearchResult gr = initial_wide_
+                                    ? global_->search(view.points, initialRegion(odom), true)
+                                    : globalLocalize(view.points, view.heading, true);
+  ++diag_.lookalike_searches;
+  double nearest = 0.0;
+  const int added = addPlaces(gr, view, odom, NewPlace::AgainstBest, true, &nearest);
+  diag_.lookalikes_added += static_cast<std::uint64_t>(added);
+  // Held: they compete from now on. The decision waits only if they make it doubtful.
+  const double post = bank_.robustPosterior(static_cast<std::size_t>(index));
+  if (added == 0 || post >= min_posterior) return false;
+  std::ostringstream os;
+  os << "the most likely place has " << added << " look-alike place(s) in the map (nearest "
+     << nearest << " m away; its posterior " << post
+     << " with them): held until the views tell them apart";
+  r.message = os.str();
+  r.hypotheses = static_cast<int>(bank_.size());
+  return true;
 }
 
 void Localizer::publish(const PlaceHypothesis& h, const Step& s, const Pose2& odom,
@@ -353,7 +479,7 @@ void Localizer::publish(const PlaceHypothesis& h, const Step& s, const Pose2& od
   }
 }
 
-int Localizer::committable(const MatureMap& current, LocalizationResult& r) {
+int Localizer::committable(const MatureMap& current, const MatureMap& view, LocalizationResult& r) {
   const int b = bank_.best();
   if (b < 0) return -1;
   const PlaceHypothesis& h = bank_.hypotheses()[b];
@@ -366,6 +492,9 @@ int Localizer::committable(const MatureMap& current, LocalizationResult& r) {
        << opt_.commit_posterior << "): gathering evidence";
   else if (h.best_in_row < confirm)
     os << "most likely place confirming (" << h.best_in_row << " of " << confirm << " cycles)";
+  else if (view.points.size() < opt_.min_points)
+    os << "most likely place waits for a view of at least min_points (" << opt_.min_points
+       << ") edges to be checked on";
   else if (h.matched_total < opt_.global_commit_points)
     os << "most likely place explains only " << h.matched_total
        << " points so far (global_commit_points " << opt_.global_commit_points << ")";
@@ -417,7 +546,7 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
     since_check_ = 0;
     ++diag_.kidnap_checks;
     r.global_search_run = true;
-    seed(m, odom, nullptr, bank_.kidnapLogWeight());
+    seed(m, odom, nullptr, NewPlace::KidnapPrior);
     bank_.normalize(committed_);
     c = bank_.find(committed_);
   }
@@ -527,7 +656,9 @@ void Localizer::onSearching(const MatureMap& mature, const Pose2& odom, Localiza
   if (m.points.size() >= opt_.min_points && (fresh || ++since_check_ >= opt_.global_check_period)) {
     since_check_ = 0;
     r.global_search_run = true;
-    const double w = fresh ? 0.0 : bank_.kidnapLogWeight();
+    // A place a later search finds while no pose is committed is no kidnap: one the earlier
+    // searches missed (a narrow view, a few edges missing from the plan).
+    const NewPlace w = fresh ? NewPlace::AtPar : NewPlace::AgainstBest;
     const int c = bank_.find(committed_);
     if (state_ == LocalizerState::Lost && c >= 0) {
       const PlaceHypothesis& h = bank_.hypotheses()[c];
@@ -541,12 +672,7 @@ void Localizer::onSearching(const MatureMap& mature, const Pose2& odom, Localiza
       seed(m, odom, &region, w);
     }
     if (initial_wide_) {
-      const double radius =
-          std::max(opt_.lost_search_radius,
-                   3.0 * std::sqrt(std::max(initial_cov_(0, 0), initial_cov_(1, 1))));
-      const Pose2 p =
-          initial_has_odom_ ? initial_pose_ * (initial_odom_.inverse() * odom) : initial_pose_;
-      const SearchRegion region = SearchRegion::around(p, radius, opt_.lost_search_angle);
+      const SearchRegion region = initialRegion(odom);
       seed(m, odom, &region, w);
     } else if (state_ == LocalizerState::GlobalSearch || opt_.global_when_lost) {
       seed(m, odom, nullptr, w);
@@ -556,7 +682,9 @@ void Localizer::onSearching(const MatureMap& mature, const Pose2& odom, Localiza
   // standstill gave so far.
   advance(m, odom, false, !merged);
   r.hypotheses = static_cast<int>(bank_.size());
-  const int b = committable(mature, r);
+  int b = committable(mature, m, r);
+  if (b >= 0 && holdLookalikes(b, m, odom, opt_.commit_posterior, r)) b = -1;
+
   if (b < 0) {
     r.state = state_;
     r.ambiguous = bank_.size() > 1;
@@ -651,6 +779,7 @@ LocalizationResult Localizer::step(const MatureMap& m, const Pose2& odom, Locali
     onTracking(m, odom, r);
   else
     onSearching(m, odom, r);
+  rememberView(m, odom);
   last_odom_ = odom;
   have_last_odom_ = true;
   r.state = state_;
@@ -698,13 +827,15 @@ void Localizer::setOptions(const LocalizerOptions& opt) {
          EDGELOC_F(registration, restarts), EDGELOC_F(registration, cov_log_floor),
          EDGELOC_F(registration, cov_floor_theta), EDGELOC_F(registration, cov_max_std_xy),
          EDGELOC_F(registration, cov_max_std_theta), EDGELOC_F(registration, peak_ring_sigmas)});
-  fixed("the global search's grid pyramid is built from it",
-        {EDGELOC_F(global, resolution), EDGELOC_F(global, sigma), EDGELOC_F(global, depth),
-         EDGELOC_F(global, angular_step), EDGELOC_F(global, heading_window),
-         EDGELOC_F(global, margin), EDGELOC_F(global, min_score),
-         EDGELOC_F(global, candidate_ratio), EDGELOC_F(global, ambiguity_ratio),
-         EDGELOC_F(global, distinct_distance), EDGELOC_F(global, distinct_angle),
-         EDGELOC_F(global, max_hypotheses), EDGELOC_F(global, max_occluded_fraction)});
+  fixed(
+      "the global search's grid pyramid is built from it",
+      {EDGELOC_F(global, resolution), EDGELOC_F(global, sigma), EDGELOC_F(global, depth),
+       EDGELOC_F(global, angular_step), EDGELOC_F(global, heading_window),
+       EDGELOC_F(global, margin), EDGELOC_F(global, min_score), EDGELOC_F(global, candidate_ratio),
+       EDGELOC_F(global, ambiguity_ratio), EDGELOC_F(global, distinct_distance),
+       EDGELOC_F(global, distinct_angle), EDGELOC_F(global, max_hypotheses),
+       EDGELOC_F(global, max_occluded_fraction), EDGELOC_F(global, lookalike_candidate_ratio),
+       EDGELOC_F(global, lookalike_max_hypotheses)});
   fixed("the map-change detector keeps its own",
         {EDGELOC_F(changes, unexplained_gate), EDGELOC_F(changes, association_gate),
          EDGELOC_F(changes, min_observations), EDGELOC_F(changes, promote_after),

@@ -169,7 +169,7 @@ std::vector<FloorPoint> view(const GlobalMap& map, const Pose2& T, const ViewOpt
 }
 
 bool randomPose(const GlobalMap& map, const ViewOptions& opt, std::mt19937& rng, int min_points,
-                Pose2* pose, int tries) {
+                Pose2* pose, int tries, const std::function<bool(const Eigen::Vector2d&)>& inside) {
   const Eigen::Vector4d b = mapExtent(map);
   std::uniform_real_distribution<double> X(b[0] + 0.3, b[2] - 0.3), Y(b[1] + 0.3, b[3] - 0.3),
       A(-kPi, kPi);
@@ -188,7 +188,7 @@ bool randomPose(const GlobalMap& map, const ViewOptions& opt, std::mt19937& rng,
         break;
       }
     }
-    if (near_wall) continue;
+    if (near_wall || (inside && !inside(p.translation()))) continue;
     if (static_cast<int>(view(map, p, clean, rng).size()) >= min_points) {
       *pose = p;
       return true;

@@ -92,6 +92,13 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p, const LocalizerOptions& st
   p.get("switch_posterior", o.switch_posterior);
   p.get("commit_posterior", o.commit_posterior);
   p.get("min_explained_fraction", o.min_explained_fraction);
+  p.get("lookalike_check", o.lookalike_check);
+  p.get("lookalike_history", o.lookalike_history);
+  // Global search (its grid pyramid is built at start: not live-tunable).
+  p.get("global_candidate_ratio", o.global.candidate_ratio);
+  p.get("global_max_hypotheses", o.global.max_hypotheses);
+  p.get("lookalike_candidate_ratio", o.global.lookalike_candidate_ratio);
+  p.get("lookalike_max_hypotheses", o.global.lookalike_max_hypotheses);
   // Observation model.
   p.get("detection_probability", o.model.detection_probability);
   p.get("spurious_probability", o.model.spurious_probability);

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -53,6 +54,12 @@ struct GlobalStats {
   double ms_median = 0, ms_p95 = 0, ms_max = 0, success = 0, best_right = 0, ambiguous = 0,
          wrong = 0, points = 0;
 };
+// Random truths in the building's free space (the localizer's own free-space grid): a robot
+// outside the building, or driven through a wall, is no test of the localizer.
+std::function<bool(const Eigen::Vector2d&)> insideOf(const Localizer& loc) {
+  return [&loc](const Eigen::Vector2d& p) { return loc.model().isFree(p); };
+}
+
 GlobalStats globalRun(const Localizer& loc, const GlobalMap& map, int starts, bool heading,
                       std::mt19937& rng, double fov = deg2rad(60.0)) {
   synthetic::ViewOptions vo;  // 60 deg, 1..4 m, 1.5 cm noise, 10 % dropped, 2 clutter points
@@ -62,7 +69,7 @@ GlobalStats globalRun(const Localizer& loc, const GlobalMap& map, int starts, bo
   int ok = 0, best_right = 0, amb = 0, wrong = 0, n = 0;
   for (int i = 0; i < starts; ++i) {
     Pose2 truth;
-    if (!synthetic::randomPose(map, vo, rng, 3, &truth)) break;
+    if (!synthetic::randomPose(map, vo, rng, 3, &truth, 2000, insideOf(loc))) break;
     const auto pts = synthetic::view(map, truth, vo, rng);
     HeadingObs h;
     h.valid = heading;
@@ -102,16 +109,19 @@ struct SweepStats {
 // 10 Hz), the fuser makes mature maps of the last three, the Localizer merges them into one view
 // while the robot stands and searches it.
 // Success within 1 s: committed to the right pose with at most 1 s of localization time in all.
-SweepStats sweepRun(const GlobalMap& map, int starts, std::mt19937& rng) {
+SweepStats sweepRun(const GlobalMap& map, int starts, unsigned seed, bool lookalike_check) {
   synthetic::ViewOptions vo;
   std::normal_distribution<double> hn(0.0, deg2rad(0.5));
   SweepStats s;
   std::vector<double> sweep, total, npts;
   int right = 0, wrong = 0, fast = 0;
-  const Localizer proto(map);
+  LocalizerOptions po;
+  po.lookalike_check = lookalike_check;
+  const Localizer proto(map, po);
   for (int i = 0; i < starts; ++i) {
+    std::mt19937 rng(seed + static_cast<unsigned>(i));  // the same starts with either option
     Pose2 truth;
-    if (!synthetic::randomPose(map, vo, rng, 3, &truth)) break;
+    if (!synthetic::randomPose(map, vo, rng, 3, &truth, 2000, insideOf(proto))) break;
     Localizer loc = proto;
     MapFuser fuser;
     double spent = 0.0;
@@ -168,16 +178,20 @@ struct MultiStats {
 };
 // Global localization over cycles: the robot drives on (0.3 m per cycle, turning away from
 // walls) and the Localizer follows its hypotheses until it commits.
-MultiStats multiCycle(const GlobalMap& map, int starts, int max_cycles, std::mt19937& rng) {
+MultiStats multiCycle(const GlobalMap& map, int starts, int max_cycles, unsigned seed,
+                      bool lookalike_check) {
   synthetic::ViewOptions vo;
   std::normal_distribution<double> hn(0.0, deg2rad(0.5));
   MultiStats s;
   std::vector<double> cyc;
   int right = 0, wrong = 0;
-  const Localizer proto(map);
+  LocalizerOptions po;
+  po.lookalike_check = lookalike_check;
+  const Localizer proto(map, po);
   for (int i = 0; i < starts; ++i) {
+    std::mt19937 rng(seed + static_cast<unsigned>(i));  // the same starts with either option
     Pose2 truth;
-    if (!synthetic::randomPose(map, vo, rng, 3, &truth)) break;
+    if (!synthetic::randomPose(map, vo, rng, 3, &truth, 2000, insideOf(proto))) break;
     Localizer loc = proto;
     Pose2 odom;
     for (int k = 0; k < max_cycles; ++k) {
@@ -195,15 +209,21 @@ MultiStats multiCycle(const GlobalMap& map, int starts, int max_cycles, std::mt1
         cyc.push_back(k + 1);
         break;
       }
-      // Drive on: 0.3 m ahead, turning by 90 deg while a wall is within 0.6 m ahead.
-      for (int t = 0; t < 4; ++t) {
+      // Drive on: 0.3 m ahead, turning by 90 deg while a wall is within 0.6 m ahead (or the
+      // step would leave the free space); boxed in, the robot only turns.
+      bool clear = false;
+      for (int t = 0; t < 4 && !clear; ++t) {
         const Pose2 probe = truth * Pose2(0.6, 0.0, 0.0);
-        if (!segmentCrossesWalls(map.walls, truth.translation(), probe.translation())) break;
+        clear = !segmentCrossesWalls(map.walls, truth.translation(), probe.translation()) &&
+                proto.model().isFree((truth * Pose2(0.3, 0.0, 0.0)).translation());
+        if (clear) break;
         truth = truth * Pose2(0, 0, kPi / 2);
         odom = odom * Pose2(0, 0, kPi / 2);
       }
-      truth = truth * Pose2(0.3, 0.0, 0.0);
-      odom = odom * Pose2(0.3, 0.0, 0.0);
+      if (clear) {
+        truth = truth * Pose2(0.3, 0.0, 0.0);
+        odom = odom * Pose2(0.3, 0.0, 0.0);
+      }
     }
     ++s.runs;
   }
@@ -291,7 +311,7 @@ int main(int argc, char** argv) {
   std::vector<double> t2, t3, e2, e3;
   for (int i = 0; i < cycles; ++i) {
     Pose2 truth;
-    if (!synthetic::randomPose(map, vo, rng, 3, &truth)) break;
+    if (!synthetic::randomPose(map, vo, rng, 3, &truth, 2000, insideOf(loc))) break;
     const auto pts = synthetic::view(map, truth, vo, rng);
     const Pose2 pred(truth.x + off(rng), truth.y + off(rng), truth.theta);
     auto t0 = Clock::now();
@@ -313,15 +333,20 @@ int main(int argc, char** argv) {
   // A full sweep of the B21's pan range (+-159 deg) with the 60 deg camera: all around.
   const GlobalStats gf = globalRun(loc, map, starts, true, rng, deg2rad(360.0));
 
-  const MultiStats mc = multiCycle(map, std::max(1, starts / 2), 8, rng);
-  const SweepStats sw = sweepRun(map, starts, rng);
+  // With and without the look-alike check before a commit (LocalizerOptions::lookalike_check),
+  // on the same starts.
+  const unsigned mc_seed = rng(), sw_seed = rng();
+  const MultiStats mc = multiCycle(map, std::max(1, starts / 2), 8, mc_seed, true);
+  const MultiStats mc0 = multiCycle(map, std::max(1, starts / 2), 8, mc_seed, false);
+  const SweepStats sw = sweepRun(map, starts, sw_seed, true);
+  const SweepStats sw0 = sweepRun(map, starts, sw_seed, false);
 
   // 3. Reference vs fast score.
   const FloatGrid ref_grid = globalScoreGrid(map, loc.options().score);
   std::vector<double> tr, tf;
   for (int i = 0; i < 50; ++i) {
     Pose2 truth;
-    if (!synthetic::randomPose(map, vo, rng, 3, &truth)) break;
+    if (!synthetic::randomPose(map, vo, rng, 3, &truth, 2000, insideOf(loc))) break;
     const auto pts = synthetic::view(map, truth, vo, rng);
     auto t0 = Clock::now();
     volatile double a = referenceScore(ref_grid, pts, truth, loc.options().score);
@@ -395,6 +420,16 @@ int main(int argc, char** argv) {
     std::printf("  \"global_multi_cycle_committed_right_rate\": %.3f,\n", mc.committed_right);
     std::printf("  \"global_multi_cycle_committed_wrong_rate\": %.3f,\n", mc.committed_wrong);
     std::printf("  \"global_multi_cycle_cycles_median\": %.1f,\n", mc.cycles_median);
+    std::printf(
+        "  \"without_lookalike_check\": {\"global_sweep_success_within_1s_rate\": %.3f, "
+        "\"global_sweep_committed_right_rate\": %.3f, "
+        "\"global_sweep_committed_wrong_rate\": %.3f, "
+        "\"global_sweep_total_ms_median\": %.2f, "
+        "\"global_multi_cycle_committed_right_rate\": %.3f, "
+        "\"global_multi_cycle_committed_wrong_rate\": %.3f, "
+        "\"global_multi_cycle_cycles_median\": %.1f},\n",
+        sw0.within_1s, sw0.committed_right, sw0.committed_wrong, sw0.total_ms_median,
+        mc0.committed_right, mc0.committed_wrong, mc0.cycles_median);
     std::printf("  \"reference_score_us_median\": %.3f,\n  \"fast_score_us_median\": %.3f,\n",
                 median(tr), median(tf));
     std::printf("  \"scaling\": [");
@@ -444,18 +479,25 @@ int main(int argc, char** argv) {
         : g == &gp ? "pan scan:"
                    : "full sweep:",
         100 * g->success, 100 * g->best_right, 100 * g->ambiguous, 100 * g->wrong);
-  std::printf(
-      "global localization over cycles (%d starts, 0.3 m per cycle, at most 8 cycles):\n"
-      "  committed right %.1f %%, committed wrong %.1f %%, cycles to commit median %.0f\n",
-      mc.runs, 100 * mc.committed_right, 100 * mc.committed_wrong, mc.cycles_median);
+  std::printf("global localization over cycles (%d starts, 0.3 m per cycle, at most 8 cycles):\n",
+              mc.runs);
+  for (const MultiStats* m : {&mc, &mc0})
+    std::printf(
+        "  %s committed right %.1f %%, committed wrong %.1f %%, cycles to commit median %.0f\n",
+        m == &mc ? "look-alike check:   " : "without (option off):", 100 * m->committed_right,
+        100 * m->committed_wrong, m->cycles_median);
   std::printf(
       "global localization from a head sweep at a standstill (%d starts, -150..150 deg in 10 deg "
-      "steps,\n  MapFuser + Localizer): right within 1 s %.1f %%, committed right %.1f %%, "
-      "committed wrong %.1f %%,\n  view at the commit median %.0f deg (last mature map %.0f "
-      "edges), "
-      "localization time per sweep median %.1f ms, max %.1f ms\n",
-      sw.runs, 100 * sw.within_1s, 100 * sw.committed_right, 100 * sw.committed_wrong,
-      sw.sweep_deg_median, sw.points_median, sw.total_ms_median, sw.total_ms_max);
+      "steps,\n  MapFuser + Localizer):\n",
+      sw.runs);
+  for (const SweepStats* w : {&sw, &sw0})
+    std::printf(
+        "  %s right within 1 s %.1f %%, committed right %.1f %%, committed wrong %.1f %%,\n"
+        "      view at the commit median %.0f deg (last mature map %.0f edges), localization "
+        "time per sweep median %.1f ms, max %.1f ms\n",
+        w == &sw ? "look-alike check:   " : "without (option off):", 100 * w->within_1s,
+        100 * w->committed_right, 100 * w->committed_wrong, w->sweep_deg_median, w->points_median,
+        w->total_ms_median, w->total_ms_max);
   std::printf("scaling (synthetic Manhattan floors):\n");
   std::printf(
       "  side [m]  area [m2]  build [ms]  memory [MB]  heading: ms / success  "

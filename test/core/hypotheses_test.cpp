@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "edgeloc/core/hypotheses.h"
 
@@ -268,4 +269,31 @@ TEST(HypothesisBank, AStandstillReplacesOnlyItsOwnEvidence) {
   const PlaceHypothesis& hn = b.hypotheses()[b.find(n)];
   const PlaceHypothesis& ha = b.hypotheses()[b.find(a)];
   EXPECT_NEAR(hn.standstill_base - hn.log_weight, ha.standstill_base - ha.log_weight, 1e-12);
+}
+
+TEST(HypothesisBank, ALateLookalikeIsNotHeldResponsibleForOneMapError) {
+  // The place a explains six points; the look-alike b, found late, explains five of them with
+  // its own part of the plan, misses one (a map edge missing there, 3 nats) and keeps missing
+  // an expected edge 77 (spurious there, -log 0.5 nats).
+  HypothesisBank b;
+  const ViewEvaluation va = view({{1, 3}, {2, 3}, {3, 3}, {4, 3}, {5, 3}, {6, 3}});
+  const ViewEvaluation vb = view({{11, 3}, {12, 3}, {13, 3}, {14, 3}, {15, 3}, {-1, 0}}, {77});
+  const double lead = va.log_likelihood - vb.log_likelihood;
+  EXPECT_NEAR(lead, 3.0 - std::log(0.5), 1e-12);
+  // The larger of the two items is forgiven (fault_tolerance 1), the rest is held against b.
+  EXPECT_NEAR(b.robustViewLead(va, vb), -std::log(0.5), 1e-12);
+  // Two errors forgiven: none of it; none forgiven: all of it.
+  HypothesisBankOptions two;
+  two.fault_tolerance = 2;
+  EXPECT_NEAR(HypothesisBank(two).robustViewLead(va, vb), 0.0, 1e-12);
+  HypothesisBankOptions none;
+  none.fault_tolerance = 0;
+  EXPECT_NEAR(HypothesisBank(none).robustViewLead(va, vb), lead, 1e-12);
+  // b better on the view: no lead to hold against it.
+  EXPECT_DOUBLE_EQ(b.robustViewLead(vb, va), 0.0);
+  // An impossible b (log-likelihood -inf): infinitely behind.
+  ViewEvaluation wall = vb;
+  wall.possible = false;
+  wall.log_likelihood = -std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(std::isinf(b.robustViewLead(va, wall)));
 }

@@ -3,6 +3,7 @@
 // detection and recovery after a 2 m kidnap, ambiguity in a symmetric corridor, options validation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 #include <random>
 
@@ -63,7 +64,7 @@ TEST(Localizer, GlobalOnStartThenTracksDriftingOdometry) {
     if (k < confirm - 1) {
       EXPECT_FALSE(r.pose_valid) << k << " " << r.message;
     }
-    if (k == confirm) {
+    if (k == confirm + 1) {  // the look-alike check may hold the commit for a cycle
       EXPECT_EQ(r.state, LocalizerState::Tracking) << r.message;
     }
     if (r.pose_valid && r.state == LocalizerState::Tracking) {
@@ -80,7 +81,7 @@ TEST(Localizer, GlobalOnStartThenTracksDriftingOdometry) {
     truth = truth * step;
     odom = odom * Pose2(step.x * 1.03, 0.0, step.theta + deg2rad(0.3));
   }
-  EXPECT_GE(tracked, 30 - static_cast<int>(loc.options().global_confirm_cycles));
+  EXPECT_GE(tracked, 30 - 1 - static_cast<int>(loc.options().global_confirm_cycles));
   EXPECT_EQ(loc.diagnostics().lost_events, 0u);
 }
 
@@ -274,12 +275,17 @@ TEST(Localizer, WaitsWithoutGlobalOnStartAndHonoursRequests) {
   EXPECT_EQ(r.state, LocalizerState::WaitingForInitialPose);
   EXPECT_FALSE(r.pose_valid);
   loc.requestGlobalLocalization();
-  // Standing with a fixed head, each new mature map is little new evidence: the search commits
-  // once the standstill has gathered enough (at most 1 / min_evidence_weight cycles).
-  const int most = static_cast<int>(std::ceil(1.0 / o.hypotheses.min_evidence_weight)) +
-                   static_cast<int>(o.global_confirm_cycles);
-  for (int k = 0; k < most && r.state != LocalizerState::Tracking; ++k)
-    r = loc.update(mature(map, truth, 1.0 + k, rng, true, vo), Pose2());
+  // The robot drives on (standing with a fixed head, one view of a few edges at a time is not
+  // enough against the corridor's look-alikes): the search commits within a few metres.
+  Pose2 odom;
+  for (int k = 0; k < 20 && r.state != LocalizerState::Tracking; ++k) {
+    const Pose2 step(0.3, 0.0, 0.0);
+    if (!map.crossesWall(truth.translation(), (truth * step).translation())) {
+      truth = truth * step;
+      odom = odom * step;
+    }
+    r = loc.update(mature(map, truth, 1.0 + k, rng, true, vo), odom);
+  }
   EXPECT_EQ(r.state, LocalizerState::Tracking) << r.message;
   EXPECT_LT(err(r.pose, truth), 0.1);
 }
@@ -547,4 +553,53 @@ TEST(Localizer, TwinPlacesThatOnlyAMapErrorTellsApartAreNotCommitted) {
   const double plain = twinWithOneMapError(0, 30, &plain_committed);
   EXPECT_TRUE(plain_committed);
   EXPECT_GT(plain, 1.0) << "the scene no longer tests what it should";
+}
+
+namespace {
+// The point-symmetric corridor, its two twin places seen alike from every pose, with a narrow
+// search that reports only its best place (global.max_hypotheses 1): whether the localizer ever
+// published a tracked pose, the most places it held, and the look-alikes it added.
+struct LookalikeRun {
+  bool committed = false;
+  std::size_t most_held = 0;
+  std::uint64_t added = 0;
+};
+LookalikeRun symmetricWithNarrowSearch(bool lookalike_check, int cycles) {
+  const GlobalMap map = synthetic::corridor(12.0, 2.4, 8, true);
+  std::mt19937 rng(11);
+  const auto vo = cleanView();
+  Pose2 truth;
+  EXPECT_TRUE(synthetic::randomPose(map, vo, rng, 6, &truth));
+  LocalizerOptions o;
+  o.global.max_hypotheses = 1;
+  o.lookalike_check = lookalike_check;
+  Localizer loc(map, o);
+  Pose2 odom;
+  LookalikeRun run;
+  for (int k = 0; k < cycles; ++k) {
+    const auto r = loc.update(mature(map, truth, k, rng, true, vo), odom);
+    run.committed |= r.pose_valid && r.state == LocalizerState::Tracking;
+    run.most_held = std::max(run.most_held, loc.hypotheses().size());
+    const Pose2 step(0.1, 0.0, 0.0);
+    const Pose2 next = truth * step;
+    if (!map.crossesWall(truth.translation(), next.translation())) {
+      truth = next;
+      odom = odom * step;
+    }
+  }
+  run.added = loc.diagnostics().lookalikes_added;
+  return run;
+}
+}  // namespace
+
+TEST(Localizer, AViewsLookalikesAreWeighedBeforeACommit) {
+  // Without the check the one place reported is committed to: half the time the twin.
+  const LookalikeRun plain = symmetricWithNarrowSearch(false, 20);
+  EXPECT_TRUE(plain.committed) << "the scene no longer tests what it should";
+  EXPECT_EQ(plain.most_held, 1u) << "the scene no longer tests what it should";
+  // With it, the twin is found before the commit and the two cannot be told apart: no commit.
+  const LookalikeRun run = symmetricWithNarrowSearch(true, 20);
+  EXPECT_GT(run.added, 0u);
+  EXPECT_GE(run.most_held, 2u);
+  EXPECT_FALSE(run.committed) << "committed to one of two places no view tells apart";
 }

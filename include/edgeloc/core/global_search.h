@@ -38,6 +38,12 @@ struct GlobalSearchOptions {
   double distinct_angle = deg2rad(10.0);  ///< or turned by more than this [rad]
   int max_hypotheses = 6;                 ///< distinct hypotheses refined and reported
   double max_occluded_fraction = 0.5;     ///< matched edges seen through walls, at most
+  /// The wide search of a view's look-alikes (search(..., wide = true)), run before the
+  /// Localizer commits to a place: leaves within this ratio of the best are kept, (0,
+  /// candidate_ratio]. A place short of a few edges of the plan (a map error) scores well below
+  /// the best where the plan is complete, and must still be proposed.
+  double lookalike_candidate_ratio = 0.4;
+  int lookalike_max_hypotheses = 16;  ///< and this many reported, >= max_hypotheses
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
 };
@@ -78,8 +84,9 @@ class GlobalSearcher {
   GlobalSearcher(std::shared_ptr<const GlobalMap> map, std::shared_ptr<const Registrar> refiner,
                  const GlobalSearchOptions& opt = GlobalSearchOptions());
 
-  GlobalSearchResult search(const std::vector<FloorPoint>& points,
-                            const SearchRegion& region) const;
+  /// wide: the look-alike search (lookalike_candidate_ratio, lookalike_max_hypotheses).
+  GlobalSearchResult search(const std::vector<FloorPoint>& points, const SearchRegion& region,
+                            bool wide = false) const;
   /// The branch-and-bound score of a pose (base grid, nearest cell), for tests.
   double leafScore(const std::vector<FloorPoint>& points, const Pose2& pose) const;
   /// Fraction of the well-matched points whose sight line from the robot crosses a wall.

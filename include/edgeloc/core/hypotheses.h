@@ -22,6 +22,17 @@
 
 namespace edgeloc {
 
+/// a's lead over b over views both were weighed on, with the items a map error could explain
+/// booked per map edge (HypothesisBank::robustLead): a's gain on points matched to an edge
+/// beyond b's, b's missed penalty on an edge.
+struct LeadBook {
+  double lead = 0.0;  ///< sum of weight * (a.log_likelihood - b.log_likelihood) [nats]
+  std::unordered_map<int, double> a_excess, b_missed;
+  int views = 0;
+  /// Books one view (skipped, false, when either is impossible there).
+  bool add(const ViewEvaluation& a, const ViewEvaluation& b, double weight = 1.0);
+};
+
 struct HypothesisBankOptions {
   unsigned max_hypotheses = 8;  ///< the least likely beyond this are dropped, >= 1
   /// A hypothesis less likely than the best by more than this is dropped [nats], > 0 (16 nats:
@@ -158,6 +169,14 @@ class HypothesisBank {
   /// 1 + point_var / position_var sightings (ViewEvaluation), not for every view. Twins whose
   /// plans differ only by centimetres of survey noise then stay alike. 0 with fault_tolerance 0.
   double positionExcess(std::uint32_t a, std::uint32_t b) const;
+  /// a's lead over b on one view both were weighed on (a.log_likelihood - b.log_likelihood),
+  /// reduced as faultMargin reduces a booked lead: by the fault_tolerance largest items of
+  /// that view (a's gain on a point beyond b's, b's missed penalty on a map edge), down to 0
+  /// [nats], >= 0. The weight a place found late (a look-alike) starts with below the place
+  /// it resembles: what a few map errors could give is not held against it.
+  double robustViewLead(const ViewEvaluation& a, const ViewEvaluation& b) const;
+  /// The same over several views (LeadBook): items summed per map edge across the views.
+  double robustLead(const LeadBook& book) const;
   /// Posterior of hypothesis i with every lead corrected by positionExcess and then reduced by
   /// faultMargin; equal to posterior(i) with fault_tolerance 0.
   double robustPosterior(std::size_t i) const;

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -100,6 +101,21 @@ struct LocalizerOptions {
   /// A pose committed or switched to must explain at least this fraction of the view's points
   /// (model check: with 10-25 % clutter the right place explains most) [0, 1].
   double min_explained_fraction = 0.5;
+  /// Before a search commits, or a kidnap check switches, to a place for the first time, the
+  /// map is asked where else the view fits: a wide global search (GlobalSearchOptions::
+  /// lookalike_candidate_ratio, lookalike_max_hypotheses) of the view. The places it finds that
+  /// the bank does not hold enter it as likely as the place itself, and the commit waits until
+  /// the views tell them apart: the posterior is over the places proposed, and a place the
+  /// narrow search missed (a few of its edges missing from the plan) would otherwise never be
+  /// weighed.
+  bool lookalike_check = true;
+  /// A place found late (a look-alike, or a place a later search finds while none is
+  /// committed) is weighed against the best held on this many past views besides the current
+  /// one, each taken after evidence_distance of travel or evidence_turn of turn, both places
+  /// moved back along the odometry [views], <= 64: the views the best's lead was built on.
+  /// Views older than 4 * lookalike_history * evidence_distance of travel are not used (the
+  /// odometry's drift); a place whose path back runs through a wall is not added.
+  unsigned lookalike_history = 8;
   bool detect_changes = true;     ///< run map-change detection after good tracked cycles
   double change_min_score = 0.5;  ///< only registrations this good feed map changes
   /// Throws std::invalid_argument naming the offending field (also of the nested options).
@@ -141,10 +157,12 @@ struct LocalizerDiagnostics {
                 global_searches = 0, widened_searches = 0, lost_events = 0, recoveries = 0,
                 ambiguous_cycles = 0, wall_rejections = 0, outliers = 0, kidnap_checks = 0,
                 kidnaps = 0;
-  std::uint64_t headings_refused = 0;  ///< vanishing-point headings outside heading_gate
-  std::uint64_t places_added = 0;      ///< hypotheses that entered the bank
-  std::uint64_t impossible = 0;        ///< hypotheses dropped in a wall or outside the building
-  std::uint64_t commits_refused = 0;   ///< most likely pose did not explain enough of the view
+  std::uint64_t headings_refused = 0;    ///< vanishing-point headings outside heading_gate
+  std::uint64_t places_added = 0;        ///< hypotheses that entered the bank
+  std::uint64_t impossible = 0;          ///< hypotheses dropped in a wall or outside the building
+  std::uint64_t commits_refused = 0;     ///< most likely pose did not explain enough of the view
+  std::uint64_t lookalike_searches = 0;  ///< wide searches before a commit or switch
+  std::uint64_t lookalikes_added = 0;    ///< places they added to the bank
   /// Cycles refused (non-finite odometry or stamp) or cleaned (non-finite points or heading).
   std::uint64_t refused_inputs = 0;
 };
@@ -193,9 +211,10 @@ class Localizer {
   /// (the map-change detector keeps its own) and the model's free-space grid (robot_radius,
   /// door_close_radius, free_space_resolution).
   void setOptions(const LocalizerOptions& opt);
-  /// Global search of the whole map (with the Manhattan headings when `heading` is valid).
+  /// Global search of the whole map (with the Manhattan headings when `heading` is valid);
+  /// wide: the look-alike search (GlobalSearchOptions::lookalike_candidate_ratio).
   GlobalSearchResult globalLocalize(const std::vector<FloorPoint>& points,
-                                    const HeadingObs& heading) const;
+                                    const HeadingObs& heading, bool wide = false) const;
 
  private:
   /// What one cycle did to one hypothesis.
@@ -222,14 +241,39 @@ class Localizer {
   /// view, which holds all the evidence of the standstill).
   Step advance(const MatureMap& m, const Pose2& odom, bool gate_heading, bool accumulate);
   Step refine(PlaceHypothesis& h, const MatureMap& m, bool gate_heading, double independence);
-  /// Global (or regional) search of `m`; its distinct places enter the bank at `log_weight`
-  /// (relative to the best held), or weighted by their own view when the bank is empty.
-  void seed(const MatureMap& m, const Pose2& odom, const SearchRegion* region, double log_weight);
+  /// How a place a search found enters the bank: as likely as the best held (a fresh search,
+  /// whose view the next cycle weighs every place on); against the best (as likely, less the
+  /// lead the best has on this view beyond what fault_tolerance map errors could give: a place
+  /// earlier searches missed); or under the kidnap prior (the kidnap check while tracking).
+  enum class NewPlace { AtPar, AgainstBest, KidnapPrior };
+  /// Global (or regional) search of `m`; its distinct places enter the bank as `how` says.
+  void seed(const MatureMap& m, const Pose2& odom, const SearchRegion* region, NewPlace how);
+  /// The free places of `gr` enter the bank (skip_held: not those within the search's
+  /// distinct_distance and distinct_angle of a held place); returns how many did, and the
+  /// distance of the nearest from the best held in *nearest.
+  int addPlaces(const GlobalSearchResult& gr, const MatureMap& view, const Pose2& odom,
+                NewPlace how, bool skip_held, double* nearest);
+  /// How far `best` leads `other` (both poses now, at odometry `odom`) over the past views and
+  /// `view`, each place moved back along the odometry, beyond what fault_tolerance map errors
+  /// could give [nats], >= 0 (HypothesisBank::robustLead).
+  double leadOverViews(const Pose2& best, const Pose2& other, const MatureMap& view,
+                       const Pose2& odom) const;
+  /// Keeps `m` as a past view when the robot moved or turned enough since the last one.
+  void rememberView(const MatureMap& m, const Pose2& odom);
   void onTracking(const MatureMap& m, const Pose2& odom, LocalizationResult& r);
   void onSearching(const MatureMap& m, const Pose2& odom, LocalizationResult& r);
   /// A hypothesis that may be committed to: most likely by commit_posterior, confirmed, and
-  /// explaining this cycle's mature map `current`. -1 when none.
-  int committable(const MatureMap& current, LocalizationResult& r);
+  /// explaining this cycle's mature map `current`, on a `view` (the merged standstill view, or
+  /// `current`) of at least min_points edges. -1 when none.
+  int committable(const MatureMap& current, const MatureMap& view, LocalizationResult& r);
+  /// The look-alike check (lookalike_check) of the bank's hypothesis `index` on `view`, once
+  /// per hypothesis and search episode: the places found enter the bank; true when with them
+  /// the hypothesis' robust posterior falls below `min_posterior` (the commit or switch then
+  /// waits), with r.message saying so.
+  bool holdLookalikes(int index, const MatureMap& view, const Pose2& odom, double min_posterior,
+                      LocalizationResult& r);
+  /// The region a vague initial pose gives, moved to `odom`.
+  SearchRegion initialRegion(const Pose2& odom) const;
   void publish(const PlaceHypothesis& h, const Step& s, const Pose2& odom, LocalizationResult& r);
   void enterSearch(LocalizerState s);
   /// update() after its input checks.
@@ -246,7 +290,15 @@ class Localizer {
   HypothesisBank bank_;
   LocalizerState state_ = LocalizerState::WaitingForInitialPose;
   LocalizerDiagnostics diag_;
-  std::uint32_t committed_ = 0;  ///< id of the committed hypothesis (0: none)
+  std::uint32_t committed_ = 0;                   ///< id of the committed hypothesis (0: none)
+  std::vector<std::uint32_t> lookalike_checked_;  ///< hypotheses whose look-alikes were held
+  struct PastView {
+    MatureMap map;
+    Pose2 odom;           ///< odometry at its stamp
+    double travel = 0.0;  ///< past_travel_ then [m]
+  };
+  std::deque<PastView> past_views_;  ///< oldest first, at most lookalike_history
+  double past_travel_ = 0.0;         ///< odometry path length so far [m]
   bool initial_pending_ = false, initial_has_odom_ = false, initial_wide_ = false;
   Pose2 initial_pose_, initial_odom_;
   Eigen::Matrix3d initial_cov_ = Eigen::Matrix3d::Identity();

@@ -2,6 +2,7 @@
 // noise, drop-outs and clutter. ROS-free; never used by the nodelets.
 #pragma once
 
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -39,10 +40,13 @@ ViewCone viewCone(const ViewOptions& opt);
 /// view() as a mature map with two copies of viewCone() (three fused local maps).
 MatureMap matureView(const GlobalMap& map, const Pose2& map_T_base, const ViewOptions& opt,
                      std::mt19937& rng, double stamp = 0.0);
-/// A random pose inside the corridors of `map` from which at least `min_points` edges are
-/// visible; false when none was found in `tries`.
+/// A random pose in the bounding box of `map`, 0.3 m or more from every wall, where `inside`
+/// holds (when given: the building's free space, e.g. ObservationModel::isFree; without it a
+/// pose may lie outside the building), from which at least `min_points` edges are visible;
+/// false when none was found in `tries`.
 bool randomPose(const GlobalMap& map, const ViewOptions& opt, std::mt19937& rng, int min_points,
-                Pose2* pose, int tries = 2000);
+                Pose2* pose, int tries = 2000,
+                const std::function<bool(const Eigen::Vector2d&)>& inside = {});
 
 }  // namespace synthetic
 }  // namespace edgeloc
