@@ -10,7 +10,8 @@ project(edgeloc CXX)
 #   src/ros/*.cpp          -> edgeloc_ros        (conversions, parameter loading, bag I/O)
 #   src/nodelets/*.cpp     -> edgeloc_nodelets   (thin nodelet shells)
 #   src/tools/<name>.cpp   -> executable <name>  (linked to all of the above)
-#   test/core/<x>_test.cpp -> gtest, linked to edgeloc_core and edgeloc_sim only (no ROS)
+#   src/tools/common/*.cpp -> edgeloc_cli        (the tools' argument parser; never ROS)
+#   test/core/<x>_test.cpp -> gtest, linked to edgeloc_core, edgeloc_sim, edgeloc_cli (no ROS)
 #   test/ros/<x>_test.cpp  -> gtest, linked to the ROS side
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -109,6 +110,10 @@ if(EDGELOC_NODELET_SRCS)
   target_link_libraries(edgeloc_nodelets PUBLIC edgeloc_ros)
 endif()
 
+# The tools' one command-line parser (include/edgeloc/tools/cli.h): ROS-free, needs nothing else.
+add_library(edgeloc_cli STATIC src/tools/common/cli.cpp)
+target_include_directories(edgeloc_cli PUBLIC include)
+
 file(GLOB EDGELOC_TOOL_SRCS CONFIGURE_DEPENDS src/tools/*.cpp)
 # bench_integrity has its own block below.
 list(REMOVE_ITEM EDGELOC_TOOL_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/bench_integrity.cpp)
@@ -117,7 +122,7 @@ list(REMOVE_ITEM EDGELOC_TOOL_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/src/tools/edge_st
 foreach(src ${EDGELOC_TOOL_SRCS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB})
+  target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB} edgeloc_cli)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
 endforeach()
 
@@ -125,12 +130,12 @@ endforeach()
 # bench_integrity: the localization-integrity benchmark (issue 12). It drives simulate, make_map
 # and localize_bag as subprocesses and scores their result bags with core/integrity_metrics.
 add_executable(bench_integrity src/tools/bench_integrity.cpp)
-target_link_libraries(bench_integrity edgeloc_ros ${EDGELOC_SIM_LIB})
+target_link_libraries(bench_integrity edgeloc_ros ${EDGELOC_SIM_LIB} edgeloc_cli)
 set_target_properties(bench_integrity PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
 # ---------------------------------------------------------------------------------------------
 # edge_stereo_pair: the EdgeStereo step on one pair of image files (issue 15). ROS-free.
 add_executable(edge_stereo_pair src/tools/edge_stereo_pair.cpp)
-target_link_libraries(edge_stereo_pair edgeloc_core)
+target_link_libraries(edge_stereo_pair edgeloc_core edgeloc_cli)
 set_target_properties(edge_stereo_pair PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
 # ---------------------------------------------------------------------------------------------
 
@@ -155,7 +160,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(src ${EDGELOC_CORE_TESTS})
     get_filename_component(name ${src} NAME_WE)
     catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${name} edgeloc_core ${EDGELOC_SIM_LIB} gtest_main)
+    target_link_libraries(${name} edgeloc_core ${EDGELOC_SIM_LIB} edgeloc_cli gtest_main)
     target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
   endforeach()
   # stereo_pair_test runs the edge_stereo_pair tool itself.

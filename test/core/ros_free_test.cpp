@@ -1,5 +1,6 @@
-// The core libraries (include/edgeloc/core, include/edgeloc/sim, src/core, src/sim) must not use
-// ROS: this test scans their sources for ROS includes, so that the split the build intends holds.
+// The core libraries (include/edgeloc/core, include/edgeloc/sim, src/core, src/sim) and the tools'
+// argument parser (include/edgeloc/tools, src/tools/common) must not use ROS: this test scans their
+// sources for ROS includes, so that the split the build intends holds.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -11,8 +12,9 @@
 namespace fs = std::filesystem;
 
 TEST(Architecture, CoreHasNoRosIncludes) {
-  const std::vector<std::string> dirs = {"include/edgeloc/core", "include/edgeloc/sim", "src/core",
-                                         "src/sim"};
+  const std::vector<std::string> dirs = {
+      "include/edgeloc/core", "include/edgeloc/sim", "include/edgeloc/tools", "src/core", "src/sim",
+      "src/tools/common"};
   const std::regex ros_include(
       R"(^\s*#\s*include\s*[<"](ros/|rosbag/|tf2|tf/|nodelet/|pluginlib/|image_transport/|cv_bridge/|message_filters/|camera_calibration_parsers/|camera_info_manager/|mrpt/ros1bridge/|(std|geometry|sensor|nav|visualization|diagnostic|stereo)_msgs/|std_srvs/|edgeloc/(ros/|[A-Z])))");
   int files = 0;
