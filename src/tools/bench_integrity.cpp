@@ -35,10 +35,10 @@
 #include <thread>
 #include <vector>
 
-#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/integrity_metrics.h"
 #include "edgeloc/ros/conversions.h"
 #include "edgeloc/sim/scenario.h"
+#include "edgeloc/tools/cli.h"
 
 namespace fs = std::filesystem;
 using namespace edgeloc;
@@ -70,34 +70,32 @@ struct Args {
   std::string json_out;  ///< also write the JSON object here
 };
 
-void usage() {
-  std::puts(
-      "usage: bench_integrity [options]   (run from the repository root)\n"
-      "Renders every selected scenario once (simulate, cached), derives perturbed maps from the\n"
-      "site's world (make_map), runs localize_bag on each and prints per cell: mean / max error,\n"
-      "max heading error, seconds of wrong pose (error > 0.5 m while 'tracking'), false kidnaps,\n"
-      "wrong commits (commit / recovery / switch onto a pose > 0.5 m off), the fraction of poses\n"
-      "outside their own 3 sigma, lost cycles (error > 0.3 m). Definitions:\n"
-      "include/edgeloc/core/integrity_metrics.h, docs/integrity.md.\n"
-      "  --site NAME        a site under --maps (repeatable or comma list) [every site]\n"
-      "  --scenario NAME    a scenario name or SITE/NAME (repeatable or comma list) [every one]\n"
-      "  --cells LIST       comma list of cells [every cell]:\n"
-      "                     exact, noise1cm, noise2cm, missing5, missing10, extra5, extra10,\n"
-      "                     combined (1 cm + 5 % missing + 5 % extra),\n"
-      "                     harsh (2 cm + 10 % missing + 10 % extra)\n"
-      "  --seeds N          map perturbation seeds 1..N per perturbed cell [2] (exact: one run)\n"
-      "  --jobs N           renders and localize_bag runs in parallel [1]\n"
-      "  --cache DIR        bags, maps and run results [build/integrity_cache]\n"
-      "  --maps DIR         the sites [maps]\n"
-      "  --bin DIR          simulate, make_map, localize_bag [the directory of this program]\n"
-      "  --calib DIR        [calib/b21]    --params DIR  [launch/params]\n"
-      "  --max-frames N     localize only the first N stereo pairs (quick checks)\n"
-      "  --per-run          also print one row per run\n"
-      "  --keep             keep the result bags (cache/runs/...) after scoring\n"
-      "  --list             print the runs that would be made and exit\n"
-      "  --json             print one JSON object (runs, scenario cells, cells)\n"
-      "  --json-out FILE    write that JSON object to FILE as well (with the tables printed)");
-}
+const char* const kUsage =
+    "usage: bench_integrity [options]   (run from the repository root)\n"
+    "Renders every selected scenario once (simulate, cached), derives perturbed maps from the\n"
+    "site's world (make_map), runs localize_bag on each and prints per cell: mean / max error,\n"
+    "max heading error, seconds of wrong pose (error > 0.5 m while 'tracking'), false kidnaps,\n"
+    "wrong commits (commit / recovery / switch onto a pose > 0.5 m off), the fraction of poses\n"
+    "outside their own 3 sigma, lost cycles (error > 0.3 m). Definitions:\n"
+    "include/edgeloc/core/integrity_metrics.h, docs/integrity.md.\n"
+    "  --site NAME        a site under --maps (repeatable or comma list) [every site]\n"
+    "  --scenario NAME    a scenario name or SITE/NAME (repeatable or comma list) [every one]\n"
+    "  --cells LIST       comma list of cells [every cell]:\n"
+    "                     exact, noise1cm, noise2cm, missing5, missing10, extra5, extra10,\n"
+    "                     combined (1 cm + 5 % missing + 5 % extra),\n"
+    "                     harsh (2 cm + 10 % missing + 10 % extra)\n"
+    "  --seeds N          map perturbation seeds 1..N per perturbed cell [2] (exact: one run)\n"
+    "  --jobs N           renders and localize_bag runs in parallel [1]\n"
+    "  --cache DIR        bags, maps and run results [build/integrity_cache]\n"
+    "  --maps DIR         the sites [maps]\n"
+    "  --bin DIR          simulate, make_map, localize_bag [the directory of this program]\n"
+    "  --calib DIR        [calib/b21]    --params DIR  [launch/params]\n"
+    "  --max-frames N     localize only the first N stereo pairs (quick checks)\n"
+    "  --per-run          also print one row per run\n"
+    "  --keep             keep the result bags (cache/runs/...) after scoring\n"
+    "  --list             print the runs that would be made and exit\n"
+    "  --json             print one JSON object (runs, scenario cells, cells)\n"
+    "  --json-out FILE    write that JSON object to FILE as well (with the tables printed)";
 
 std::vector<std::string> splitList(const std::string& v) {
   std::vector<std::string> out;
@@ -108,52 +106,34 @@ std::vector<std::string> splitList(const std::string& v) {
   return out;
 }
 
-bool parse(int argc, char** argv, Args* a) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (k == "--help" || k == "-h") return false;
-    if (k == "--site") {
-      for (const auto& s : splitList(optionValue(argc, argv, i))) a->sites.push_back(s);
-    } else if (k == "--scenario") {
-      for (const auto& s : splitList(optionValue(argc, argv, i))) a->scenarios.push_back(s);
-    } else if (k == "--cells") {
-      for (const auto& s : splitList(optionValue(argc, argv, i))) a->cells.push_back(s);
-    } else if (k == "--seeds") {
-      a->seeds = static_cast<int>(parseNumber(k, optionValue(argc, argv, i)));
-      if (a->seeds < 1) throw std::invalid_argument("--seeds must be >= 1");
-    } else if (k == "--jobs") {
-      a->jobs = static_cast<int>(parseNumber(k, optionValue(argc, argv, i)));
-      if (a->jobs < 1) throw std::invalid_argument("--jobs must be >= 1");
-    } else if (k == "--max-frames") {
-      a->max_frames = static_cast<long>(parseNumber(k, optionValue(argc, argv, i)));
-    } else if (k == "--cache") {
-      a->cache = optionValue(argc, argv, i);
-    } else if (k == "--maps") {
-      a->maps = optionValue(argc, argv, i);
-    } else if (k == "--bin") {
-      a->bin = optionValue(argc, argv, i);
-    } else if (k == "--calib") {
-      a->calib = optionValue(argc, argv, i);
-    } else if (k == "--params") {
-      a->params = optionValue(argc, argv, i);
-    } else if (k == "--json") {
-      a->json = true;
-    } else if (k == "--json-out") {
-      a->json_out = optionValue(argc, argv, i);
-    } else if (k == "--keep") {
-      a->keep = true;
-    } else if (k == "--list") {
-      a->list = true;
-    } else if (k == "--per-run") {
-      a->per_run = true;
-    } else {
-      throw std::invalid_argument("unknown option '" + k + "' (see --help)");
-    }
-  }
+// Declares the options into `p` and parses; false when --help was printed.
+bool parse(edgeloc::cli::Parser& p, int argc, char** argv, Args* a) {
+  auto into = [](std::vector<std::string>* out) {
+    return [out](const std::string& v) {
+      for (const auto& s : splitList(v)) out->push_back(s);
+    };
+  };
+  p.list("--site", into(&a->sites))
+      .list("--scenario", into(&a->scenarios))
+      .list("--cells", into(&a->cells))
+      .count("--seeds", &a->seeds, 1, 100000)
+      .count("--jobs", &a->jobs, 1, 1024)
+      .count("--max-frames", &a->max_frames)
+      .value("--cache", &a->cache)
+      .value("--maps", &a->maps)
+      .value("--bin", &a->bin)
+      .value("--calib", &a->calib)
+      .value("--params", &a->params)
+      .flag("--json", &a->json)
+      .value("--json-out", &a->json_out)
+      .flag("--keep", &a->keep)
+      .flag("--list", &a->list)
+      .flag("--per-run", &a->per_run);
+  if (!p.parse(argc, argv)) return false;
   for (const auto& c : a->cells) {
     const auto& all = allCells();
     if (std::none_of(all.begin(), all.end(), [&](const Cell& x) { return x.name == c; }))
-      throw std::invalid_argument("--cells: unknown cell '" + c + "' (see --help)");
+      throw std::invalid_argument("--cells: unknown cell '" + c + "'");
   }
   return true;
 }
@@ -333,14 +313,11 @@ void printRow(const std::string& name, const std::string& cell, const IntegrityA
 
 int main(int argc, char** argv) {
   Args a;
+  edgeloc::cli::Parser p("bench_integrity", kUsage);
   try {
-    if (!parse(argc, argv, &a)) {
-      usage();
-      return 0;
-    }
+    if (!parse(p, argc, argv, &a)) return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_integrity: %s\n", e.what());
-    return 2;
+    return p.fail(e.what());
   }
   try {
     if (a.bin.empty()) a.bin = fs::canonical("/proc/self/exe").parent_path().string();

@@ -18,6 +18,7 @@
 #include "edgeloc/core/global_map.h"
 #include "edgeloc/core/localizer.h"
 #include "edgeloc/core/synthetic_scenes.h"
+#include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
 using Clock = std::chrono::steady_clock;
@@ -37,18 +38,16 @@ double pct(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
 }
-void usage() {
-  std::printf(
-      "usage: bench_localization [--json] [--map PATH] [--starts N] [--cycles N] [--max-side M]\n"
-      "                          [--seed S]\n"
-      "  --map PATH     global map YAML (default maps/mmw4f/map.yaml; a synthetic 15 m corridor\n"
-      "                 is used when the default is missing)\n"
-      "  --starts N     random starts for global localization (default 100)\n"
-      "  --cycles N     registration cycles timed (default 200)\n"
-      "  --max-side M   largest synthetic Manhattan map side for the scaling run [m] (default "
-      "100)\n"
-      "  --json         print one JSON object instead of the table\n");
-}
+const char* const kUsage =
+    "usage: bench_localization [--json] [--map PATH] [--starts N] [--cycles N] [--max-side M]\n"
+    "                          [--seed S]\n"
+    "  --map PATH     global map YAML (default maps/mmw4f/map.yaml; a synthetic 15 m corridor\n"
+    "                 is used when the default is missing)\n"
+    "  --starts N     random starts for global localization (default 100)\n"
+    "  --cycles N     registration cycles timed (default 200)\n"
+    "  --max-side M   largest synthetic Manhattan map side for the scaling run [m] (default "
+    "100)\n"
+    "  --json         print one JSON object instead of the table\n";
 struct GlobalStats {
   double ms_median = 0, ms_p95 = 0, ms_max = 0, success = 0, best_right = 0, ambiguous = 0,
          wrong = 0, points = 0;
@@ -221,45 +220,22 @@ int main(int argc, char** argv) {
   int starts = 100, cycles = 200;
   double max_side = 100.0;
   unsigned seed = 1;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "bench_localization: %s needs a value (see --help)\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    try {
-      if (a == "--help" || a == "-h") {
-        usage();
-        return 0;
-      } else if (a == "--json") {
-        json = true;
-      } else if (a == "--map") {
-        map_path = next();
-        map_given = true;
-      } else if (a == "--starts") {
-        starts = std::stoi(next());
-      } else if (a == "--cycles") {
-        cycles = std::stoi(next());
-      } else if (a == "--max-side") {
-        max_side = std::stod(next());
-      } else if (a == "--seed") {
-        seed = static_cast<unsigned>(std::stoul(next()));
-      } else {
-        std::fprintf(stderr, "bench_localization: unknown option '%s' (see --help)\n", a.c_str());
-        return 2;
-      }
-    } catch (const std::logic_error&) {
-      std::fprintf(stderr, "bench_localization: bad number for %s\n", a.c_str());
-      return 2;
-    }
-  }
-  if (starts < 1 || cycles < 1 || !(max_side >= 10.0)) {
-    std::fprintf(stderr,
-                 "bench_localization: --starts and --cycles must be >= 1, --max-side >= 10\n");
-    return 2;
+  edgeloc::cli::Parser p("bench_localization", kUsage);
+  p.flag("--json", &json)
+      .value("--map",
+             [&](const std::string& v) {
+               map_path = v;
+               map_given = true;
+             })
+      .count("--starts", &starts, 1, 1e9)
+      .count("--cycles", &cycles, 1, 1e9)
+      .number("--max-side", &max_side)
+      .count("--seed", &seed, 0, 4294967295.0);
+  try {
+    if (!p.parse(argc, argv)) return 0;
+    if (!(max_side >= 10.0)) throw std::invalid_argument("--max-side expects a number >= 10 [m]");
+  } catch (const std::exception& e) {
+    return p.fail(e.what());
   }
   GlobalMap map;
   std::string map_name;

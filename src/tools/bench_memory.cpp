@@ -15,13 +15,13 @@
 #include <random>
 #include <string>
 
-#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/global_search.h"
 #include "edgeloc/core/localizer.h"
 #include "edgeloc/core/map_source.h"
 #include "edgeloc/core/score_grid.h"
 #include "edgeloc/core/synthetic_scenes.h"
 #include "edgeloc/core/wall_grid.h"
+#include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
 using Clock = std::chrono::steady_clock;
@@ -44,14 +44,13 @@ double secs(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-void usage(std::ostream& os) {
-  os << "Usage: bench_memory [--side M] [--edges N] [--layout manhattan|uniform] [--seed S]\n"
-        "  [--keep FILE]\n"
-        "Loads a side x side floor with N edges as the Localization nodelet does and prints the\n"
-        "resident memory and times (issue 13: 200 m, 10 000 edges, <= 1 GB, <= 5 s).\n"
-        "  manhattan: synthetic::manhattan rooms and corridors, edges thinned or added on walls\n"
-        "  uniform:   the same walls, the edges uniformly spread (worst case for sparse grids)\n";
-}
+const char* const kUsage =
+    "Usage: bench_memory [--side M] [--edges N] [--layout manhattan|uniform] [--seed S]\n"
+    "  [--keep FILE]\n"
+    "Loads a side x side floor with N edges as the Localization nodelet does and prints the\n"
+    "resident memory and times (issue 13: 200 m, 10 000 edges, <= 1 GB, <= 5 s).\n"
+    "  manhattan: synthetic::manhattan rooms and corridors, edges thinned or added on walls\n"
+    "  uniform:   the same walls, the edges uniformly spread (worst case for sparse grids)\n";
 
 }  // namespace
 
@@ -60,40 +59,19 @@ int main(int argc, char** argv) {
   int n_edges = 10000;
   std::string layout = "manhattan", keep;
   unsigned seed = 1;
+  edgeloc::cli::Parser p("bench_memory", kUsage);
+  p.number("--side", &side)
+      .count("--edges", &n_edges, 10, 1e8)
+      .value("--layout", &layout)
+      .count("--seed", &seed, 0, 4294967295.0)
+      .value("--keep", &keep);
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        usage(std::cout);
-        return 0;
-      }
-      // The value of a known option; an unknown one is named as such below.
-      auto v_of = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--side")
-        side = parseNumber(a, v_of());
-      else if (a == "--edges")
-        n_edges = static_cast<int>(parseNumber(a, v_of()));
-      else if (a == "--layout")
-        layout = v_of();
-      else if (a == "--seed")
-        seed = static_cast<unsigned>(parseNumber(a, v_of()));
-      else if (a == "--keep")
-        keep = v_of();
-      else
-        throw std::invalid_argument("unknown option '" + a + "' (see --help)");
-    }
+    if (!p.parse(argc, argv)) return 0;
     if (!(side >= 10.0 && side <= 5000.0)) throw std::invalid_argument("--side must be 10..5000");
-    if (n_edges < 10) throw std::invalid_argument("--edges must be >= 10");
     if (layout != "manhattan" && layout != "uniform")
       throw std::invalid_argument("--layout must be manhattan or uniform");
   } catch (const std::exception& e) {
-    const std::string m = e.what();
-    std::cerr << "bench_memory: " << m
-              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
-    return 2;
+    return p.fail(e.what());
   }
   try {
     double r0, p0;

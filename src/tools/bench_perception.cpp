@@ -27,11 +27,11 @@
 #include <string>
 #include <vector>
 
-#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/edge_stereo.h"
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/core/head.h"
 #include "edgeloc/core/synthetic_corridor.h"
+#include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
 
@@ -59,17 +59,15 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, size_t(p * (v.size() - 1) + 0.5))];
 }
 
-void usage() {
-  std::cout
-      << "usage: bench_perception [--json] [--pairs N] [--detector fld|lsd|edlines|canny]\n"
-         "                        [--yud DIR | --no-yud] [--threads N]\n"
-         "                        [--repeats N] [--no-subpixel]\n"
-         "Times each edge-stereo stage on synthetic 640x480 corridor stereo pairs with known\n"
-         "truth (edges on both images, vanishing point, matching + triangulation), checks their\n"
-         "accuracy, runs OpenCV StereoSGBM on the same pairs, and times edges and vanishing\n"
-         "points on the York Urban images (default $EDGELOC_DATA_DIR/yud_train, else "
-         "../shared/data/yud_train). --no-subpixel: canny segments stay on Canny's pixels.\n";
-}
+const char* const kUsage =
+    "usage: bench_perception [--json] [--pairs N] [--detector fld|lsd|edlines|canny]\n"
+    "                        [--yud DIR | --no-yud] [--threads N]\n"
+    "                        [--repeats N] [--no-subpixel]\n"
+    "Times each edge-stereo stage on synthetic 640x480 corridor stereo pairs with known\n"
+    "truth (edges on both images, vanishing point, matching + triangulation), checks their\n"
+    "accuracy, runs OpenCV StereoSGBM on the same pairs, and times edges and vanishing\n"
+    "points on the York Urban images (default $EDGELOC_DATA_DIR/yud_train, else "
+    "../shared/data/yud_train). --no-subpixel: canny segments stay on Canny's pixels.\n";
 
 }  // namespace
 
@@ -81,40 +79,21 @@ int main(int argc, char** argv) {
   std::string yud_dir =
       std::string(data_env && *data_env ? data_env : "../shared/data") + "/yud_train";
   EdgeStereoOptions opt;
+  edgeloc::cli::Parser p("bench_perception", kUsage);
+  p.flag("--json", &json)
+      .count("--pairs", &pairs, 1, 1e6)
+      .count("--repeats", &repeats, 1, 1e6)
+      .count("--threads", &threads, 0, 1024)
+      .value("--detector",
+             [&](const std::string& v) { opt.edges.detector = lineDetectorFromString(v); })
+      .value("--yud", &yud_dir)
+      .flag("--no-yud", &yud, false)
+      .flag("--no-subpixel", &opt.edges.subpixel, false);
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() { return edgeloc::optionValue(argc, argv, i); };
-      if (a == "--json")
-        json = true;
-      else if (a == "--pairs")
-        pairs = std::stoi(next());
-      else if (a == "--repeats")
-        repeats = std::stoi(next());
-      else if (a == "--threads")
-        threads = std::stoi(next());
-      else if (a == "--detector")
-        opt.edges.detector = lineDetectorFromString(next());
-      else if (a == "--yud")
-        yud_dir = next();
-      else if (a == "--no-yud")
-        yud = false;
-      else if (a == "--no-subpixel")
-        opt.edges.subpixel = false;
-      else if (a == "--help" || a == "-h") {
-        usage();
-        return 0;
-      } else
-        throw std::invalid_argument("unknown option '" + a + "' (see --help)");
-    }
-    if (repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
-    if (pairs < 1) throw std::invalid_argument("--pairs must be >= 1");
+    if (!p.parse(argc, argv)) return 0;
     opt.validate();
   } catch (const std::exception& e) {
-    const std::string m = e.what();
-    std::cerr << "bench_perception: " << m
-              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
-    return 2;
+    return p.fail(e.what());
   }
   cv::setNumThreads(threads);
   const bool debug = std::getenv("EDGELOC_BENCH_DEBUG") != nullptr;

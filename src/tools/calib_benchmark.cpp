@@ -8,6 +8,7 @@
 #include "edgeloc/core/calibration/benchmark.h"
 #include "edgeloc/core/calibration/cli.h"
 #include "edgeloc/core/geometry.h"
+#include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
 using namespace edgeloc::calib;
@@ -35,18 +36,20 @@ struct Row {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::string data;
+  bool json = false, quiet = false;
+  edgeloc::cli::Parser p("calib_benchmark", kHelp);
+  p.value("--data", &data).flag("--json", &json).flag("--quiet", &quiet);
   try {
-    for (int i = 1; i < argc; ++i)
-      if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-        std::cout << kHelp;
-        return 0;
-      }
-    ArgParser args(argc, argv, {"data"}, {"json", "quiet"});
-    if (!args.has("data")) throw std::invalid_argument("--data DIR is required (see --help)");
-    const std::string dir = args.get("data") + "/calib/";
-    const bool json = args.has("json");
+    if (!p.parse(argc, argv)) return 0;
+    if (data.empty()) throw std::invalid_argument("--data DIR is required");
+  } catch (const std::exception& e) {
+    return p.fail(e.what());
+  }
+  try {
+    const std::string dir = data + "/calib/";
     Progress progress;
-    if (!args.has("quiet")) progress = [](const std::string& s) { std::cerr << s << "\n"; };
+    if (!quiet) progress = [](const std::string& s) { std::cerr << s << "\n"; };
     std::vector<Row> rows;
     Json out;
 
@@ -227,6 +230,6 @@ int main(int argc, char** argv) {
     return all_ok ? 0 : 1;
   } catch (const std::exception& e) {
     std::cerr << "calib_benchmark: " << e.what() << "\n";
-    return 2;
+    return 1;
   }
 }

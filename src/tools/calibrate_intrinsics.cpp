@@ -10,6 +10,7 @@
 #include "edgeloc/core/calibration/cli.h"
 #include "edgeloc/core/calibration/intrinsics.h"
 #include "edgeloc/ros/bag_reader.h"
+#include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
 using namespace edgeloc::calib;
@@ -39,40 +40,39 @@ const char* kHelp =
 
 int main(int argc, char** argv) {
   // With --json, stdout carries only the one JSON object (ViSP and progress go to stderr).
-  bool want_json = false;
-  for (int i = 1; i < argc; ++i) want_json |= std::string(argv[i]) == "--json";
-  edgeloc::JsonStdout jout(want_json);
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-      std::cout << kHelp;
-      return 0;
-    }
+  const bool want_json = edgeloc::cli::hasFlag(argc, argv, "--json");
   PatternOptions pattern;
   IntrinsicsOptions opts;
   std::string images, out_dir, name;
   bool json = false;
+  std::string pattern_name = "chessboard", size = "9x6", model = "plumb_bob";
+  pattern.square = 0.025;
+  opts.reject_outliers = true;
+  out_dir = ".";
+  name = "camera";
+  edgeloc::cli::Parser p("calibrate_intrinsics", kHelp);
+  p.value("--images", &images)
+      .value("--pattern", &pattern_name)
+      .value("--size", &size)
+      .number("--square", &pattern.square)
+      .value("--model", &model)
+      .value("--out", &out_dir)
+      .value("--camera-name", &name)
+      .flag("--json", &json)
+      .flag("--no-reject", &opts.reject_outliers, false);
   try {
-    ArgParser a(argc, argv, {"images", "pattern", "size", "square", "model", "out", "camera-name"},
-                {"json", "no-reject"});
-    if (!a.has("images")) throw std::invalid_argument("--images is required");
-    images = a.get("images");
-    pattern.type = parsePatternType(a.get("pattern", "chessboard"));
-    parseBoardSize(a.get("size", "9x6"), pattern.cols, pattern.rows);
-    pattern.square = a.getDouble("square", 0.025);
-    opts.model = parseFinalModel(a.get("model", "plumb_bob"));
-    opts.reject_outliers = !a.has("no-reject");
-    out_dir = a.get("out", ".");
-    name = a.get("camera-name", "camera");
-    json = a.has("json");
+    if (!p.parse(argc, argv)) return 0;
+    if (images.empty()) throw std::invalid_argument("--images is required");
+    pattern.type = parsePatternType(pattern_name);
+    parseBoardSize(size, pattern.cols, pattern.rows);
+    opts.model = parseFinalModel(model);
     pattern.validate();
     opts.validate();
   } catch (const std::exception& e) {
-    const std::string m = e.what();
-    std::cerr << "calibrate_intrinsics: " << m
-              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
-    if (want_json) jout.print(edgeloc::jsonError("calibrate_intrinsics", e.what()));
-    return 2;
+    if (want_json) std::puts(edgeloc::jsonError("calibrate_intrinsics", e.what()).c_str());
+    return p.fail(e.what());
   }
+  edgeloc::JsonStdout jout(want_json);
   try {
     const auto files = expandImages(images);
     std::vector<std::string> failures;

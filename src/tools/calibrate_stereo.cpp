@@ -10,6 +10,7 @@
 #include "edgeloc/core/calibration/cli.h"
 #include "edgeloc/core/calibration/stereo.h"
 #include "edgeloc/ros/bag_reader.h"
+#include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
 using namespace edgeloc::calib;
@@ -38,41 +39,39 @@ const char* kHelp =
 
 int main(int argc, char** argv) {
   // With --json, stdout carries only the one JSON object (ViSP and progress go to stderr).
-  bool want_json = false;
-  for (int i = 1; i < argc; ++i) want_json |= std::string(argv[i]) == "--json";
-  edgeloc::JsonStdout jout(want_json);
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-      std::cout << kHelp;
-      return 0;
-    }
+  const bool want_json = edgeloc::cli::hasFlag(argc, argv, "--json");
   PatternOptions pattern;
   StereoOptions opts;
   std::string left_glob, right_glob, out_dir;
   bool json = false;
+  std::string pattern_name = "chessboard", size = "9x6";
+  pattern.square = 0.025;
+  opts.rectify_alpha = 0.0;
+  opts.joint_refine = true;
+  out_dir = ".";
+  edgeloc::cli::Parser p("calibrate_stereo", kHelp);
+  p.value("--left", &left_glob)
+      .value("--right", &right_glob)
+      .value("--pattern", &pattern_name)
+      .value("--size", &size)
+      .number("--square", &pattern.square)
+      .number("--alpha", &opts.rectify_alpha)
+      .value("--out", &out_dir)
+      .flag("--json", &json)
+      .flag("--no-joint", &opts.joint_refine, false);
   try {
-    ArgParser a(argc, argv, {"left", "right", "pattern", "size", "square", "alpha", "out"},
-                {"json", "no-joint"});
-    if (!a.has("left") || !a.has("right"))
+    if (!p.parse(argc, argv)) return 0;
+    if (left_glob.empty() || right_glob.empty())
       throw std::invalid_argument("--left and --right are required");
-    left_glob = a.get("left");
-    right_glob = a.get("right");
-    pattern.type = parsePatternType(a.get("pattern", "chessboard"));
-    parseBoardSize(a.get("size", "9x6"), pattern.cols, pattern.rows);
-    pattern.square = a.getDouble("square", 0.025);
-    opts.rectify_alpha = a.getDouble("alpha", 0.0);
-    opts.joint_refine = !a.has("no-joint");
-    out_dir = a.get("out", ".");
-    json = a.has("json");
+    pattern.type = parsePatternType(pattern_name);
+    parseBoardSize(size, pattern.cols, pattern.rows);
     pattern.validate();
     opts.validate();
   } catch (const std::exception& e) {
-    const std::string m = e.what();
-    std::cerr << "calibrate_stereo: " << m
-              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
-    if (want_json) jout.print(edgeloc::jsonError("calibrate_stereo", e.what()));
-    return 2;
+    if (want_json) std::puts(edgeloc::jsonError("calibrate_stereo", e.what()).c_str());
+    return p.fail(e.what());
   }
+  edgeloc::JsonStdout jout(want_json);
   try {
     const auto lf = expandImages(left_glob), rf = expandImages(right_glob);
     if (lf.size() != rf.size())

@@ -13,6 +13,7 @@
 #include "edgeloc/core/calibration/wheel_eye.h"
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/ros/bag_reader.h"
+#include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
 using namespace edgeloc::calib;
@@ -48,49 +49,46 @@ const char* kHelp =
 
 int main(int argc, char** argv) {
   // With --json, stdout carries only the one JSON object (ViSP and progress go to stderr).
-  bool want_json = false;
-  for (int i = 1; i < argc; ++i) want_json |= std::string(argv[i]) == "--json";
-  edgeloc::JsonStdout jout(want_json);
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-      std::cout << kHelp;
-      return 0;
-    }
+  const bool want_json = edgeloc::cli::hasFlag(argc, argv, "--json");
   PatternOptions pattern;
   WheelEyeOptions opts;
   std::string intrinsics, pan_tilt, images, poses, head_file, out_dir;
   bool json = false;
+  std::string pattern_name = "chessboard", size = "9x6";
+  bool refine = false, no_refine = false;
+  pattern.square = 0.025;
+  out_dir = ".";
+  edgeloc::cli::Parser p("calibrate_wheel_eye", kHelp);
+  p.value("--intrinsics", &intrinsics)
+      .value("--pan-tilt", &pan_tilt)
+      .value("--head", &head_file)
+      .value("--images", &images)
+      .value("--poses", &poses)
+      .value("--pattern", &pattern_name)
+      .value("--size", &size)
+      .number("--square", &pattern.square)
+      .value("--out", &out_dir)
+      .flag("--json", &json)
+      .flag("--no-refine", &no_refine)
+      .flag("--refine", &refine);
   try {
-    ArgParser a(
-        argc, argv,
-        {"intrinsics", "pan-tilt", "head", "images", "poses", "pattern", "size", "square", "out"},
-        {"json", "no-refine", "refine"});
-    intrinsics = a.get("intrinsics");
-    pan_tilt = a.get("pan-tilt");
-    images = a.get("images");
-    poses = a.get("poses");
-    head_file = a.get("head");
+    if (!p.parse(argc, argv)) return 0;
     if (intrinsics.empty()) throw std::invalid_argument("--intrinsics is required");
     if (pan_tilt.empty() == (images.empty() || poses.empty()))
       throw std::invalid_argument("give either --pan-tilt FILE or both --images and --poses");
-    pattern.type = parsePatternType(a.get("pattern", "chessboard"));
-    parseBoardSize(a.get("size", "9x6"), pattern.cols, pattern.rows);
-    pattern.square = a.getDouble("square", 0.025);
-    if (a.has("refine") && a.has("no-refine"))
+    pattern.type = parsePatternType(pattern_name);
+    parseBoardSize(size, pattern.cols, pattern.rows);
+    if (refine && no_refine)
       throw std::invalid_argument("--refine and --no-refine exclude each other");
     // Pan-tilt encoders through the head model give exact B: refine by default there.
-    opts.refine_reprojection = a.has("refine") || (!pan_tilt.empty() && !a.has("no-refine"));
-    out_dir = a.get("out", ".");
-    json = a.has("json");
+    opts.refine_reprojection = refine || (!pan_tilt.empty() && !no_refine);
     pattern.validate();
     opts.validate();
   } catch (const std::exception& e) {
-    const std::string m = e.what();
-    std::cerr << "calibrate_wheel_eye: " << m
-              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
-    if (want_json) jout.print(edgeloc::jsonError("calibrate_wheel_eye", e.what()));
-    return 2;
+    if (want_json) std::puts(edgeloc::jsonError("calibrate_wheel_eye", e.what()).c_str());
+    return p.fail(e.what());
   }
+  edgeloc::JsonStdout jout(want_json);
   try {
     const CameraInfo cam = loadIntrinsics(intrinsics);
     HeadGeometry head = head_file.empty() ? nominalB21Head() : loadHeadYaml(head_file);

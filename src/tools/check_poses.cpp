@@ -19,24 +19,22 @@
 #include <stdexcept>
 #include <string>
 
-#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/pose_check.h"
 #include "edgeloc/ros/bag_reader.h"
 #include "edgeloc/ros/conversions.h"
+#include "edgeloc/tools/cli.h"
 
 namespace {
 
-void usage() {
-  std::fprintf(stdout,
-               "usage: check_poses --bag RESULT.bag [--truth-topic T] [--estimate-topic T]\n"
-               "       [--max-position-error M] [--max-heading-error RAD] [--sigma-factor K]\n"
-               "       [--settle-time S] [--excuse-start S --excuse-duration S] [--min-poses N]\n"
-               "       [--name NAME] [--xml FILE]\n"
-               "Checks every geometry_msgs/PoseWithCovarianceStamped on the estimate topic\n"
-               "(default /edgeloc/pose) against the PoseStamped ground truth (default\n"
-               "/ground_truth/pose): position and heading error bounds and K sigma of its own\n"
-               "covariance. Excused: [excuse_start, +duration) s after the first truth sample.\n");
-}
+const char* const kUsage =
+    "usage: check_poses --bag RESULT.bag [--truth-topic T] [--estimate-topic T]\n"
+    "       [--max-position-error M] [--max-heading-error RAD] [--sigma-factor K]\n"
+    "       [--settle-time S] [--excuse-start S --excuse-duration S] [--min-poses N]\n"
+    "       [--name NAME] [--xml FILE]\n"
+    "Checks every geometry_msgs/PoseWithCovarianceStamped on the estimate topic\n"
+    "(default /edgeloc/pose) against the PoseStamped ground truth (default\n"
+    "/ground_truth/pose): position and heading error bounds and K sigma of its own\n"
+    "covariance. Excused: [excuse_start, +duration) s after the first truth sample.\n";
 
 std::string xmlEscape(const std::string& s) {
   std::string o;
@@ -58,52 +56,28 @@ std::string xmlEscape(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  using edgeloc::parseNumber;
   std::string bag_path, xml, name = "check_poses";
   std::string truth_topic = "/ground_truth/pose", est_topic = "/edgeloc/pose";
   edgeloc::PoseCheckOptions o;
+  edgeloc::cli::Parser p("check_poses", kUsage);
+  p.value("--bag", &bag_path)
+      .value("--truth-topic", &truth_topic)
+      .value("--estimate-topic", &est_topic)
+      .number("--max-position-error", &o.max_position_error)
+      .number("--max-heading-error", &o.max_heading_error)
+      .number("--sigma-factor", &o.sigma_factor)
+      .number("--settle-time", &o.settle_time)
+      .number("--excuse-start", &o.excuse_start)
+      .number("--excuse-duration", &o.excuse_duration)
+      .count("--min-poses", &o.min_poses, 0, 1e9)
+      .value("--name", &name)
+      .value("--xml", &xml);
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() { return edgeloc::optionValue(argc, argv, i); };
-      if (a == "--help" || a == "-h") {
-        usage();
-        return 0;
-      } else if (a == "--bag") {
-        bag_path = next();
-      } else if (a == "--truth-topic") {
-        truth_topic = next();
-      } else if (a == "--estimate-topic") {
-        est_topic = next();
-      } else if (a == "--max-position-error") {
-        o.max_position_error = parseNumber(a, next());
-      } else if (a == "--max-heading-error") {
-        o.max_heading_error = parseNumber(a, next());
-      } else if (a == "--sigma-factor") {
-        o.sigma_factor = parseNumber(a, next());
-      } else if (a == "--settle-time") {
-        o.settle_time = parseNumber(a, next());
-      } else if (a == "--excuse-start") {
-        o.excuse_start = parseNumber(a, next());
-      } else if (a == "--excuse-duration") {
-        o.excuse_duration = parseNumber(a, next());
-      } else if (a == "--min-poses") {
-        o.min_poses = static_cast<unsigned>(edgeloc::parseCount(a, next(), 1e9));
-      } else if (a == "--name") {
-        name = next();
-      } else if (a == "--xml") {
-        xml = next();
-      } else {
-        throw std::invalid_argument("unknown option '" + a + "' (see --help)");
-      }
-    }
+    if (!p.parse(argc, argv)) return 0;
     if (bag_path.empty()) throw std::invalid_argument("--bag is required");
     o.validate();
   } catch (const std::exception& e) {
-    const std::string m = e.what();
-    std::fprintf(stderr, "check_poses: %s%s\n", m.c_str(),
-                 m.find("--help") == std::string::npos ? " (see --help)" : "");
-    return 2;
+    return p.fail(e.what());
   }
 
   edgeloc::PoseChecker checker(o);

@@ -12,9 +12,11 @@
 #include <vector>
 
 #include "edgeloc/core/calibration/cli.h"
+#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/core/perception_output.h"
 #include "edgeloc/core/stereo_pair.h"
+#include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
 
@@ -57,62 +59,56 @@ int fail(bool json, const std::string& msg) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
-      std::cout << kHelp;
-      return 0;
-    }
   std::string left_path, right_path, left_yaml, right_yaml, debug_path;
+  std::string calib_dir, rectify = "auto", tilt, detector;
   bool json = false;
   int repeat = 1;
   StereoPairOptions opt;
+  cli::Parser p("edge_stereo_pair", kHelp);
+  p.value("--left", &left_path)
+      .value("--right", &right_path)
+      .value("--calib", &calib_dir)
+      .value("--calib-left", &left_yaml)
+      .value("--calib-right", &right_yaml)
+      .value("--rectify", &rectify)
+      .number("--camera-height", &opt.camera_height)
+      .value("--tilt", &tilt)
+      .number("--roll", &opt.camera_roll)
+      .number("--min-depth", &opt.edge_stereo.stereo.min_depth)
+      .number("--max-depth", &opt.edge_stereo.stereo.max_depth)
+      .value("--detector", &detector)
+      .value("--debug-image", &debug_path)
+      .count("--repeat", &repeat, 1, 10000)
+      .flag("--json", &json);
   try {
-    calib::ArgParser a(
-        argc, argv,
-        {"left", "right", "calib", "calib-left", "calib-right", "rectify", "camera-height", "tilt",
-         "roll", "min-depth", "max-depth", "detector", "debug-image", "repeat"},
-        {"json"});
-    json = a.has("json");
-    if (!a.has("left") || !a.has("right"))
+    if (!p.parse(argc, argv)) return 0;
+    if (left_path.empty() || right_path.empty())
       throw std::invalid_argument("--left and --right are required");
-    left_path = a.get("left");
-    right_path = a.get("right");
-    if (a.has("calib") && (a.has("calib-left") || a.has("calib-right")))
+    if (p.given("--calib") && (p.given("--calib-left") || p.given("--calib-right")))
       throw std::invalid_argument("give either --calib DIR or --calib-left and --calib-right");
-    if (a.has("calib")) {
-      const std::filesystem::path dir = a.get("calib");
+    if (p.given("--calib")) {
+      const std::filesystem::path dir = calib_dir;
       left_yaml = (dir / "left.yaml").string();
       right_yaml = (dir / "right.yaml").string();
-    } else {
-      if (!a.has("calib-left") || !a.has("calib-right"))
-        throw std::invalid_argument(
-            "a calibration is required: --calib DIR (left.yaml, right.yaml) or --calib-left and "
-            "--calib-right");
-      left_yaml = a.get("calib-left");
-      right_yaml = a.get("calib-right");
+    } else if (!p.given("--calib-left") || !p.given("--calib-right")) {
+      throw std::invalid_argument(
+          "a calibration is required: --calib DIR (left.yaml, right.yaml) or --calib-left and "
+          "--calib-right");
     }
-    opt.rectify = rectifyModeFromString(a.get("rectify", "auto"));
-    opt.camera_height = a.getDouble("camera-height", opt.camera_height);
-    if (a.get("tilt") == "auto")
+    opt.rectify = rectifyModeFromString(rectify);
+    if (tilt == "auto")
       opt.gravity_from_image = true;
-    else
-      opt.camera_tilt = a.getDouble("tilt", opt.camera_tilt);
-    opt.camera_roll = a.getDouble("roll", opt.camera_roll);
-    if (opt.gravity_from_image && a.has("roll"))
+    else if (p.given("--tilt"))
+      opt.camera_tilt = parseNumber("--tilt", tilt);
+    if (opt.gravity_from_image && p.given("--roll"))
       throw std::invalid_argument("--tilt auto takes the roll from the image too: drop --roll");
-    opt.edge_stereo.stereo.min_depth = a.getDouble("min-depth", opt.edge_stereo.stereo.min_depth);
-    opt.edge_stereo.stereo.max_depth = a.getDouble("max-depth", opt.edge_stereo.stereo.max_depth);
-    if (a.has("detector"))
-      opt.edge_stereo.edges.detector = lineDetectorFromString(a.get("detector"));
-    debug_path = a.get("debug-image");
-    repeat = a.getInt("repeat", 1);
-    if (repeat < 1 || repeat > 10000) throw std::invalid_argument("--repeat must be 1 to 10000");
+    if (p.given("--detector")) opt.edge_stereo.edges.detector = lineDetectorFromString(detector);
     opt.validate();
   } catch (const std::exception& e) {
-    const std::string m = e.what();
-    std::cerr << "edge_stereo_pair: " << m
-              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
-    return 2;
+    if (cli::hasFlag(argc, argv, "--json"))
+      std::cout << "{\"ok\": false, \"error\": " << calib::Json::quote(e.what()) << "}"
+                << std::endl;
+    return p.fail(e.what());
   }
   cv::setNumThreads(1);  // the step's cost on one core, as the benchmark measures it
 

@@ -23,7 +23,6 @@
 #include <vector>
 
 #include "edgeloc/core/camera.h"
-#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/head.h"
 #include "edgeloc/core/perception_eval.h"
 #include "edgeloc/core/pose_check.h"
@@ -31,6 +30,7 @@
 #include "edgeloc/ros/bag_reader.h"
 #include "edgeloc/ros/conversions.h"
 #include "edgeloc/ros/msg_conversions.h"
+#include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
 namespace fs = std::filesystem;
@@ -44,51 +44,34 @@ struct Args {
   PerceptionEvalOptions o;
 };
 
-void usage() {
-  std::puts(
-      "usage: eval_perception --bag RESULT.bag --world maps/<site>/world.yaml [options]\n"
-      "Scores the local edge maps of a result bag (localize_bag --out) against the world's true\n"
-      "vertical edges: precision, recall of the visible edges, median position error.\n"
-      "  --calib DIR       head.yaml and left.yaml [<repo>/calib/b21, found from the world path]\n"
-      "  --topic T         local edge maps [/edgeloc/local_map]; /edgeloc/mature_map scores the\n"
-      "                    fused maps in the frame of their newest local map\n"
-      "  --gate M          point-to-edge matching gate [0.10 m]\n"
-      "  --min-range M --max-range M   recall band, horizontal range from the camera [1 4 m]\n"
-      "  --no-unmapped     unmapped furniture corners do not count as correct points\n"
-      "  --csv FILE        one row per matched point, false point and missed edge\n"
-      "  --json            print the figures as one JSON object");
-}
+const char* const kUsage =
+    "usage: eval_perception --bag RESULT.bag --world maps/<site>/world.yaml [options]\n"
+    "Scores the local edge maps of a result bag (localize_bag --out) against the world's true\n"
+    "vertical edges: precision, recall of the visible edges, median position error.\n"
+    "  --calib DIR       head.yaml and left.yaml [<repo>/calib/b21, found from the world path]\n"
+    "  --topic T         local edge maps [/edgeloc/local_map]; /edgeloc/mature_map scores the\n"
+    "                    fused maps in the frame of their newest local map\n"
+    "  --gate M          point-to-edge matching gate [0.10 m]\n"
+    "  --min-range M --max-range M   recall band, horizontal range from the camera [1 4 m]\n"
+    "  --no-unmapped     unmapped furniture corners do not count as correct points\n"
+    "  --csv FILE        one row per matched point, false point and missed edge\n"
+    "  --json            print the figures as one JSON object";
 
-bool parse(int argc, char** argv, Args* a) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto next = [&]() { return edgeloc::optionValue(argc, argv, i); };
-    if (k == "--help" || k == "-h") return false;
-    if (k == "--bag")
-      a->bag = next();
-    else if (k == "--world")
-      a->world = next();
-    else if (k == "--calib")
-      a->calib = next();
-    else if (k == "--topic")
-      a->local_map_topic = next();
-    else if (k == "--csv")
-      a->csv = next();
-    else if (k == "--gate")
-      a->o.match_gate = parseNumber(k, next());
-    else if (k == "--min-range")
-      a->o.min_range = parseNumber(k, next());
-    else if (k == "--max-range")
-      a->o.max_range = parseNumber(k, next());
-    else if (k == "--no-unmapped")
-      a->unmapped_optional = false;
-    else if (k == "--json")
-      a->json = true;
-    else
-      throw std::invalid_argument("unknown option '" + k + "' (see --help)");
-  }
+// Declares the options into `p` and parses; false when --help was printed.
+bool parse(edgeloc::cli::Parser& p, int argc, char** argv, Args* a) {
+  p.value("--bag", &a->bag)
+      .value("--world", &a->world)
+      .value("--calib", &a->calib)
+      .value("--topic", &a->local_map_topic)
+      .value("--csv", &a->csv)
+      .number("--gate", &a->o.match_gate)
+      .number("--min-range", &a->o.min_range)
+      .number("--max-range", &a->o.max_range)
+      .flag("--no-unmapped", &a->unmapped_optional, false)
+      .flag("--json", &a->json);
+  if (!p.parse(argc, argv)) return false;
   if (a->bag.empty() || a->world.empty())
-    throw std::invalid_argument("--bag and --world are required (see --help)");
+    throw std::invalid_argument("--bag and --world are required");
   if (a->calib.empty()) {  // <repo>/maps/<site>/world.yaml -> <repo>/calib/b21, as simulate does
     a->calib = (fs::absolute(a->world).parent_path().parent_path().parent_path() / "calib" / "b21")
                    .string();
@@ -129,23 +112,21 @@ std::string jnum(double v, int prec = 4) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool want_json = false;
-  for (int i = 1; i < argc; ++i) want_json |= std::string(argv[i]) == "--json";
+  const bool want_json = edgeloc::cli::hasFlag(argc, argv, "--json");
+  edgeloc::cli::Parser p("eval_perception", kUsage);
+  Args a;
+  try {
+    if (!parse(p, argc, argv, &a)) return 0;
+  } catch (const std::exception& e) {
+    if (want_json) std::puts(jsonError("eval_perception", e.what()).c_str());
+    return p.fail(e.what());
+  }
   JsonStdout jout(want_json);
   auto fail = [&](int code, const std::string& msg) {
     std::fprintf(stderr, "eval_perception: %s\n", msg.c_str());
     if (want_json) jout.print(jsonError("eval_perception", msg));
     return code;
   };
-  Args a;
-  try {
-    if (!parse(argc, argv, &a)) {
-      usage();
-      return 0;
-    }
-  } catch (const std::exception& e) {
-    return fail(2, e.what());
-  }
   try {
     World world;
     try {

@@ -18,54 +18,51 @@
 #include <stdexcept>
 #include <string>
 
-#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/evaluation.h"
 #include "edgeloc/core/tum.h"
 #include "edgeloc/ros/bag_reader.h"
 #include "edgeloc/ros/conversions.h"
+#include "edgeloc/tools/cli.h"
 
 using edgeloc::EvaluationOptions;
 using edgeloc::Pose2;
 using edgeloc::Trajectory2;
 
-using edgeloc::parseNumber;
-
 namespace {
 
-void usage(std::ostream& os) {
-  os << "Usage: evaluate (--bag FILE | --truth-csv FILE [--odom-csv FILE] [--estimate-csv FILE])\n"
-        "                [--odometry] [--json] [--csv-out FILE] [--tum-out PREFIX] [options]\n"
-        "Compares the estimated trajectory (map -> base_link) with ground truth and prints the\n"
-        "thesis' Table 4: odometry error (aligned to the truth at the start) and localized error\n"
-        "every 2 m of travel, then mean / RMS / max errors, time to the first good fix and lost\n"
-        "cycles.\n"
-        "Input:\n"
-        "  --bag FILE             rosbag with the topics below\n"
-        "  --truth-topic T        geometry_msgs/PoseStamped (default /ground_truth/pose)\n"
-        "  --odom-topic T         nav_msgs/Odometry (default /b21/odom)\n"
-        "  --estimate-topic T     geometry_msgs/PoseWithCovarianceStamped (default /edgeloc/pose)\n"
-        "                         (each topic may also be PoseStamped, PoseWithCovarianceStamped "
-        "or\n"
-        "                         Odometry; the header stamp is the time)\n"
-        "  --truth-csv FILE       CSV t,x,y,theta [s, m, m, rad] (a header line is skipped)\n"
-        "  --odom-csv FILE        CSV of odometry (odom -> base_link)\n"
-        "  --estimate-csv FILE    CSV of estimates (map -> base_link)\n"
-        "Output:\n"
-        "  --odometry             score the odometry alone (as the estimate)\n"
-        "  --json                 print one JSON object with the summary instead of the table\n"
-        "  --per-cycle            print every localization cycle, not one row every 2 m\n"
-        "  --csv-out FILE         write the per-cycle rows (for scripts/plot_evaluation.py)\n"
-        "  --tum-out PREFIX       write TUM trajectories of the compared cycles (for evo,\n"
-        "                         docs/trajectories.md): PREFIX_estimate.tum, PREFIX_truth.tum\n"
-        "                         (the truth interpolated at each estimate's stamp, as compared)\n"
-        "                         and, with odometry, PREFIX_odometry.tum (aligned at the start)\n"
-        "Options:\n"
-        "  --good-fix M           good-fix threshold [m] (default 0.3)\n"
-        "  --lost M               lost-cycle threshold [m] (default 0.3)\n"
-        "  --spacing M            table row spacing [m of travel] (default 2)\n"
-        "  --max-gap S            longest truth gap to interpolate over [s] (default 1)\n"
-        "  -h, --help             this text\n";
-}
+const char* const kUsage =
+    "Usage: evaluate (--bag FILE | --truth-csv FILE [--odom-csv FILE] [--estimate-csv FILE])\n"
+    "                [--odometry] [--json] [--csv-out FILE] [--tum-out PREFIX] [options]\n"
+    "Compares the estimated trajectory (map -> base_link) with ground truth and prints the\n"
+    "thesis' Table 4: odometry error (aligned to the truth at the start) and localized error\n"
+    "every 2 m of travel, then mean / RMS / max errors, time to the first good fix and lost\n"
+    "cycles.\n"
+    "Input:\n"
+    "  --bag FILE             rosbag with the topics below\n"
+    "  --truth-topic T        geometry_msgs/PoseStamped (default /ground_truth/pose)\n"
+    "  --odom-topic T         nav_msgs/Odometry (default /b21/odom)\n"
+    "  --estimate-topic T     geometry_msgs/PoseWithCovarianceStamped (default /edgeloc/pose)\n"
+    "                         (each topic may also be PoseStamped, PoseWithCovarianceStamped "
+    "or\n"
+    "                         Odometry; the header stamp is the time)\n"
+    "  --truth-csv FILE       CSV t,x,y,theta [s, m, m, rad] (a header line is skipped)\n"
+    "  --odom-csv FILE        CSV of odometry (odom -> base_link)\n"
+    "  --estimate-csv FILE    CSV of estimates (map -> base_link)\n"
+    "Output:\n"
+    "  --odometry             score the odometry alone (as the estimate)\n"
+    "  --json                 print one JSON object with the summary instead of the table\n"
+    "  --per-cycle            print every localization cycle, not one row every 2 m\n"
+    "  --csv-out FILE         write the per-cycle rows (for scripts/plot_evaluation.py)\n"
+    "  --tum-out PREFIX       write TUM trajectories of the compared cycles (for evo,\n"
+    "                         docs/trajectories.md): PREFIX_estimate.tum, PREFIX_truth.tum\n"
+    "                         (the truth interpolated at each estimate's stamp, as compared)\n"
+    "                         and, with odometry, PREFIX_odometry.tum (aligned at the start)\n"
+    "Options:\n"
+    "  --good-fix M           good-fix threshold [m] (default 0.3)\n"
+    "  --lost M               lost-cycle threshold [m] (default 0.3)\n"
+    "  --spacing M            table row spacing [m of travel] (default 2)\n"
+    "  --max-gap S            longest truth gap to interpolate over [s] (default 1)\n"
+    "  -h, --help             this text\n";
 
 Trajectory2 readCsv(const std::string& path) {
   std::ifstream in(path);
@@ -136,74 +133,40 @@ int main(int argc, char** argv) {
   std::string truth_topic = "/ground_truth/pose", odom_topic = "/b21/odom",
               est_topic = "/edgeloc/pose";
   bool odometry_only = false, json = false, per_cycle = false;
-  for (int i = 1; i < argc; ++i) json |= std::string(argv[i]) == "--json";
+  EvaluationOptions opts;
+  edgeloc::cli::Parser p("evaluate", kUsage);
+  p.flag("--odometry", &odometry_only)
+      .flag("--json", &json)
+      .flag("--per-cycle", &per_cycle)
+      .value("--bag", &bag_path)
+      .value("--truth-topic", &truth_topic)
+      .value("--odom-topic", &odom_topic)
+      .value("--estimate-topic", &est_topic)
+      .value("--truth-csv", &truth_csv)
+      .value("--odom-csv", &odom_csv)
+      .value("--estimate-csv", &est_csv)
+      .value("--csv-out", &csv_out)
+      .value("--tum-out", &tum_out)
+      .number("--good-fix", &opts.good_fix_threshold)
+      .number("--lost", &opts.lost_threshold)
+      .number("--spacing", &opts.table_spacing)
+      .number("--max-gap", &opts.max_interpolation_gap);
+  try {
+    if (!p.parse(argc, argv)) return 0;
+    if (bag_path.empty() == truth_csv.empty())
+      throw std::invalid_argument("give either --bag or --truth-csv");
+    opts.validate();
+  } catch (const std::exception& e) {
+    if (edgeloc::cli::hasFlag(argc, argv, "--json"))
+      std::puts(edgeloc::jsonError("evaluate", e.what()).c_str());
+    return p.fail(e.what());
+  }
   edgeloc::JsonStdout jout(json);
   auto fail = [&](int code, const std::string& msg) {
     std::cerr << "evaluate: " << msg << "\n";
     if (json) jout.print(edgeloc::jsonError("evaluate", msg));
     return code;
   };
-  EvaluationOptions opts;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        usage(std::cout);
-        return 0;
-      }
-      if (a == "--odometry") {
-        odometry_only = true;
-        continue;
-      }
-      if (a == "--json") {
-        json = true;
-        continue;
-      }
-      if (a == "--per-cycle") {
-        per_cycle = true;
-        continue;
-      }
-      // The value of a known option; an unknown one is named as such below.
-      auto v_of = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--bag")
-        bag_path = v_of();
-      else if (a == "--truth-topic")
-        truth_topic = v_of();
-      else if (a == "--odom-topic")
-        odom_topic = v_of();
-      else if (a == "--estimate-topic")
-        est_topic = v_of();
-      else if (a == "--truth-csv")
-        truth_csv = v_of();
-      else if (a == "--odom-csv")
-        odom_csv = v_of();
-      else if (a == "--estimate-csv")
-        est_csv = v_of();
-      else if (a == "--csv-out")
-        csv_out = v_of();
-      else if (a == "--tum-out")
-        tum_out = v_of();
-      else if (a == "--good-fix")
-        opts.good_fix_threshold = parseNumber(a, v_of());
-      else if (a == "--lost")
-        opts.lost_threshold = parseNumber(a, v_of());
-      else if (a == "--spacing")
-        opts.table_spacing = parseNumber(a, v_of());
-      else if (a == "--max-gap")
-        opts.max_interpolation_gap = parseNumber(a, v_of());
-      else
-        throw std::invalid_argument("unknown option '" + a + "' (see --help)");
-    }
-    if (bag_path.empty() == truth_csv.empty())
-      throw std::invalid_argument("give either --bag or --truth-csv");
-    opts.validate();
-  } catch (const std::exception& e) {
-    const std::string m = e.what();
-    return fail(2, m.find("--help") == std::string::npos ? m + " (see --help)" : m);
-  }
 
   try {
     Trajectory2 truth, odom, est;

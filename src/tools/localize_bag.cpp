@@ -50,6 +50,7 @@
 #include "edgeloc/ros/image_input.h"
 #include "edgeloc/ros/msg_conversions.h"
 #include "edgeloc/ros/options.h"
+#include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
 
@@ -64,75 +65,56 @@ struct Args {
   long max_frames = -1;
 };
 
-void usage() {
-  std::puts(
-      "usage: localize_bag --bag IN.bag --out RESULT.bag [options]\n"
-      "Runs EdgeStereo, MapFusion and Localization (the nodelets' core objects) on a bag.\n"
-      "  --map FILE        global map (map.yaml or world.yaml) [<edgeloc>/maps/mmw4f/map.yaml]\n"
-      "  --calib DIR       head.yaml of the pan-tilt head [<edgeloc>/calib/b21]\n"
-      "  --params DIR      edge_stereo.yaml, map_fusion.yaml, localization.yaml\n"
-      "                    [<edgeloc>/launch/params]\n"
-      "  --left NS --right NS  camera namespaces with image_raw and camera_info [/stereo/left, "
-      "/stereo/right]\n"
-      "  --odom-frame F --base-frame F  odometry and robot frames in the bag's tf [odom, "
-      "base_link]\n"
-      "  --initial X,Y,YAW initial pose at the bag's start [m, m, rad]; without it the localizer\n"
-      "                    searches globally\n"
-      "  --max-frames N    stop after N stereo pairs\n"
-      "  --tum-out PREFIX  also write PREFIX_estimate.tum (every published pose) and\n"
-      "                    PREFIX_truth.tum (the bag's /ground_truth/pose) for evo\n"
-      "                    (docs/trajectories.md)\n"
-      "  --json            print the summary as one JSON object on stdout (everything else on\n"
-      "                    stderr; {\"error\": ...} on failure)\n"
-      "  --quiet           no progress line\n"
-      "<edgeloc> is the package directory (ROS_PACKAGE_PATH, or found from the executable).\n"
-      "Exit status: 0 poses written, 1 no pose or unreadable input, 2 bad arguments.");
-}
+const char* const kUsage =
+    "usage: localize_bag --bag IN.bag --out RESULT.bag [options]\n"
+    "Runs EdgeStereo, MapFusion and Localization (the nodelets' core objects) on a bag.\n"
+    "  --map FILE        global map (map.yaml or world.yaml) [<edgeloc>/maps/mmw4f/map.yaml]\n"
+    "  --calib DIR       head.yaml of the pan-tilt head [<edgeloc>/calib/b21]\n"
+    "  --params DIR      edge_stereo.yaml, map_fusion.yaml, localization.yaml\n"
+    "                    [<edgeloc>/launch/params]\n"
+    "  --left NS --right NS  camera namespaces with image_raw and camera_info [/stereo/left, "
+    "/stereo/right]\n"
+    "  --odom-frame F --base-frame F  odometry and robot frames in the bag's tf [odom, "
+    "base_link]\n"
+    "  --initial X,Y,YAW initial pose at the bag's start [m, m, rad]; without it the localizer\n"
+    "                    searches globally\n"
+    "  --max-frames N    stop after N stereo pairs\n"
+    "  --tum-out PREFIX  also write PREFIX_estimate.tum (every published pose) and\n"
+    "                    PREFIX_truth.tum (the bag's /ground_truth/pose) for evo\n"
+    "                    (docs/trajectories.md)\n"
+    "  --json            print the summary as one JSON object on stdout (everything else on\n"
+    "                    stderr; {\"error\": ...} on failure)\n"
+    "  --quiet           no progress line\n"
+    "<edgeloc> is the package directory (ROS_PACKAGE_PATH, or found from the executable).\n"
+    "Exit status: 0 poses written, 1 no pose or unreadable input, 2 bad arguments.";
 
-bool parse(int argc, char** argv, Args* a) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto next = [&]() { return optionValue(argc, argv, i); };
-    if (k == "--help" || k == "-h") return false;
-    if (k == "--bag")
-      a->bag = next();
-    else if (k == "--out")
-      a->out = next();
-    else if (k == "--map")
-      a->map = next();
-    else if (k == "--calib")
-      a->calib = next();
-    else if (k == "--params")
-      a->params = next();
-    else if (k == "--left")
-      a->left = next();
-    else if (k == "--right")
-      a->right = next();
-    else if (k == "--odom-frame")
-      a->odom_frame = next();
-    else if (k == "--base-frame")
-      a->base_frame = next();
-    else if (k == "--max-frames")
-      a->max_frames = parseCount(k, next());
-    else if (k == "--tum-out")
-      a->tum_out = next();
-    else if (k == "--json")
-      a->json = true;
-    else if (k == "--quiet")
-      a->quiet = true;
-    else if (k == "--initial") {
-      const auto v = parseNumbers(k, next(), 3, "X,Y,YAW");
-      if (std::abs(v[0]) > 1e5 || std::abs(v[1]) > 1e5)
-        throw std::invalid_argument("--initial position (" + std::to_string(v[0]) + ", " +
-                                    std::to_string(v[1]) + ") is absurd (more than 100 km)");
-      if (std::abs(v[2]) > 2 * kPi)
-        throw std::invalid_argument("--initial yaw " + std::to_string(v[2]) +
-                                    " is outside [-2 pi, 2 pi]: radians, not degrees");
-      a->initial = true;
-      a->initial_pose = Pose2(v[0], v[1], v[2]);
-    } else
-      throw std::invalid_argument("unknown option '" + k + "' (see --help)");
-  }
+// Declares the options into `p` and parses; false when --help was printed.
+bool parse(edgeloc::cli::Parser& p, int argc, char** argv, Args* a) {
+  p.value("--bag", &a->bag)
+      .value("--out", &a->out)
+      .value("--map", &a->map)
+      .value("--calib", &a->calib)
+      .value("--params", &a->params)
+      .value("--left", &a->left)
+      .value("--right", &a->right)
+      .value("--odom-frame", &a->odom_frame)
+      .value("--base-frame", &a->base_frame)
+      .count("--max-frames", &a->max_frames)
+      .value("--tum-out", &a->tum_out)
+      .flag("--json", &a->json)
+      .flag("--quiet", &a->quiet)
+      .value("--initial", [a](const std::string& s) {
+        const auto v = parseNumbers("--initial", s, 3, "X,Y,YAW");
+        if (std::abs(v[0]) > 1e5 || std::abs(v[1]) > 1e5)
+          throw std::invalid_argument("--initial position (" + std::to_string(v[0]) + ", " +
+                                      std::to_string(v[1]) + ") is absurd (more than 100 km)");
+        if (std::abs(v[2]) > 2 * kPi)
+          throw std::invalid_argument("--initial yaw " + std::to_string(v[2]) +
+                                      " is outside [-2 pi, 2 pi]: radians, not degrees");
+        a->initial = true;
+        a->initial_pose = Pose2(v[0], v[1], v[2]);
+      });
+  if (!p.parse(argc, argv)) return false;
   if (a->bag.empty() || a->out.empty()) throw std::invalid_argument("--bag and --out are required");
   for (const auto* f : {&a->odom_frame, &a->base_frame})
     if (f->empty() || f->find_first_of(" \t\n") != std::string::npos)
@@ -239,23 +221,24 @@ struct TfSegment {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool want_json = false;
-  for (int i = 1; i < argc; ++i) want_json |= std::string(argv[i]) == "--json";
+  const bool want_json = cli::hasFlag(argc, argv, "--json");
+  cli::Parser p("localize_bag", kUsage);
+  Args a;
+  try {
+    if (!parse(p, argc, argv, &a)) return 0;
+  } catch (const std::exception& e) {
+    if (want_json) std::puts(jsonError("localize_bag", e.what()).c_str());
+    return p.fail(e.what());
+  }
   JsonStdout jout(want_json);
+  // Exit 2 (bad arguments found later: no package directory, --initial outside the map) gets the
+  // usage line's hint.
   auto fail = [&](int code, const std::string& msg) {
-    std::fprintf(stderr, "localize_bag: %s\n", msg.c_str());
+    const std::string line = code == cli::kExitUsage ? p.usageLine(msg) : "localize_bag: " + msg;
+    std::fprintf(stderr, "%s\n", line.c_str());
     if (want_json) jout.print(jsonError("localize_bag", msg));
     return code;
   };
-  Args a;
-  try {
-    if (!parse(argc, argv, &a)) {
-      usage();
-      return 0;
-    }
-  } catch (const std::exception& e) {
-    return fail(2, e.what());
-  }
   // Default files from the package, not from the working directory.
   if (a.map.empty() || a.calib.empty() || a.params.empty()) {
     const std::string pkg = packageDir(argv[0]);

@@ -8,30 +8,27 @@
 #include <stdexcept>
 #include <string>
 
-#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/global_map.h"
 #include "edgeloc/core/world.h"
-
-using edgeloc::parseNumber;
+#include "edgeloc/tools/cli.h"
 
 namespace {
 
-void usage(std::ostream& os) {
-  os << "Usage: make_map --world WORLD.yaml --out MAP.yaml [options]\n"
-        "Derives the 2D global map (vertical edges and wall faces, map frame) from a world\n"
-        "description, as in maps/README.md.\n"
-        "Options:\n"
-        "  --world FILE         world description (maps/<site>/world.yaml), required\n"
-        "  --out FILE           global map to write (maps/<site>/map.yaml), required\n"
-        "  --survey-noise SIG   Gaussian survey noise per axis [m] (default 0)\n"
-        "  --missing FRAC       fraction of edges dropped, in [0, 1) (default 0)\n"
-        "  --extra FRAC         spurious edges added, as a fraction of the edge count (default 0)\n"
-        "  --seed N             random seed of the perturbation (default 1)\n"
-        "  --merge-distance D   corners closer than D are one edge [m] (default 0.04)\n"
-        "  --max-building-size L  refuse a world wider or longer than L [m] (default 500): one\n"
-        "                       stray coordinate (a typo, a unit error) is named, not mapped\n"
-        "  -h, --help           this text\n";
-}
+const char* const kUsage =
+    "Usage: make_map --world WORLD.yaml --out MAP.yaml [options]\n"
+    "Derives the 2D global map (vertical edges and wall faces, map frame) from a world\n"
+    "description, as in maps/README.md.\n"
+    "Options:\n"
+    "  --world FILE         world description (maps/<site>/world.yaml), required\n"
+    "  --out FILE           global map to write (maps/<site>/map.yaml), required\n"
+    "  --survey-noise SIG   Gaussian survey noise per axis [m] (default 0)\n"
+    "  --missing FRAC       fraction of edges dropped, in [0, 1) (default 0)\n"
+    "  --extra FRAC         spurious edges added, as a fraction of the edge count (default 0)\n"
+    "  --seed N             random seed of the perturbation (default 1)\n"
+    "  --merge-distance D   corners closer than D are one edge [m] (default 0.04)\n"
+    "  --max-building-size L  refuse a world wider or longer than L [m] (default 500): one\n"
+    "                       stray coordinate (a typo, a unit error) is named, not mapped\n"
+    "  -h, --help           this text\n";
 
 }  // namespace
 
@@ -40,37 +37,17 @@ int main(int argc, char** argv) {
   edgeloc::SurveyPerturbation pert;
   edgeloc::GlobalMapOptions opts;
   double max_building_size = edgeloc::kDefaultMaxBuildingSize;
+  edgeloc::cli::Parser p("make_map", kUsage);
+  p.value("--world", &world_path)
+      .value("--out", &out_path)
+      .number("--survey-noise", &pert.noise_sigma)
+      .number("--missing", &pert.missing_fraction)
+      .number("--extra", &pert.extra_fraction)
+      .count("--seed", &pert.seed, 0, 4294967295.0)
+      .number("--merge-distance", &opts.merge_distance)
+      .number("--max-building-size", &max_building_size);
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "-h" || a == "--help") {
-        usage(std::cout);
-        return 0;
-      }
-      // The value of a known option; an unknown one is named as such below.
-      auto v_of = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--world")
-        world_path = v_of();
-      else if (a == "--out")
-        out_path = v_of();
-      else if (a == "--survey-noise")
-        pert.noise_sigma = parseNumber(a, v_of());
-      else if (a == "--missing")
-        pert.missing_fraction = parseNumber(a, v_of());
-      else if (a == "--extra")
-        pert.extra_fraction = parseNumber(a, v_of());
-      else if (a == "--seed")
-        pert.seed = static_cast<std::uint32_t>(parseNumber(a, v_of()));
-      else if (a == "--merge-distance")
-        opts.merge_distance = parseNumber(a, v_of());
-      else if (a == "--max-building-size")
-        max_building_size = parseNumber(a, v_of());
-      else
-        throw std::invalid_argument("unknown option '" + a + "' (see --help)");
-    }
+    if (!p.parse(argc, argv)) return 0;
     if (world_path.empty() || out_path.empty())
       throw std::invalid_argument("--world and --out are required");
     pert.validate();
@@ -78,10 +55,7 @@ int main(int argc, char** argv) {
     if (!(max_building_size > 0.0) || !std::isfinite(max_building_size))
       throw std::invalid_argument("--max-building-size must be a finite positive number [m]");
   } catch (const std::exception& e) {
-    const std::string m = e.what();
-    std::cerr << "make_map: " << m << (m.find("--help") == std::string::npos ? " (see --help)" : "")
-              << "\n";
-    return 2;
+    return p.fail(e.what());
   }
   try {
     const edgeloc::World world = edgeloc::loadWorldYaml(world_path, max_building_size);

@@ -32,6 +32,7 @@
 #include "edgeloc/ros/image_input.h"
 #include "edgeloc/sim/scenario.h"
 #include "edgeloc/sim/simulator.h"
+#include "edgeloc/tools/cli.h"
 
 namespace fs = std::filesystem;
 using namespace edgeloc;
@@ -45,21 +46,20 @@ constexpr double kImageLatency = 0.045;   // exposure -> message written [s]
 constexpr double kOdomLatency = 0.004;    // [s]
 constexpr double kExposurePhase = 0.033;  // first exposure after the first odometry sample [s]
 
-void usage(std::ostream& o) {
-  o << "Usage: simulate --world maps/<site>/world.yaml --scenario maps/<site>/scenarios/X.yaml\n"
-       "                --out run.bag [--calib DIR] [--width W --height H] [--max-frames N]\n"
-       "                [--seed S] [--quiet]\n"
-       "Renders the scenario's stereo pairs in the world and writes a rosbag with images,\n"
-       "camera_info, odometry, tf, pan-tilt joint states and ground truth (no ROS master).\n"
-       "  --calib DIR     left.yaml, right.yaml, head.yaml (default: <repo>/calib/b21, found\n"
-       "                  from the world path maps/<site>/world.yaml)\n"
-       "  --width/--height image size [px] (default: the calibration's, 640x480); the\n"
-       "                  calibration is scaled and the scaled camera_info is recorded\n"
-       "  --max-frames N  stop after N stereo frames (default: the whole scenario)\n"
-       "  --seed S        override the scenario's seed\n"
-       "  --supersample N samples per pixel axis, box-filtered like a sensor's pixel area\n"
-       "                  (default 2; 1 puts every edge on a pixel boundary)\n";
-}
+const char* const kUsage =
+    "Usage: simulate --world maps/<site>/world.yaml --scenario maps/<site>/scenarios/X.yaml\n"
+    "                --out run.bag [--calib DIR] [--width W --height H] [--max-frames N]\n"
+    "                [--seed S] [--quiet]\n"
+    "Renders the scenario's stereo pairs in the world and writes a rosbag with images,\n"
+    "camera_info, odometry, tf, pan-tilt joint states and ground truth (no ROS master).\n"
+    "  --calib DIR     left.yaml, right.yaml, head.yaml (default: <repo>/calib/b21, found\n"
+    "                  from the world path maps/<site>/world.yaml)\n"
+    "  --width/--height image size [px] (default: the calibration's, 640x480); the\n"
+    "                  calibration is scaled and the scaled camera_info is recorded\n"
+    "  --max-frames N  stop after N stereo frames (default: the whole scenario)\n"
+    "  --seed S        override the scenario's seed\n"
+    "  --supersample N samples per pixel axis, box-filtered like a sensor's pixel area\n"
+    "                  (default 2; 1 puts every edge on a pixel boundary)\n";
 
 ros::Time stampOf(double t) { return ros::Time(kEpoch + t); }
 
@@ -183,51 +183,23 @@ int main(int argc, char** argv) {
   long max_frames = -1;
   long seed = -1;
   bool quiet = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto val = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "simulate: " << name << " needs a value (see --help)\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    try {
-      if (a == "--help" || a == "-h") {
-        usage(std::cout);
-        return 0;
-      } else if (a == "--world")
-        world_path = val("--world");
-      else if (a == "--scenario")
-        scenario_path = val("--scenario");
-      else if (a == "--out")
-        out_path = val("--out");
-      else if (a == "--calib")
-        calib_dir = val("--calib");
-      else if (a == "--width")
-        width = std::stoi(val("--width"));
-      else if (a == "--height")
-        height = std::stoi(val("--height"));
-      else if (a == "--supersample")
-        supersample = std::stoi(val("--supersample"));
-      else if (a == "--max-frames")
-        max_frames = std::stol(val("--max-frames"));
-      else if (a == "--seed")
-        seed = std::stol(val("--seed"));
-      else if (a == "--quiet")
-        quiet = true;
-      else {
-        std::cerr << "simulate: unknown option '" << a << "' (see --help)\n";
-        return 2;
-      }
-    } catch (const std::logic_error&) {
-      std::cerr << "simulate: " << a << " needs an integer (see --help)\n";
-      return 2;
-    }
-  }
-  if (world_path.empty() || scenario_path.empty() || out_path.empty()) {
-    std::cerr << "simulate: --world, --scenario and --out are required (see --help)\n";
-    return 2;
+  cli::Parser p("simulate", kUsage);
+  p.value("--world", &world_path)
+      .value("--scenario", &scenario_path)
+      .value("--out", &out_path)
+      .value("--calib", &calib_dir)
+      .count("--width", &width, 0, 20000)
+      .count("--height", &height, 0, 20000)
+      .count("--supersample", &supersample, 1, 4)
+      .count("--max-frames", &max_frames)
+      .count("--seed", &seed, 0, 1e18)
+      .flag("--quiet", &quiet);
+  try {
+    if (!p.parse(argc, argv)) return 0;
+    if (world_path.empty() || scenario_path.empty() || out_path.empty())
+      throw std::invalid_argument("--world, --scenario and --out are required");
+  } catch (const std::exception& e) {
+    return p.fail(e.what());
   }
   try {
     if (calib_dir.empty())

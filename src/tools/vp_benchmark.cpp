@@ -22,10 +22,10 @@
 #include <vector>
 
 #include <opencv2/core/utility.hpp>
-#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/edges.h"
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/core/vanishing.h"
+#include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
 
@@ -38,28 +38,26 @@ double cpuMs() {
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
-void usage() {
-  std::cout
-      << "usage: vp_benchmark --yud DIR [--json] [--detector fld|lsd|edlines|canny]\n"
-         "                    [--iterations N] [--per-image] [--half even|odd]\n"
-         "                    [--orthogonal | --refine-each] [--weight-contrast]\n"
-         "                    [--prior-sigma RAD] [--direction-tolerance RAD] [--floor]\n"
-         "Estimates the Manhattan frame of each York Urban image (DIR/ground_truth.yaml,\n"
-         "DIR/<name>.jpg) without an orientation prior and prints the angular error of the\n"
-         "vanishing directions (matched by the best permutation, sign-free): median, mean,\n"
-         "fraction under 1, 2, 5, 10 deg, and ms per image.\n"
-         "  --half even|odd   only the images at even / odd positions of ground_truth.yaml\n"
-         "                    (0-based), to tune on one half and report the other\n"
-         "  --refine-each     refine each direction on its own lines (not orthogonal)\n"
-         "  --orthogonal      score the orthogonal frame only\n"
-         "  --weight-contrast weight the lines by contrast as well as length\n"
-         "  --prior-sigma R   --refine-each: prior towards the orthogonal frame [rad]\n"
-         "  --direction-tolerance R  --refine-each: inlier angle [rad]\n"
-         "  --gt-segments     estimate from the hand-labelled segments (<name>.segments.csv)\n"
-         "                    instead of detected ones: what the estimator does on clean lines\n"
-         "  --floor           also score the best orthogonal frame for each image's\n"
-         "                    ground truth (the floor of any orthogonal estimator)\n";
-}
+const char* const kUsage =
+    "usage: vp_benchmark --yud DIR [--json] [--detector fld|lsd|edlines|canny]\n"
+    "                    [--iterations N] [--per-image] [--half even|odd]\n"
+    "                    [--orthogonal | --refine-each] [--weight-contrast]\n"
+    "                    [--prior-sigma RAD] [--direction-tolerance RAD] [--floor]\n"
+    "Estimates the Manhattan frame of each York Urban image (DIR/ground_truth.yaml,\n"
+    "DIR/<name>.jpg) without an orientation prior and prints the angular error of the\n"
+    "vanishing directions (matched by the best permutation, sign-free): median, mean,\n"
+    "fraction under 1, 2, 5, 10 deg, and ms per image.\n"
+    "  --half even|odd   only the images at even / odd positions of ground_truth.yaml\n"
+    "                    (0-based), to tune on one half and report the other\n"
+    "  --refine-each     refine each direction on its own lines (not orthogonal)\n"
+    "  --orthogonal      score the orthogonal frame only\n"
+    "  --weight-contrast weight the lines by contrast as well as length\n"
+    "  --prior-sigma R   --refine-each: prior towards the orthogonal frame [rad]\n"
+    "  --direction-tolerance R  --refine-each: inlier angle [rad]\n"
+    "  --gt-segments     estimate from the hand-labelled segments (<name>.segments.csv)\n"
+    "                    instead of detected ones: what the estimator does on clean lines\n"
+    "  --floor           also score the best orthogonal frame for each image's\n"
+    "                    ground truth (the floor of any orthogonal estimator)\n";
 
 }  // namespace
 
@@ -70,61 +68,37 @@ int main(int argc, char** argv) {
   std::string half;
   EdgeOptions eo;
   ManhattanFrameOptions mo;
+  edgeloc::cli::Parser p("vp_benchmark", kUsage);
+  p.value("--yud", &dir)
+      .flag("--json", &json)
+      .flag("--per-image", &per_image)
+      .flag("--floor", &floor)
+      .flag("--gt-segments", &gt_segments)
+      .flag("--heading", &heading_mode)
+      .flag("--along-alone", &ho.refine_along_alone)
+      .value("--half",
+             [&](const std::string& v) {
+               if (v != "even" && v != "odd")
+                 throw std::invalid_argument("--half expects even or odd, got '" + v + "'");
+               half = v;
+             })
+      .flag("--refine-each", &mo.refine_each_direction)
+      .flag("--orthogonal", &mo.refine_each_direction, false)
+      .flag("--weight-contrast", &mo.weight_by_contrast)
+      .number("--direction-tolerance", &mo.direction_tolerance)
+      .count("--seed", &mo.seed, 0, 4e9)
+      .number("--length-exponent", &mo.direction_length_exponent)
+      .number("--prior-sigma", &mo.direction_prior_sigma)
+      .value("--detector", [&](const std::string& v) { eo.detector = lineDetectorFromString(v); })
+      .count("--iterations", &mo.ransac_iterations, 1, 1e8);
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() { return edgeloc::optionValue(argc, argv, i); };
-      if (a == "--yud")
-        dir = next();
-      else if (a == "--json")
-        json = true;
-      else if (a == "--per-image")
-        per_image = true;
-      else if (a == "--floor")
-        floor = true;
-      else if (a == "--gt-segments")
-        gt_segments = true;
-      else if (a == "--heading")
-        heading_mode = true;
-      else if (a == "--along-alone")
-        ho.refine_along_alone = true;
-      else if (a == "--half") {
-        half = next();
-        if (half != "even" && half != "odd")
-          throw std::invalid_argument("--half expects even or odd, got '" + half + "'");
-      } else if (a == "--refine-each")
-        mo.refine_each_direction = true;
-      else if (a == "--orthogonal")
-        mo.refine_each_direction = false;
-      else if (a == "--weight-contrast")
-        mo.weight_by_contrast = true;
-      else if (a == "--direction-tolerance")
-        mo.direction_tolerance = edgeloc::parseNumber(a, next());
-      else if (a == "--seed")
-        mo.seed = static_cast<unsigned>(edgeloc::parseCount(a, next(), 4e9));
-      else if (a == "--length-exponent")
-        mo.direction_length_exponent = edgeloc::parseNumber(a, next());
-      else if (a == "--prior-sigma")
-        mo.direction_prior_sigma = edgeloc::parseNumber(a, next());
-      else if (a == "--detector")
-        eo.detector = lineDetectorFromString(next());
-      else if (a == "--iterations")
-        mo.ransac_iterations = std::stoi(next());
-      else if (a == "--help" || a == "-h") {
-        usage();
-        return 0;
-      } else
-        throw std::invalid_argument("unknown option '" + a + "' (see --help)");
-    }
+    if (!p.parse(argc, argv)) return 0;
     if (dir.empty()) throw std::invalid_argument("--yud DIR is required");
     eo.validate();
     mo.validate();
     ho.validate();
   } catch (const std::exception& e) {
-    const std::string m = e.what();
-    std::cerr << "vp_benchmark: " << m
-              << (m.find("--help") == std::string::npos ? " (see --help)" : "") << "\n";
-    return 2;
+    return p.fail(e.what());
   }
 
   cv::setNumThreads(1);

@@ -637,7 +637,9 @@ def main():
                           + ["--json"], ["swapped", "right P[0][3]"], json_mode=True, timeout=300))
         cases.append(Case("cs_bad_option_value",
                           cs(os.path.join(st, "left0[1-6].jpg"), os.path.join(st, "right0[1-6].jpg"))
-                          + ["--alpha", "nan", "--json"], ["--alpha", "not a finite number"],
+                          + ["--alpha", "nan", "--json"],
+                          ["--alpha expects a finite number, got 'nan'",
+                           "(see calibrate_stereo --help)"],
                           rc=2, json_mode=True))
         cases.append(Case("cs_same_images_for_both",
                           cs(os.path.join(st, "left0[1-6].jpg"), os.path.join(st, "left0[1-6].jpg")),

@@ -13,7 +13,7 @@
                       --help exits 0; `roslaunch edgeloc X.launch` names a launch file that exists
   cli_<tool>          every tool of src/tools (with --bin) answers --help with a usage text on
                       stdout and exit 0, and an unknown option with exit 2, nothing on stdout and
-                      "<tool>: unknown option '--no-such-option' (see --help)" on stderr
+                      "<tool>: unknown option '--no-such-option' (see <tool> --help)" on stderr
 
 usage: deps_check.py --src DIR [--bin DIR] [--xml FILE] [--evo-venv DIR]
 One JUnit testcase per check (scripts/test_summary.py counts them).
@@ -264,7 +264,7 @@ def check_cli(tool, bin_dir, env):
         errors.append(f"{tool} --help: exit {p.returncode}, want 0 and a usage text on stdout")
     p = subprocess.run([exe, "--no-such-option"], capture_output=True, timeout=60,
                        stdin=subprocess.DEVNULL, env=env)
-    want = f"{tool}: unknown option '--no-such-option' (see --help)"
+    want = f"{tool}: unknown option '--no-such-option' (see {tool} --help)"
     err = p.stderr.decode(errors="replace")
     if p.returncode != 2:
         errors.append(f"{tool} --no-such-option: exit {p.returncode}, want 2 (bad arguments)")
