@@ -1,4 +1,5 @@
-// Argument helpers shared by the command-line tools. ROS-free.
+// Number parsing shared by the command-line tools (their parser, edgeloc/tools/cli.h, reads
+// numbers with these). ROS-free.
 #pragma once
 
 #include <cmath>
@@ -54,14 +55,6 @@ inline std::vector<double> parseNumbers(const std::string& opt, const std::strin
     throw std::invalid_argument(opt + " expects " + form + " (" + std::to_string(n) +
                                 " finite numbers), got '" + v + "'");
   return out;
-}
-
-/// The value of option argv[i], which is argv[i + 1]; advances i past it. Throws
-/// std::invalid_argument naming the option when it is the last argument ("--bag needs a value").
-inline std::string optionValue(int argc, char** argv, int& i) {
-  const std::string opt = argv[i];
-  if (i + 1 >= argc) throw std::invalid_argument(opt + " needs a value");
-  return argv[++i];
 }
 
 }  // namespace edgeloc

@@ -1,30 +1,13 @@
-// Small helpers shared by the calibration tools: a `--key value` argument parser and a JSON
-// writer. ROS-free.
+// The JSON writer shared by the calibration tools (and jsonString of edgeloc/ros/bag_reader.h).
+// ROS-free. The tools' argument parser is edgeloc/tools/cli.h.
 #pragma once
 
-#include <map>
-#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 namespace edgeloc {
 namespace calib {
-
-/// Parses `--key value` and `--flag` arguments. Unknown keys throw std::invalid_argument.
-class ArgParser {
- public:
-  /// `with_value`: keys that take a value; `flags`: keys that do not.
-  ArgParser(int argc, char** argv, const std::set<std::string>& with_value,
-            const std::set<std::string>& flags);
-  bool has(const std::string& key) const { return values_.count(key) > 0; }
-  std::string get(const std::string& key, const std::string& def = "") const;
-  double getDouble(const std::string& key, double def) const;
-  int getInt(const std::string& key, int def) const;
-
- private:
-  std::map<std::string, std::string> values_;
-};
 
 /// Builds one JSON object; values are appended in call order.
 class Json {
