@@ -641,6 +641,19 @@ def main():
                           ["--alpha expects a finite number, got 'nan'",
                            "(see calibrate_stereo --help)"],
                           rc=2, json_mode=True))
+        # --json lists in "warnings" every warning it printed on stderr (issue 18: it printed
+        # "warnings": [] beside board-coverage warnings on stderr).
+        def warnings_listed(o, e, r):
+            printed = [ln[len("warning: "):] for ln in e.splitlines() if ln.startswith("warning: ")]
+            listed = json.loads(o).get("warnings")
+            if not printed:
+                return "no warning printed on stderr: the case tests nothing"
+            return None if listed == printed else (
+                f"stderr warnings {printed!r} but JSON \"warnings\" {listed!r}")
+        cases.append(Case("cs_json_lists_every_warning",
+                          cs(os.path.join(st, "left0[1-6].jpg"), os.path.join(st, "right0[1-6].jpg"))
+                          + ["--json"], [], rc="ok", json_mode=True, check=warnings_listed,
+                          timeout=300))
         cases.append(Case("cs_same_images_for_both",
                           cs(os.path.join(st, "left0[1-6].jpg"), os.path.join(st, "left0[1-6].jpg")),
                           ["same images were given for both cameras"], timeout=300))
@@ -685,6 +698,22 @@ def main():
                            "--pan-tilt")]:
         cases.append(Case(t.replace("calibrate_", "c") + "_bad_arguments_json",
                           [tool(t)] + extra + ["--json"], [exp], rc=2, json_mode=True))
+
+    # --- one CLI style (issue 18): every tool of src/tools ------------------------------------
+    def help_on_stdout(o, e, r):
+        return None if "usage" in o.lower() else f"--help: no usage text on stdout: {o[:200]!r}"
+
+    def quiet_stdout(o, e, r):
+        return None if not o else f"printed on stdout: {o[:200]!r}"
+    for src in sorted(os.listdir(os.path.join(S, "src", "tools"))):
+        if not src.endswith(".cpp"):
+            continue
+        t = src[:-4]
+        cases.append(Case(f"cli_{t}_help", [tool(t), "--help"], [], rc=0, check=help_on_stdout,
+                          timeout=60))
+        cases.append(Case(f"cli_{t}_unknown_option", [tool(t), "--no-such-option"],
+                          [f"{t}: unknown option '--no-such-option' (see {t} --help)"], rc=2,
+                          check=quiet_stdout, timeout=60))
 
     if a.only:
         cases = [c for c in cases if a.only in c.name]
