@@ -123,6 +123,20 @@ ViewCone viewCone(const ViewOptions& opt) {
   return c;
 }
 
+ViewOptions wideView() {
+  ViewOptions vo;
+  vo.fov = deg2rad(100);
+  vo.max_range = 5.0;
+  return vo;
+}
+
+void addHeading(MatureMap& m, const Pose2& map_T_base, double bias, double std) {
+  m.heading.valid = true;
+  m.heading.stamp = m.stamp;
+  m.heading.heading = wrapToManhattan(map_T_base.theta + bias);
+  m.heading.variance = std * std;
+}
+
 MatureMap matureView(const GlobalMap& map, const Pose2& map_T_base, const ViewOptions& opt,
                      std::mt19937& rng, double stamp) {
   MatureMap m;

@@ -24,12 +24,7 @@ struct Stack {
     search = std::make_shared<const GlobalSearcher>(map, refine ? reg : nullptr, go);
   }
 };
-synthetic::ViewOptions wideView() {
-  synthetic::ViewOptions vo;
-  vo.fov = deg2rad(100);
-  vo.max_range = 5.0;
-  return vo;
-}
+using synthetic::wideView;
 }  // namespace
 
 TEST(GlobalSearch, BranchAndBoundIsExact) {

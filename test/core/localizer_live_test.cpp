@@ -16,24 +16,11 @@ using namespace edgeloc;
 
 namespace {
 
-synthetic::ViewOptions wideView() {
-  synthetic::ViewOptions vo;
-  vo.fov = deg2rad(100);
-  vo.max_range = 5.0;
-  return vo;
-}
+using synthetic::wideView;
 
 MatureMap mature(const GlobalMap& map, const Pose2& truth, double stamp, std::mt19937& rng) {
-  const synthetic::ViewOptions vo = wideView();
-  MatureMap m;
-  m.stamp = stamp;
-  m.maps_merged = 3;
-  m.points = synthetic::view(map, truth, vo, rng);
-  m.views.assign(2, synthetic::viewCone(vo));
-  m.heading.valid = true;
-  m.heading.stamp = stamp;
-  m.heading.heading = wrapToManhattan(truth.theta + deg2rad(0.3));
-  m.heading.variance = std::pow(deg2rad(0.5), 2);
+  MatureMap m = synthetic::matureView(map, truth, wideView(), rng, stamp);
+  synthetic::addHeading(m, truth);
   return m;
 }
 

@@ -37,9 +37,15 @@ std::vector<FloorPoint> view(const GlobalMap& map, const Pose2& map_T_base, cons
 /// The view cone of `view` in base_link (camera at the origin looking along x): the depth limit
 /// is max_range * cos(fov / 2), so every map edge inside it is also inside view()'s range.
 ViewCone viewCone(const ViewOptions& opt);
+/// The wide view of the tests: 100 deg, 1..5 m (a head that looks around more than one camera).
+ViewOptions wideView();
 /// view() as a mature map with two copies of viewCone() (three fused local maps).
 MatureMap matureView(const GlobalMap& map, const Pose2& map_T_base, const ViewOptions& opt,
                      std::mt19937& rng, double stamp = 0.0);
+/// Gives `m` a vanishing-point heading: the Manhattan heading of `map_T_base` plus `bias` [rad],
+/// variance std^2 [rad^2], at m's stamp.
+void addHeading(MatureMap& m, const Pose2& map_T_base, double bias = deg2rad(0.3),
+                double std = deg2rad(0.5));
 /// A random pose in the bounding box of `map`, 0.3 m or more from every wall, where `inside`
 /// holds (when given: the building's free space, e.g. ObservationModel::isFree; without it a
 /// pose may lie outside the building), from which at least `min_points` edges are visible;
