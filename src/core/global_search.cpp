@@ -305,9 +305,7 @@ GlobalSearchResult GlobalSearcher::search(const std::vector<FloorPoint>& points,
   std::sort(leaves.begin(), leaves.end(), by_score);
   auto distinct = [&](const Pose2& p, const std::vector<Hypothesis>& hs) {
     for (const auto& h : hs)
-      if ((p.translation() - h.pose.translation()).norm() <= opt_.distinct_distance &&
-          std::abs(angleDiff(p.theta, h.pose.theta)) <= opt_.distinct_angle)
-        return false;
+      if (opt_.samePlace(p, h.pose)) return false;
     return true;
   };
   std::vector<Hypothesis> raw;

@@ -327,12 +327,12 @@ int Localizer::addPlaces(const GlobalSearchResult& gr, const MatureMap& view, co
   // fault_tolerance map errors could give (its earlier views are unknown: the benefit of the
   // doubt). At a standstill the next merged view weighs every place on all of it: at par.
   const bool weigh = how == NewPlace::AgainstBest && top >= 0 && !merging_;
-  const GlobalSearchOptions& go = opt_.global;
+  // The best's side of every lead: evaluated once, not once per new place.
+  const std::vector<ViewEvaluation> best_views =
+      weigh ? viewsAt(best_pose, view, odom) : std::vector<ViewEvaluation>();
   const auto held = [&](const Pose2& p) {
     for (const PlaceHypothesis& k : bank_.hypotheses())
-      if (std::hypot(p.x - k.track.pose().x, p.y - k.track.pose().y) <= go.distinct_distance &&
-          std::abs(angleDiff(p.theta, k.track.pose().theta)) <= go.distinct_angle)
-        return true;
+      if (opt_.global.samePlace(p, k.track.pose())) return true;
     return false;
   };
   const Eigen::Matrix3d cov0 = newPlaceCovariance();
@@ -346,7 +346,7 @@ int Localizer::addPlaces(const GlobalSearchResult& gr, const MatureMap& view, co
     if (skip_held && held(g.pose)) continue;
     double w = how == NewPlace::KidnapPrior ? bank_.kidnapLogWeight() : base;
     if (weigh) {
-      const double lead = leadOverViews(best_pose, g.pose, view, odom);
+      const double lead = leadOverViews(best_views, g.pose, view, odom);
       if (!std::isfinite(lead)) continue;
       w -= lead;
     }
@@ -361,26 +361,40 @@ int Localizer::addPlaces(const GlobalSearchResult& gr, const MatureMap& view, co
   return added;
 }
 
-double Localizer::leadOverViews(const Pose2& best, const Pose2& other, const MatureMap& view,
-                                const Pose2& odom) const {
-  LeadBook book;
-  const ViewEvaluation now_b = model_->evaluate(view, other);
-  if (!now_b.possible || !std::isfinite(now_b.log_likelihood))
-    return std::numeric_limits<double>::infinity();
-  book.add(model_->evaluate(view, best), now_b);
-  // The past views at the poses odometry puts each place at then. A place whose path back
-  // runs inside a wall or out of the building could not have been followed there (a tracked
-  // place is dropped when it does); a view the best's own path back misses is skipped (drift).
-  const double reach = past_travel_ - 4.0 * opt_.lookalike_history *
-                                          bank_.options().evidence_distance;  // older views:
+std::vector<ViewEvaluation> Localizer::viewsAt(const Pose2& pose, const MatureMap& view,
+                                               const Pose2& odom) const {
+  // The past views at the pose odometry puts the place at then; views older than 4 x
+  // lookalike_history x evidence_distance of travel are left out (odometry drift): impossible.
+  std::vector<ViewEvaluation> out;
+  out.reserve(past_views_.size() + 1);
+  out.push_back(model_->evaluate(view, pose));
+  const double reach =
+      past_travel_ - 4.0 * opt_.lookalike_history * bank_.options().evidence_distance;
   for (const PastView& v : past_views_) {
-    if (v.travel < reach) continue;
-    const Pose2 back = odom.inverse() * v.odom;
-    const ViewEvaluation eb = model_->evaluate(v.map, best * back);
-    if (!eb.possible) continue;
-    const ViewEvaluation eo = model_->evaluate(v.map, other * back);
-    if (!eo.possible) return std::numeric_limits<double>::infinity();
-    book.add(eb, eo);
+    ViewEvaluation e;
+    e.possible = false;
+    if (v.travel >= reach) e = model_->evaluate(v.map, pose * (odom.inverse() * v.odom));
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+double Localizer::leadOverViews(const std::vector<ViewEvaluation>& best, const Pose2& other,
+                                const MatureMap& view, const Pose2& odom) const {
+  LeadBook book;
+  const ViewEvaluation now = model_->evaluate(view, other);
+  if (!now.possible || !std::isfinite(now.log_likelihood))
+    return std::numeric_limits<double>::infinity();
+  book.add(best.front(), now);
+  // A place whose path back runs inside a wall or out of the building could not have been
+  // followed there (a tracked place is dropped when it does); a view the best's own path back
+  // misses (drift, or too old) is skipped.
+  for (std::size_t i = 0; i < past_views_.size() && i + 1 < best.size(); ++i) {
+    if (!best[i + 1].possible) continue;
+    const PastView& v = past_views_[i];
+    const ViewEvaluation e = model_->evaluate(v.map, other * (odom.inverse() * v.odom));
+    if (!e.possible) return std::numeric_limits<double>::infinity();
+    book.add(best[i + 1], e);
   }
   return bank_.robustLead(book);
 }

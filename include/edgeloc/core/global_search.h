@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -46,6 +47,11 @@ struct GlobalSearchOptions {
   int lookalike_max_hypotheses = 16;  ///< and this many reported, >= max_hypotheses
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
+  /// a and b are one place for the search: within distinct_distance and distinct_angle.
+  bool samePlace(const Pose2& a, const Pose2& b) const {
+    return (a.translation() - b.translation()).norm() <= distinct_distance &&
+           std::abs(angleDiff(a.theta, b.theta)) <= distinct_angle;
+  }
 };
 
 /// What the search covers: a translation box and angle intervals.

@@ -253,11 +253,15 @@ class Localizer {
   /// distance of the nearest from the best held in *nearest.
   int addPlaces(const GlobalSearchResult& gr, const MatureMap& view, const Pose2& odom,
                 NewPlace how, bool skip_held, double* nearest);
-  /// How far `best` leads `other` (both poses now, at odometry `odom`) over the past views and
-  /// `view`, each place moved back along the odometry, beyond what fault_tolerance map errors
-  /// could give [nats], >= 0 (HypothesisBank::robustLead).
-  double leadOverViews(const Pose2& best, const Pose2& other, const MatureMap& view,
-                       const Pose2& odom) const;
+  /// The observation model at `pose` (now, at odometry `odom`) on `view`, then on each past
+  /// view with the pose moved back along the odometry (not possible: too old to use).
+  std::vector<ViewEvaluation> viewsAt(const Pose2& pose, const MatureMap& view,
+                                      const Pose2& odom) const;
+  /// How far the best (its viewsAt) leads `other` over `view` and the past views, beyond what
+  /// fault_tolerance map errors could give [nats], >= 0 (HypothesisBank::robustLead); infinite
+  /// when `other` is impossible now or on its path back.
+  double leadOverViews(const std::vector<ViewEvaluation>& best, const Pose2& other,
+                       const MatureMap& view, const Pose2& odom) const;
   /// Keeps `m` as a past view when the robot moved or turned enough since the last one.
   void rememberView(const MatureMap& m, const Pose2& odom);
   void onTracking(const MatureMap& m, const Pose2& odom, LocalizationResult& r);
