@@ -133,7 +133,8 @@ IntegrityResult computeIntegrity(const Trajectory2& truth_in, const std::vector<
 
   // Per published pose: error against the truth (NaN without truth), the covariance checks.
   std::vector<double> err(poses.size(), std::numeric_limits<double>::quiet_NaN());
-  std::map<double, std::size_t> pose_at;  // stamp -> index
+  std::vector<char> outside(poses.size(), 0);  // checked and outside its own 3 sigma
+  std::map<double, std::size_t> pose_at;       // stamp -> index
   for (std::size_t i = 0; i < poses.size(); ++i) {
     pose_at[poses[i].t] = i;
     Pose2 gt;
@@ -158,8 +159,27 @@ IntegrityResult computeIntegrity(const Trajectory2& truth_in, const std::vector<
     const bool out_th = !(std::abs(dth) <= o.sigma_factor * sth);
     if (out_xy) ++r.outside_sigma_xy;
     if (out_th) ++r.outside_sigma_theta;
-    if (out_xy || out_th) ++r.outside_sigma;
+    if (out_xy || out_th) {
+      ++r.outside_sigma;
+      outside[i] = 1;
+    }
   }
+  // Carried, not yet covered: from each kidnap to the first checked pose within its 3 sigma.
+  std::vector<char> carried(poses.size(), 0);
+  for (const double k : kidnaps) {
+    double cover = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      if (poses[i].t < k || std::isnan(err[i])) continue;
+      if (!outside[i]) {
+        cover = poses[i].t - k;
+        break;
+      }
+      carried[i] = 1;
+    }
+    r.kidnap_cover.push_back(cover);
+  }
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    if (carried[i]) ++r.outside_sigma_carried;
   if (r.poses_checked > 0) {
     r.mean_position_error = r.position_error_sum / static_cast<double>(r.poses_checked);
     r.fraction_outside_sigma =
@@ -301,6 +321,15 @@ void IntegrityAggregate::add(const IntegrityResult& r) {
   fraction_outside_sigma =
       poses_checked > 0 ? static_cast<double>(outside_sigma) / static_cast<double>(poses_checked)
                         : 0.0;
+  outside_sigma_carried += r.outside_sigma_carried;
+  fraction_outside_sigma_uncarried =
+      poses_checked > 0 ? static_cast<double>(outside_sigma - outside_sigma_carried) /
+                              static_cast<double>(poses_checked)
+                        : 0.0;
+  for (const double k : r.kidnap_cover) {
+    const double v = std::isnan(k) ? std::numeric_limits<double>::infinity() : k;
+    max_kidnap_cover = std::isnan(max_kidnap_cover) ? v : std::max(max_kidnap_cover, v);
+  }
   lost_cycles += r.lost_cycles;
   lost_state_cycles += r.lost_state_cycles;
   ambiguous_cycles += r.ambiguous_cycles;
@@ -327,6 +356,7 @@ std::string integrityJson(const IntegrityResult& r) {
      << ", \"outside_3sigma_theta\": " << r.outside_sigma_theta
      << ", \"outside_3sigma\": " << r.outside_sigma
      << ", \"fraction_outside_3sigma\": " << jsonNumber(r.fraction_outside_sigma)
+     << ", \"outside_3sigma_carried\": " << r.outside_sigma_carried
      << ", \"lost_cycles\": " << r.lost_cycles
      << ", \"time_to_first_fix_s\": " << jsonNumber(r.time_to_first_fix)
      << ", \"truth_kidnaps_s\": [";
@@ -335,6 +365,9 @@ std::string integrityJson(const IntegrityResult& r) {
   os << "], \"kidnap_recovery_s\": [";
   for (std::size_t i = 0; i < r.kidnap_recovery.size(); ++i)
     os << (i ? ", " : "") << jsonNumber(r.kidnap_recovery[i]);
+  os << "], \"kidnap_cover_s\": [";
+  for (std::size_t i = 0; i < r.kidnap_cover.size(); ++i)
+    os << (i ? ", " : "") << jsonNumber(r.kidnap_cover[i]);
   os << "], \"events\": [";
   for (std::size_t i = 0; i < r.events.size(); ++i) {
     const IntegrityEvent& e = r.events[i];
@@ -365,10 +398,15 @@ std::string integrityJson(const IntegrityAggregate& a) {
      << ", \"wrong_commits\": " << a.wrong_commits << ", \"false_kidnaps\": " << a.false_kidnaps
      << ", \"outside_3sigma\": " << a.outside_sigma
      << ", \"fraction_outside_3sigma\": " << jsonNumber(a.fraction_outside_sigma)
-     << ", \"lost_cycles\": " << a.lost_cycles << ", \"lost_state_cycles\": " << a.lost_state_cycles
+     << ", \"outside_3sigma_carried\": " << a.outside_sigma_carried
+     << ", \"fraction_outside_3sigma_uncarried\": "
+     << jsonNumber(a.fraction_outside_sigma_uncarried) << ", \"lost_cycles\": " << a.lost_cycles
+     << ", \"lost_state_cycles\": " << a.lost_state_cycles
      << ", \"ambiguous_cycles\": " << a.ambiguous_cycles << ", \"max_kidnap_recovery_s\": "
      << (std::isinf(a.max_kidnap_recovery) ? std::string("\"never\"")
                                            : jsonNumber(a.max_kidnap_recovery))
+     << ", \"max_kidnap_cover_s\": "
+     << (std::isinf(a.max_kidnap_cover) ? std::string("\"never\"") : jsonNumber(a.max_kidnap_cover))
      << "}";
   return os.str();
 }

@@ -293,20 +293,22 @@ std::string fmt(const char* f, double v) {
 }
 
 void printHeader(const char* first) {
-  std::printf("%-34s %-9s %4s %7s %7s %7s %7s %6s %6s %7s %6s %6s %7s\n", first, "cell", "runs",
-              "mean_cm", "max_cm", "maxh_dg", "wrong_s", "f_kid", "w_com", "out3s_%", "lost",
-              "lostst", "kid_rec");
+  std::printf("%-34s %-9s %4s %7s %7s %7s %7s %6s %6s %7s %7s %6s %6s %7s %7s\n", first, "cell",
+              "runs", "mean_cm", "max_cm", "maxh_dg", "wrong_s", "f_kid", "w_com", "out3s_%",
+              "oxcar_%", "lost", "lostst", "kid_rec", "kid_cov");
 }
 
 void printRow(const std::string& name, const std::string& cell, const IntegrityAggregate& a) {
-  std::printf("%-34s %-9s %4zu %7s %7s %7s %7s %6zu %6zu %7s %6zu %6zu %7s%s\n", name.c_str(),
-              cell.c_str(), a.runs, fmt("%.1f", 100.0 * a.mean_position_error).c_str(),
-              fmt("%.1f", 100.0 * a.max_position_error).c_str(),
-              fmt("%.1f", rad2deg(a.max_heading_error)).c_str(),
-              fmt("%.1f", a.wrong_pose_seconds).c_str(), a.false_kidnaps, a.wrong_commits,
-              fmt("%.2f", 100.0 * a.fraction_outside_sigma).c_str(), a.lost_cycles,
-              a.lost_state_cycles, fmt("%.1f", a.max_kidnap_recovery).c_str(),
-              a.failed_runs ? ("  (" + std::to_string(a.failed_runs) + " failed)").c_str() : "");
+  std::printf(
+      "%-34s %-9s %4zu %7s %7s %7s %7s %6zu %6zu %7s %7s %6zu %6zu %7s %7s%s\n", name.c_str(),
+      cell.c_str(), a.runs, fmt("%.1f", 100.0 * a.mean_position_error).c_str(),
+      fmt("%.1f", 100.0 * a.max_position_error).c_str(),
+      fmt("%.1f", rad2deg(a.max_heading_error)).c_str(), fmt("%.1f", a.wrong_pose_seconds).c_str(),
+      a.false_kidnaps, a.wrong_commits, fmt("%.2f", 100.0 * a.fraction_outside_sigma).c_str(),
+      fmt("%.2f", 100.0 * a.fraction_outside_sigma_uncarried).c_str(), a.lost_cycles,
+      a.lost_state_cycles, fmt("%.1f", a.max_kidnap_recovery).c_str(),
+      fmt("%.1f", a.max_kidnap_cover).c_str(),
+      a.failed_runs ? ("  (" + std::to_string(a.failed_runs) + " failed)").c_str() : "");
 }
 
 }  // namespace

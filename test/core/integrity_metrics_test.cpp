@@ -143,6 +143,39 @@ TEST(IntegrityMetrics, SwitchAfterARealKidnapIsNoFalseKidnap) {
   EXPECT_NEAR(r.wrong_pose_seconds, 0.5, 1e-6);  // t = 5.0 .. 5.4 (five cycles)
   ASSERT_EQ(r.kidnap_recovery.size(), 1u);
   EXPECT_NEAR(r.kidnap_recovery[0], 0.5, 1e-6);
+  // The five poses between the carry and the switch are outside their 3 sigma, and carried.
+  EXPECT_EQ(r.outside_sigma, 5u);
+  EXPECT_EQ(r.outside_sigma_carried, 5u);
+  ASSERT_EQ(r.kidnap_cover.size(), 1u);
+  EXPECT_NEAR(r.kidnap_cover[0], 0.5, 1e-6);
+}
+
+TEST(IntegrityMetrics, AnEnvelopeCoversACarryAndLaterFailuresAreNotCarried) {
+  const Trajectory2 truth = straightTruth(10.0, 5.0, 2.0);
+  std::vector<IntegrityCycle> c;
+  std::vector<IntegrityPose> p;
+  perfectRun(10.0, &c, &p);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p[i].has_map_to_odom = false;
+    const double t = c[i].t;
+    if (t > 5.15 && t < 5.45) {  // ambiguous: the envelope covers the carried pose 2 m away
+      c[i].state = "ambiguous";
+      p[i].covariance(1, 1) = 4.0;
+    }
+    if (t > 5.45) p[i].pose.y = 2.0;
+    if (t > 7.95 && t < 8.05) p[i].pose.y = 2.5;  // one pose 0.5 m off at 8 s: no carry
+  }
+  const IntegrityResult r = computeIntegrity(truth, detectTruthKidnaps(truth), c, p);
+  ASSERT_EQ(r.kidnap_cover.size(), 1u);
+  EXPECT_NEAR(r.kidnap_cover[0], 0.2, 1e-6);  // 5.0 and 5.1 uncovered, 5.2 in the envelope
+  EXPECT_EQ(r.outside_sigma_carried, 2u);
+  EXPECT_EQ(r.outside_sigma, 3u);
+  IntegrityAggregate a;
+  a.add(r);
+  EXPECT_EQ(a.outside_sigma_carried, 2u);
+  EXPECT_NEAR(a.fraction_outside_sigma_uncarried, 1.0 / static_cast<double>(r.poses_checked),
+              1e-12);
+  EXPECT_NEAR(a.max_kidnap_cover, 0.2, 1e-6);
 }
 
 TEST(IntegrityMetrics, WrongCommitAfterGlobalSearchAndRecoveryFromLost) {

@@ -22,6 +22,12 @@
 //   (squared Mahalanobis distance on the x, y block with covariance_floor^2 added, against
 //   sigma_factor^2) and on theta (|error| against sigma_factor times the heading sigma with
 //   heading_floor added in quadrature): check_poses' definition.
+// * carried, not yet covered: after a ground-truth kidnap the published poses until the first
+//   one whose 3 sigma covers the truth again. A carry is instantaneous and the pose published
+//   before the first view after it cannot know of it; how long it takes until the covariance
+//   (an ambiguous state's envelope) or a switch covers the truth is the kidnap's cover time.
+//   These poses are counted in outside_sigma and, apart, in outside_sigma_carried; the rest,
+//   outside_sigma - outside_sigma_carried, is the integrity of the run beyond carries.
 // * lost cycles: published poses more than lost_threshold from the truth (evaluate's
 //   definition); lost-state cycles: cycles whose state is "lost".
 // * ground-truth kidnaps: the simulator carries the robot instantaneously, so the truth jumps
@@ -105,7 +111,10 @@ struct IntegrityResult {
   std::size_t outside_sigma_xy = 0, outside_sigma_theta = 0;
   std::size_t outside_sigma = 0;        ///< either
   double fraction_outside_sigma = 0.0;  ///< outside_sigma / poses_checked
-  std::size_t lost_cycles = 0;          ///< poses with error > lost_threshold
+  /// Of outside_sigma: poses after a ground-truth kidnap before the first one that covers the
+  /// truth (see the definitions above).
+  std::size_t outside_sigma_carried = 0;
+  std::size_t lost_cycles = 0;  ///< poses with error > lost_threshold
   /// From the first truth stamp to the first published pose closer than fix_error [s]; NaN: none.
   double time_to_first_fix = std::numeric_limits<double>::quiet_NaN();
   double start_time = 0.0;            ///< first truth stamp; the JSON gives times from it [s]
@@ -113,6 +122,9 @@ struct IntegrityResult {
   /// Per truth kidnap: time to the first "tracking" pose closer than fix_error after it [s]
   /// (NaN: never).
   std::vector<double> kidnap_recovery;
+  /// Per truth kidnap: time to the first published pose whose 3 sigma covers the truth [s]
+  /// (NaN: never).
+  std::vector<double> kidnap_cover;
   std::vector<IntegrityEvent> events;
 };
 
@@ -136,9 +148,14 @@ struct IntegrityAggregate {
   std::size_t commits = 0, recoveries = 0, switches = 0, wrong_commits = 0, false_kidnaps = 0;
   std::size_t outside_sigma = 0;
   double fraction_outside_sigma = 0.0;
+  std::size_t outside_sigma_carried = 0;  ///< of outside_sigma, see IntegrityResult
+  /// (outside_sigma - outside_sigma_carried) / poses_checked
+  double fraction_outside_sigma_uncarried = 0.0;
   std::size_t lost_cycles = 0, lost_state_cycles = 0, ambiguous_cycles = 0;
   /// Largest kidnap recovery time over the runs [s]; NaN: no kidnap, +inf: one never recovered.
   double max_kidnap_recovery = std::numeric_limits<double>::quiet_NaN();
+  /// Largest kidnap cover time over the runs [s]; NaN: no kidnap, +inf: one never covered.
+  double max_kidnap_cover = std::numeric_limits<double>::quiet_NaN();
   void add(const IntegrityResult& r);
   void addFailure() {
     ++runs;
