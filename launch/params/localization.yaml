@@ -83,6 +83,14 @@ lookalike_check: true
 lookalike_history: 8            # a place found late is weighed on this many past views (one per 0.5 m or 30 deg)
 lookalike_candidate_ratio: 0.4  # the wide search keeps places scoring this fraction of the best
 lookalike_max_hypotheses: 16    # and reports this many
+# A view that changes while the odometry stands still (a carry, a head turn) is new evidence:
+# at a standstill a view weighs at least the fraction of its points that are new structure
+# (explained by a map edge at some held place, farther than view_change_radius from every point
+# seen in the last view_change_memory seconds); view_change_check of them new runs the kidnap check.
+view_change_evidence: true
+view_change_radius: 0.15     # [m]
+view_change_memory: 1.0      # [s]
+view_change_check: 0.25      # fraction of the view's points
 # The ordinary global search (a fresh search, the kidnap check).
 global_candidate_ratio: 0.7
 global_max_hypotheses: 6

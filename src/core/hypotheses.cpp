@@ -56,22 +56,39 @@ double logSumExp(double a, double b) {
 }
 }  // namespace
 
-std::uint32_t HypothesisBank::add(const PoseTracker& t, double log_weight, bool raise) {
+std::uint32_t HypothesisBank::add(const PoseTracker& t, double log_weight, bool renew,
+                                  std::uint32_t keep) {
+  // During a standstill: as far above the base as the best is (the merged view that follows
+  // replaces what the standstill gave; the place was not weighed on it yet).
+  const int top = best();
+  const auto baseFor = [&](double w) {
+    return top >= 0 && std::isfinite(h_[top].standstill_base) && std::isfinite(h_[top].log_weight)
+               ? w + h_[top].standstill_base - h_[top].log_weight
+               : w;
+  };
   for (auto& h : h_)
     if (samePlace(h.track.pose(), t.pose(), opt_)) {
-      if (raise && log_weight > h.log_weight) h.log_weight = log_weight;
+      if (renew && h.id != keep && log_weight > h.log_weight) {
+        // A carry since the last check may have brought the robot here as well as to a new
+        // place: what the place's earlier views said against it was said before the carry.
+        // It starts afresh at the new place's weight, its tracker kept.
+        const std::uint32_t id = h.id;
+        PlaceHypothesis fresh;
+        fresh.track = h.track;
+        fresh.id = id;
+        fresh.log_weight = log_weight;
+        fresh.standstill_base = baseFor(log_weight);
+        h = std::move(fresh);
+        for (auto* books : {&exclusive_, &exclusive_base_})
+          for (auto it = books->begin(); it != books->end();)
+            it = it->first.first == id || it->first.second == id ? books->erase(it) : ++it;
+      }
       return h.id;
     }
   PlaceHypothesis h;
   h.track = t;
   h.log_weight = log_weight;
-  // During a standstill: as far above the base as the best is (the merged view that follows
-  // replaces what the standstill gave; the new place was not weighed on it yet).
-  const int top = best();
-  h.standstill_base =
-      top >= 0 && std::isfinite(h_[top].standstill_base) && std::isfinite(h_[top].log_weight)
-          ? log_weight + h_[top].standstill_base - h_[top].log_weight
-          : log_weight;
+  h.standstill_base = baseFor(log_weight);
   h.id = next_id_++;
   h_.push_back(h);
   return h.id;

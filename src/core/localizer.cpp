@@ -40,6 +40,10 @@ void LocalizerOptions::validate() const {
   fin(sweep_max_travel, "sweep_max_travel", false);
   fin(sweep_max_turn, "sweep_max_turn", false);
   fin(change_min_score, "change_min_score", false);
+  fin(view_change_radius, "view_change_radius", true);
+  fin(view_change_memory, "view_change_memory", true);
+  if (!(view_change_check > 0.0 && view_change_check <= 1.0))
+    throw std::invalid_argument("LocalizerOptions.view_change_check must be in (0, 1]");
   if (lost_score > 1.0) throw std::invalid_argument("LocalizerOptions.lost_score must be <= 1");
   if (lost_after < 1) throw std::invalid_argument("LocalizerOptions.lost_after must be >= 1");
   if (max_outliers_in_row < 1)
@@ -222,21 +226,39 @@ Localizer::Step Localizer::refine(PlaceHypothesis& h, const MatureMap& m, bool g
 Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool gate_heading,
                                    bool accumulate) {
   Step committed_step;
-  const double weight =
-      accumulate ? bank_.evidenceWeight(last_odom_.inverse() * odom) : mergedViewWeight();
-  for (auto& h : bank_.hypotheses()) {
+  // Every place moved by the odometry and weighed on the view first: the weight of the view
+  // depends on what the places explain of it (viewChange).
+  std::vector<ViewEvaluation> evs(bank_.size());
+  std::vector<char> gone(bank_.size(), 0);
+  for (std::size_t i = 0; i < bank_.size(); ++i) {
+    PlaceHypothesis& h = bank_.hypotheses()[i];
     const Eigen::Vector2d from = h.track.pose().translation();
     h.track.predict(odom, opt_.tracker);
-    const bool mine = h.id == committed_;
     // Odometry moves every place alike; a place that it drives through a wall is no place.
-    if (!mine && !model_->motionAllowed(from, h.track.pose().translation())) {
+    if (h.id != committed_ && !model_->motionAllowed(from, h.track.pose().translation())) {
       h.log_weight = -std::numeric_limits<double>::infinity();
       ++diag_.impossible;
+      gone[i] = 1;
       continue;
     }
     // The predictive likelihood: the view at the predicted pose with its uncertainty, before
     // the registration fits the pose to this very view.
-    const ViewEvaluation ev = model_->evaluate(m, h.track.pose(), h.track.covariance());
+    evs[i] = model_->evaluate(m, h.track.pose(), h.track.covariance());
+  }
+  const Pose2 delta = last_odom_.inverse() * odom;
+  double weight = accumulate ? bank_.evidenceWeight(delta) : mergedViewWeight();
+  const bool standing = std::hypot(delta.x, delta.y) < opt_.sweep_max_travel &&
+                        std::abs(wrapAngle(delta.theta)) < opt_.sweep_max_turn;
+  const double change = viewChange(m, odom, evs);
+  view_changed_ = standing && change >= opt_.view_change_check;
+  if (view_changed_) ++diag_.view_changes;
+  if (accumulate && standing) weight = std::max(weight, std::min(change, 1.0));
+  last_weight_ = weight;
+  for (std::size_t i = 0; i < bank_.size(); ++i) {
+    if (gone[i]) continue;
+    PlaceHypothesis& h = bank_.hypotheses()[i];
+    const bool mine = h.id == committed_;
+    const ViewEvaluation& ev = evs[i];
     const Step s = refine(h, m, gate_heading, weight);
     h.last = ev;
     ++h.age;
@@ -277,6 +299,50 @@ Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool g
     h.best_in_row = static_cast<int>(i) == best ? h.best_in_row + 1 : 0;
   }
   return committed_step;
+}
+
+double Localizer::viewChange(const MatureMap& m, const Pose2& odom,
+                             const std::vector<ViewEvaluation>& evaluations) {
+  if (!opt_.view_change_evidence) {
+    recent_views_.clear();
+    return 0.0;
+  }
+  while (!recent_views_.empty() &&
+         !(std::abs(m.stamp - recent_views_.front().stamp) <= opt_.view_change_memory))
+    recent_views_.pop_front();
+  RecentView now;
+  now.stamp = m.stamp;
+  now.points.reserve(m.points.size());
+  for (const FloorPoint& fp : m.points) now.points.push_back(odom * fp.p);
+  std::size_t fresh = 0;
+  const double r2 = opt_.view_change_radius * opt_.view_change_radius;
+  const bool remembered = !recent_views_.empty();
+  for (std::size_t i = 0; remembered && i < now.points.size(); ++i) {
+    // Structure: a map edge explains the point at some held place (people and clutter that
+    // no place explains do not make a view new).
+    bool structure = false;
+    for (const ViewEvaluation& e : evaluations)
+      if (e.possible && i < e.point_edge.size() && e.point_edge[i] >= 0) {
+        structure = true;
+        break;
+      }
+    if (!structure) continue;
+    bool seen = false;
+    for (const RecentView& v : recent_views_) {
+      for (const Eigen::Vector2d& q : v.points)
+        if ((q - now.points[i]).squaredNorm() <= r2) {
+          seen = true;
+          break;
+        }
+      if (seen) break;
+    }
+    if (!seen) ++fresh;
+  }
+  const double fraction = now.points.empty()
+                              ? 0.0
+                              : static_cast<double>(fresh) / static_cast<double>(now.points.size());
+  recent_views_.push_back(std::move(now));
+  return fraction;
 }
 
 double Localizer::mergedViewWeight() const {
@@ -345,13 +411,23 @@ int Localizer::addPlaces(const GlobalSearchResult& gr, const MatureMap& view, co
     }
     if (skip_held && held(g.pose)) continue;
     double w = how == NewPlace::KidnapPrior ? bank_.kidnapLogWeight() : base;
+    if (how == NewPlace::KidnapPrior && top >= 0) {
+      // Carried since the last check: this view came after the carry and counts for the new
+      // place as it counted for the others (with the view's evidence weight).
+      const ViewEvaluation now = model_->evaluate(view, g.pose, cov0);
+      const double ll_best = bank_.hypotheses()[top].last.log_likelihood;
+      if (!now.possible) continue;
+      const double lead = last_weight_ * (now.log_likelihood - ll_best);
+      if (std::isfinite(lead)) w += lead;
+    }
     if (weigh) {
       const double lead = leadOverViews(best_views, g.pose, view, odom);
       if (!std::isfinite(lead)) continue;
       w -= lead;
     }
     const std::size_t before = bank_.size();
-    bank_.add(PoseTracker(g.pose, cov0, odom), w);
+    // Under the kidnap prior a held place is renewed: the carry may have come after its views.
+    bank_.add(PoseTracker(g.pose, cov0, odom), w, how == NewPlace::KidnapPrior, committed_);
     if (bank_.size() == before) continue;
     ++added;
     ++diag_.places_added;
@@ -553,8 +629,8 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
   // at once when the tracked place fails to register or explains less than
   // min_explained_fraction of the view.
   const PlaceHypothesis& cur = bank_.hypotheses()[c];
-  const bool poor =
-      (s.registered && !s.good) || cur.last.explainedFraction() < opt_.min_explained_fraction;
+  const bool poor = (s.registered && !s.good) ||
+                    cur.last.explainedFraction() < opt_.min_explained_fraction || view_changed_;
   if (opt_.kidnap_check && m.points.size() >= opt_.min_points &&
       (++since_check_ >= opt_.global_check_period || poor)) {
     since_check_ = 0;

@@ -94,6 +94,10 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p, const LocalizerOptions& st
   p.get("min_explained_fraction", o.min_explained_fraction);
   p.get("lookalike_check", o.lookalike_check);
   p.get("lookalike_history", o.lookalike_history);
+  p.get("view_change_evidence", o.view_change_evidence);
+  p.get("view_change_radius", o.view_change_radius);
+  p.get("view_change_memory", o.view_change_memory);
+  p.get("view_change_check", o.view_change_check);
   // Global search (its grid pyramid is built at start: not live-tunable).
   p.get("global_candidate_ratio", o.global.candidate_ratio);
   p.get("global_max_hypotheses", o.global.max_hypotheses);

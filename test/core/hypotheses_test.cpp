@@ -297,3 +297,33 @@ TEST(HypothesisBank, ALateLookalikeIsNotHeldResponsibleForOneMapError) {
   wall.log_likelihood = -std::numeric_limits<double>::infinity();
   EXPECT_TRUE(std::isinf(b.robustViewLead(va, wall)));
 }
+
+TEST(HypothesisBank, AHeldPlaceProposedUnderTheKidnapPriorStartsAfresh) {
+  // The tracked place a led its twin t on 3 views by 3 nats each on map edge 42 (the twin fell
+  // to -9 nats). A carry since the last check could have brought the robot to t whatever those
+  // views said: proposed again under the kidnap prior, t starts afresh at the prior, its books
+  // against a emptied, its id and tracker kept. Proposed without renewal, it stays where it was.
+  HypothesisBank b;
+  const auto a = b.add(at(0, 0), 0.0);
+  const auto t = b.add(at(6, 0, kPi), 0.0);
+  weigh(b, {view({{1, 3}, {42, 3}}), view({{11, 3}, {-1, 0}})}, 3);
+  ASSERT_NEAR(b.hypotheses()[b.find(t)].log_weight, -9.0, 1e-9);
+  ASSERT_NEAR(b.faultMargin(a, t), 9.0, 1e-9);
+  EXPECT_EQ(b.add(at(6.05, 0, kPi), -12.0, true), t) << "below the prior: kept as it was";
+  EXPECT_NEAR(b.hypotheses()[b.find(t)].log_weight, -9.0, 1e-9);
+  EXPECT_EQ(b.add(at(6.05, 0, kPi), -3.0, false), t) << "no renewal: kept as it was";
+  EXPECT_NEAR(b.hypotheses()[b.find(t)].log_weight, -9.0, 1e-9);
+  EXPECT_EQ(b.add(at(6.05, 0, kPi), -3.0, true), t);
+  const PlaceHypothesis& h = b.hypotheses()[b.find(t)];
+  EXPECT_NEAR(h.log_weight, -3.0, 1e-9);
+  EXPECT_NEAR(h.track.pose().x, 6.0, 1e-12) << "its tracker kept";
+  EXPECT_EQ(h.age, 0u);
+  EXPECT_DOUBLE_EQ(h.matched_total, 0.0);
+  EXPECT_NEAR(b.faultMargin(a, t), 0.0, 1e-12) << "what its earlier views booked is gone";
+  EXPECT_NEAR(b.robustPosterior(b.find(t)), b.posterior(b.find(t)), 1e-12);
+  // The committed place is never renewed (its running counts decide a switch away from it).
+  weigh(b, {view({{1, 3}, {42, 3}}), view({{11, 3}, {-1, 0}})}, 2);
+  const double before = b.hypotheses()[b.find(t)].log_weight;
+  EXPECT_EQ(b.add(at(6.05, 0, kPi), -1.0, true, t), t);
+  EXPECT_NEAR(b.hypotheses()[b.find(t)].log_weight, before, 1e-12);
+}

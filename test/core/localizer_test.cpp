@@ -314,11 +314,15 @@ struct KidnapRun {
   double max_error_truth = 0.0;  ///< of published poses before any switch
   /// Published poses farther than 3 sigma (x, y) from the truth while it was at `truth`.
   int outside_3_sigma = 0;
+  /// First cycle whose published pose covers `other` within 3 sigma (x, y), or switched to it.
+  int cycles_to_cover = -1;
   LocalizationResult last;
 };
-KidnapRun standAndChallenge(int true_points, int other_points, int cycles) {
+KidnapRun standAndChallenge(int true_points, int other_points, int cycles,
+                            bool view_change_evidence = true) {
   const GlobalMap map = synthetic::corridor(20.0, 2.4, 41);
   LocalizerOptions o;
+  o.view_change_evidence = view_change_evidence;
   // Isolate the comparison of places: the tracked pose is never declared lost.
   o.lost_score = 0.0;
   o.lost_sharpness = 0.0;
@@ -349,6 +353,7 @@ KidnapRun standAndChallenge(int true_points, int other_points, int cycles) {
     if (out.last.kidnap_detected) {
       out.switched = true;
       out.cycles_to_switch = k + 1;
+      if (out.cycles_to_cover < 0) out.cycles_to_cover = k + 1;
       break;
     }
     if (out.last.pose_valid) {
@@ -356,6 +361,8 @@ KidnapRun standAndChallenge(int true_points, int other_points, int cycles) {
       const Eigen::Matrix2d C = out.last.covariance.topLeftCorner<2, 2>();
       out.max_error_truth = std::max(out.max_error_truth, d.norm());
       if (d.dot(C.inverse() * d) > 9.0) ++out.outside_3_sigma;
+      const Eigen::Vector2d e = out.last.pose.translation() - other.translation();
+      if (out.cycles_to_cover < 0 && e.dot(C.inverse() * e) <= 9.0) out.cycles_to_cover = k + 1;
     }
   }
   return out;
@@ -373,6 +380,21 @@ TEST(Localizer, WeakMixedViewIsNoKidnapRealKidnapIs) {
   ASSERT_TRUE(strong.switched) << strong.last.message;
   EXPECT_LE(strong.cycles_to_switch, 20) << strong.last.message;
   EXPECT_LT(err(strong.last.pose, Pose2(10.0, 1.2, 0.0)), 0.05);
+}
+
+TEST(Localizer, ACarryAtAStandstillCountsAsANewView) {
+  // The robot stands and is carried 4 m (the whole view is the view from there); the odometry
+  // does not move. Weighed as new images of the same view (min_evidence_weight), the carried-to
+  // place needs many cycles to become plausible; weighed as the new view it is
+  // (view_change_evidence), the published covariance covers it at once.
+  const KidnapRun with = standAndChallenge(0, -1, 40, true);
+  const KidnapRun without = standAndChallenge(0, -1, 40, false);
+  ASSERT_GT(with.cycles_to_cover, 0) << with.last.message;
+  EXPECT_LE(with.cycles_to_cover, 2) << with.last.message;
+  ASSERT_TRUE(with.switched) << with.last.message;
+  EXPECT_LT(err(with.last.pose, Pose2(10.0, 1.2, 0.0)), 0.05);
+  EXPECT_TRUE(without.cycles_to_cover < 0 || without.cycles_to_cover > with.cycles_to_cover)
+      << without.cycles_to_cover;
 }
 
 TEST(Localizer, RivalPlaceMakesStateAmbiguousWithCoveringCovariance) {

@@ -124,8 +124,13 @@ class HypothesisBank {
 
   /// Adds a place with log weight `log_weight` (relative to the best held, which is at 0). A
   /// place within the merge distance of a held one is not added; the id of the held one is
-  /// returned then (and its weight raised to log_weight if that is higher when `raise`).
-  std::uint32_t add(const PoseTracker& t, double log_weight, bool raise = false);
+  /// returned then. With `renew`, a held place less likely than log_weight starts afresh at it:
+  /// the weight, the books with every other place, its points and views counted are reset,
+  /// its tracker and id kept (a place proposed under the kidnap prior: a carry since the last
+  /// check could have brought the robot to it, whatever its views before the carry said).
+  /// The place `keep` (an id: the committed one) is never renewed.
+  std::uint32_t add(const PoseTracker& t, double log_weight, bool renew = false,
+                    std::uint32_t keep = 0);
   /// A new place's weight under the kidnap prior: log(kidnap_prior).
   double kidnapLogWeight() const;
   /// The weight of a view after the odometry increment `delta` (see evidence_distance).

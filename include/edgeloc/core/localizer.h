@@ -116,8 +116,19 @@ struct LocalizerOptions {
   /// Views older than 4 * lookalike_history * evidence_distance of travel are not used (the
   /// odometry's drift); a place whose path back runs through a wall is not added.
   unsigned lookalike_history = 8;
-  bool detect_changes = true;     ///< run map-change detection after good tracked cycles
-  double change_min_score = 0.5;  ///< only registrations this good feed map changes
+  /// A view that changes while the odometry stands still is new evidence as well (the robot
+  /// was carried, or the head turned): the evidence weight of a view at a standstill
+  /// (sweep_max_travel, sweep_max_turn) is at least the fraction of its points that are new
+  /// structure: explained by a map edge at some held place, and farther than
+  /// view_change_radius from every point of the views of the last view_change_memory seconds
+  /// (in the odometry frame). A view with at least view_change_check of its points new runs
+  /// the kidnap check at once. Odometry alone says nothing of a carry.
+  bool view_change_evidence = true;
+  double view_change_radius = 0.15;  ///< [m] > 0: a point this close to a remembered one is seen
+  double view_change_memory = 1.0;   ///< [s] > 0
+  double view_change_check = 0.25;   ///< fraction of the view's points, (0, 1]
+  bool detect_changes = true;        ///< run map-change detection after good tracked cycles
+  double change_min_score = 0.5;     ///< only registrations this good feed map changes
   /// Throws std::invalid_argument naming the offending field (also of the nested options).
   void validate() const;
 };
@@ -163,6 +174,7 @@ struct LocalizerDiagnostics {
   std::uint64_t commits_refused = 0;     ///< most likely pose did not explain enough of the view
   std::uint64_t lookalike_searches = 0;  ///< wide searches before a commit or switch
   std::uint64_t lookalikes_added = 0;    ///< places they added to the bank
+  std::uint64_t view_changes = 0;        ///< views that changed at a standstill (view_change_check)
   /// Cycles refused (non-finite odometry or stamp) or cleaned (non-finite points or heading).
   std::uint64_t refused_inputs = 0;
 };
@@ -302,7 +314,18 @@ class Localizer {
     double travel = 0.0;  ///< past_travel_ then [m]
   };
   std::deque<PastView> past_views_;  ///< oldest first, at most lookalike_history
-  double past_travel_ = 0.0;         ///< odometry path length so far [m]
+  struct RecentView {
+    double stamp = 0.0;
+    std::vector<Eigen::Vector2d> points;  ///< in the odometry frame [m]
+  };
+  std::deque<RecentView> recent_views_;  ///< the last view_change_memory seconds of views
+  /// The fraction of the view's points that are new structure (view_change_evidence), and
+  /// remembers the view; 0 when off or on an empty view.
+  double viewChange(const MatureMap& m, const Pose2& odom,
+                    const std::vector<ViewEvaluation>& evaluations);
+  bool view_changed_ = false;  ///< the last cycle's view changed by view_change_check
+  double last_weight_ = 0.0;   ///< the evidence weight of the last view weighed
+  double past_travel_ = 0.0;   ///< odometry path length so far [m]
   bool initial_pending_ = false, initial_has_odom_ = false, initial_wide_ = false;
   Pose2 initial_pose_, initial_odom_;
   Eigen::Matrix3d initial_cov_ = Eigen::Matrix3d::Identity();
