@@ -10,7 +10,7 @@ project(edgeloc CXX)
 #   src/ros/*.cpp          -> edgeloc_ros        (conversions, parameter loading, bag I/O)
 #   src/nodelets/*.cpp     -> edgeloc_nodelets   (thin nodelet shells)
 #   src/tools/<name>.cpp   -> executable <name>  (linked to all of the above)
-#   src/tools/common/*.cpp -> edgeloc_cli        (the tools' argument parser; never ROS)
+#   src/tools/common/*.cpp -> edgeloc_cli        (the tools' argument parser and --json output; never ROS)
 #   test/core/<x>_test.cpp -> gtest, linked to edgeloc_core, edgeloc_sim, edgeloc_cli (no ROS)
 #   test/ros/<x>_test.cpp  -> gtest, linked to the ROS side
 
@@ -110,9 +110,11 @@ if(EDGELOC_NODELET_SRCS)
   target_link_libraries(edgeloc_nodelets PUBLIC edgeloc_ros)
 endif()
 
-# The tools' one command-line parser (include/edgeloc/tools/cli.h): ROS-free, needs nothing else.
+# The tools' one command-line parser and their --json output, errors included
+# (include/edgeloc/tools/cli.h): ROS-free; it takes only the JSON string escaper from the core.
 add_library(edgeloc_cli STATIC src/tools/common/cli.cpp)
 target_include_directories(edgeloc_cli PUBLIC include)
+target_link_libraries(edgeloc_cli PUBLIC edgeloc_core)
 
 file(GLOB EDGELOC_TOOL_SRCS CONFIGURE_DEPENDS src/tools/*.cpp)
 # bench_integrity has its own block below.

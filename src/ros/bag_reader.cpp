@@ -1,7 +1,5 @@
 #include "edgeloc/ros/bag_reader.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -198,44 +196,8 @@ std::size_t BagReader::wrongTypeCount() const {
   return n;
 }
 
-JsonStdout::JsonStdout(bool enabled) {
-  if (!enabled) return;
-  std::fflush(stdout);
-  fd_ = ::dup(STDOUT_FILENO);
-  if (fd_ >= 0) ::dup2(STDERR_FILENO, STDOUT_FILENO);
-}
-
-JsonStdout::~JsonStdout() {
-  if (fd_ < 0) return;
-  std::fflush(stdout);
-  ::dup2(fd_, STDOUT_FILENO);
-  ::close(fd_);
-}
-
-void JsonStdout::print(const std::string& json) {
-  if (printed_) return;
-  printed_ = true;
-  const std::string line = json + "\n";
-  if (fd_ < 0) {
-    std::fwrite(line.data(), 1, line.size(), stdout);
-    std::fflush(stdout);
-    return;
-  }
-  std::fflush(stdout);
-  std::size_t off = 0;
-  while (off < line.size()) {
-    const ssize_t n = ::write(fd_, line.data() + off, line.size() - off);
-    if (n <= 0) break;
-    off += static_cast<std::size_t>(n);
-  }
-}
-
 std::string jsonString(const std::string& s) {
   return calib::Json::quote(s);  // the one JSON string escaper (calibration/cli.h)
-}
-
-std::string jsonError(const std::string& tool, const std::string& message) {
-  return "{\"error\": " + jsonString(tool + ": " + message) + "}";
 }
 
 namespace {

@@ -40,7 +40,6 @@ const char* kHelp =
 
 int main(int argc, char** argv) {
   // With --json, stdout carries only the one JSON object (ViSP and progress go to stderr).
-  const bool want_json = edgeloc::cli::hasFlag(argc, argv, "--json");
   PatternOptions pattern;
   IntrinsicsOptions opts;
   std::string images, out_dir, name;
@@ -58,7 +57,7 @@ int main(int argc, char** argv) {
       .value("--model", &model)
       .value("--out", &out_dir)
       .value("--camera-name", &name)
-      .flag("--json", &json)
+      .json(&json)
       .flag("--no-reject", &opts.reject_outliers, false);
   try {
     if (!p.parse(argc, argv)) return 0;
@@ -69,10 +68,10 @@ int main(int argc, char** argv) {
     pattern.validate();
     opts.validate();
   } catch (const std::exception& e) {
-    if (want_json) std::puts(edgeloc::jsonError("calibrate_intrinsics", e.what()).c_str());
     return p.fail(e.what());
   }
-  edgeloc::JsonStdout jout(want_json);
+  edgeloc::cli::JsonStdout jout(p.jsonRequested());
+  p.setJsonStdout(&jout);
   try {
     const auto files = expandImages(images);
     std::vector<std::string> failures;
@@ -148,8 +147,6 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << "calibrate_intrinsics: " << e.what() << "\n";
-    if (want_json) jout.print(edgeloc::jsonError("calibrate_intrinsics", e.what()));
-    return 1;
+    return p.error(edgeloc::cli::kExitFailed, e.what());
   }
 }

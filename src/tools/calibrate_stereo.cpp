@@ -39,7 +39,6 @@ const char* kHelp =
 
 int main(int argc, char** argv) {
   // With --json, stdout carries only the one JSON object (ViSP and progress go to stderr).
-  const bool want_json = edgeloc::cli::hasFlag(argc, argv, "--json");
   PatternOptions pattern;
   StereoOptions opts;
   std::string left_glob, right_glob, out_dir;
@@ -57,7 +56,7 @@ int main(int argc, char** argv) {
       .number("--square", &pattern.square)
       .number("--alpha", &opts.rectify_alpha)
       .value("--out", &out_dir)
-      .flag("--json", &json)
+      .json(&json)
       .flag("--no-joint", &opts.joint_refine, false);
   try {
     if (!p.parse(argc, argv)) return 0;
@@ -68,10 +67,10 @@ int main(int argc, char** argv) {
     pattern.validate();
     opts.validate();
   } catch (const std::exception& e) {
-    if (want_json) std::puts(edgeloc::jsonError("calibrate_stereo", e.what()).c_str());
     return p.fail(e.what());
   }
-  edgeloc::JsonStdout jout(want_json);
+  edgeloc::cli::JsonStdout jout(p.jsonRequested());
+  p.setJsonStdout(&jout);
   try {
     const auto lf = expandImages(left_glob), rf = expandImages(right_glob);
     if (lf.size() != rf.size())
@@ -168,8 +167,6 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << "calibrate_stereo: " << e.what() << "\n";
-    if (want_json) jout.print(edgeloc::jsonError("calibrate_stereo", e.what()));
-    return 1;
+    return p.error(edgeloc::cli::kExitFailed, e.what());
   }
 }

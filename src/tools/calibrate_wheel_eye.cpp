@@ -49,7 +49,6 @@ const char* kHelp =
 
 int main(int argc, char** argv) {
   // With --json, stdout carries only the one JSON object (ViSP and progress go to stderr).
-  const bool want_json = edgeloc::cli::hasFlag(argc, argv, "--json");
   PatternOptions pattern;
   WheelEyeOptions opts;
   std::string intrinsics, pan_tilt, images, poses, head_file, out_dir;
@@ -68,7 +67,7 @@ int main(int argc, char** argv) {
       .value("--size", &size)
       .number("--square", &pattern.square)
       .value("--out", &out_dir)
-      .flag("--json", &json)
+      .json(&json)
       .flag("--no-refine", &no_refine)
       .flag("--refine", &refine);
   try {
@@ -85,10 +84,10 @@ int main(int argc, char** argv) {
     pattern.validate();
     opts.validate();
   } catch (const std::exception& e) {
-    if (want_json) std::puts(edgeloc::jsonError("calibrate_wheel_eye", e.what()).c_str());
     return p.fail(e.what());
   }
-  edgeloc::JsonStdout jout(want_json);
+  edgeloc::cli::JsonStdout jout(p.jsonRequested());
+  p.setJsonStdout(&jout);
   try {
     const CameraInfo cam = loadIntrinsics(intrinsics);
     HeadGeometry head = head_file.empty() ? nominalB21Head() : loadHeadYaml(head_file);
@@ -203,8 +202,6 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << "calibrate_wheel_eye: " << e.what() << "\n";
-    if (want_json) jout.print(edgeloc::jsonError("calibrate_wheel_eye", e.what()));
-    return 1;
+    return p.error(edgeloc::cli::kExitFailed, e.what());
   }
 }

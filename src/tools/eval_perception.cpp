@@ -68,7 +68,7 @@ bool parse(edgeloc::cli::Parser& p, int argc, char** argv, Args* a) {
       .number("--min-range", &a->o.min_range)
       .number("--max-range", &a->o.max_range)
       .flag("--no-unmapped", &a->unmapped_optional, false)
-      .flag("--json", &a->json);
+      .json(&a->json);
   if (!p.parse(argc, argv)) return false;
   if (a->bag.empty() || a->world.empty())
     throw std::invalid_argument("--bag and --world are required");
@@ -112,21 +112,16 @@ std::string jnum(double v, int prec = 4) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool want_json = edgeloc::cli::hasFlag(argc, argv, "--json");
   edgeloc::cli::Parser p("eval_perception", kUsage);
   Args a;
   try {
     if (!parse(p, argc, argv, &a)) return 0;
   } catch (const std::exception& e) {
-    if (want_json) std::puts(jsonError("eval_perception", e.what()).c_str());
     return p.fail(e.what());
   }
-  JsonStdout jout(want_json);
-  auto fail = [&](int code, const std::string& msg) {
-    std::fprintf(stderr, "eval_perception: %s\n", msg.c_str());
-    if (want_json) jout.print(jsonError("eval_perception", msg));
-    return code;
-  };
+  edgeloc::cli::JsonStdout jout(p.jsonRequested());
+  p.setJsonStdout(&jout);
+  auto fail = [&](int code, const std::string& msg) { return p.error(code, msg); };
   try {
     World world;
     try {

@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
   EvaluationOptions opts;
   edgeloc::cli::Parser p("evaluate", kUsage);
   p.flag("--odometry", &odometry_only)
-      .flag("--json", &json)
+      .json(&json)
       .flag("--per-cycle", &per_cycle)
       .value("--bag", &bag_path)
       .value("--truth-topic", &truth_topic)
@@ -157,16 +157,11 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("give either --bag or --truth-csv");
     opts.validate();
   } catch (const std::exception& e) {
-    if (edgeloc::cli::hasFlag(argc, argv, "--json"))
-      std::puts(edgeloc::jsonError("evaluate", e.what()).c_str());
     return p.fail(e.what());
   }
-  edgeloc::JsonStdout jout(json);
-  auto fail = [&](int code, const std::string& msg) {
-    std::cerr << "evaluate: " << msg << "\n";
-    if (json) jout.print(edgeloc::jsonError("evaluate", msg));
-    return code;
-  };
+  edgeloc::cli::JsonStdout jout(json);
+  p.setJsonStdout(&jout);
+  auto fail = [&](int code, const std::string& msg) { return p.error(code, msg); };
 
   try {
     Trajectory2 truth, odom, est;

@@ -101,7 +101,7 @@ bool parse(edgeloc::cli::Parser& p, int argc, char** argv, Args* a) {
       .value("--base-frame", &a->base_frame)
       .count("--max-frames", &a->max_frames)
       .value("--tum-out", &a->tum_out)
-      .flag("--json", &a->json)
+      .json(&a->json)
       .flag("--quiet", &a->quiet)
       .value("--initial", [a](const std::string& s) {
         const auto v = parseNumbers("--initial", s, 3, "X,Y,YAW");
@@ -221,24 +221,18 @@ struct TfSegment {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool want_json = cli::hasFlag(argc, argv, "--json");
   cli::Parser p("localize_bag", kUsage);
   Args a;
   try {
     if (!parse(p, argc, argv, &a)) return 0;
   } catch (const std::exception& e) {
-    if (want_json) std::puts(jsonError("localize_bag", e.what()).c_str());
     return p.fail(e.what());
   }
-  JsonStdout jout(want_json);
+  cli::JsonStdout jout(p.jsonRequested());
+  p.setJsonStdout(&jout);
   // Exit 2 (bad arguments found later: no package directory, --initial outside the map) gets the
   // usage line's hint.
-  auto fail = [&](int code, const std::string& msg) {
-    const std::string line = code == cli::kExitUsage ? p.usageLine(msg) : "localize_bag: " + msg;
-    std::fprintf(stderr, "%s\n", line.c_str());
-    if (want_json) jout.print(jsonError("localize_bag", msg));
-    return code;
-  };
+  auto fail = [&](int code, const std::string& msg) { return p.error(code, msg); };
   // Default files from the package, not from the working directory.
   if (a.map.empty() || a.calib.empty() || a.params.empty()) {
     const std::string pkg = packageDir(argv[0]);

@@ -194,3 +194,106 @@ TEST(CliParser, DeclaringAnOptionTwiceIsAProgrammingError) {
   EXPECT_THROW(p.flag("--json", [] {}), std::logic_error);
   EXPECT_THROW(p.value("bag", [](const std::string&) {}), std::logic_error);
 }
+
+// Issue 13: a tool with --json prints exactly one {"error": "<tool>: <message>"} on stdout when
+// it fails, bad arguments included, beside the one stderr line; the exit status is kept.
+TEST(CliParser, JsonErrorObject) {
+  EXPECT_EQ(edgeloc::cli::jsonError("tool", "bad \"x\""), "{\"error\": \"tool: bad \\\"x\\\"\"}");
+  EXPECT_EQ(edgeloc::cli::jsonError("tool", "a\nb"), "{\"error\": \"tool: a\\nb\"}");
+}
+
+namespace {
+struct Captured {
+  int rc;
+  std::string out, err;
+};
+// Parses `args` with a parser that declares --json with json(), then fails with `code`.
+Captured failWith(const std::vector<std::string>& args, int code, const std::string& message) {
+  bool json = false;
+  Parser p("bench", "usage: bench [--json]");
+  p.json(&json).flag("--quiet", [] {});
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  Captured c;
+  try {
+    run(p, args);
+    c.rc = p.error(code, message);
+  } catch (const UsageError& e) {
+    c.rc = p.fail(e.what());
+  }
+  c.out = testing::internal::GetCapturedStdout();
+  c.err = testing::internal::GetCapturedStderr();
+  return c;
+}
+}  // namespace
+
+TEST(CliParser, JsonErrorOnFailure) {
+  // A failed run: the stderr line and the same message as JSON on stdout, exit 1.
+  Captured c = failWith({"--json"}, edgeloc::cli::kExitFailed, "x.bag: no such file");
+  EXPECT_EQ(c.rc, 1);
+  EXPECT_EQ(c.err, "bench: x.bag: no such file\n");
+  EXPECT_EQ(c.out, "{\"error\": \"bench: x.bag: no such file\"}\n");
+  // A bad command line before --json (parsing stops there): still the JSON, exit 2.
+  c = failWith({"--no-such-option", "--json"}, 0, "");
+  EXPECT_EQ(c.rc, 2);
+  EXPECT_EQ(c.err, "bench: unknown option '--no-such-option' (see bench --help)\n");
+  EXPECT_EQ(c.out, "{\"error\": \"bench: unknown option '--no-such-option'\"}\n");
+  // Exit 2 found after parsing gets the usage hint on stderr too.
+  c = failWith({"--json"}, edgeloc::cli::kExitUsage, "--initial is outside the map");
+  EXPECT_EQ(c.rc, 2);
+  EXPECT_EQ(c.err, "bench: --initial is outside the map (see bench --help)\n");
+  EXPECT_EQ(c.out, "{\"error\": \"bench: --initial is outside the map\"}\n");
+  // Without --json: nothing on stdout.
+  c = failWith({"--quiet"}, edgeloc::cli::kExitFailed, "x.bag: no such file");
+  EXPECT_EQ(c.rc, 1);
+  EXPECT_EQ(c.out, "");
+  EXPECT_EQ(c.err, "bench: x.bag: no such file\n");
+}
+
+TEST(CliParser, JsonErrorOnlyOnceAndOnlyWithJsonDeclared) {
+  bool json = false;
+  Parser p("bench", "usage");
+  p.json(&json);
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  run(p, {"--json"});
+  EXPECT_TRUE(json);
+  EXPECT_TRUE(p.jsonRequested());
+  p.error(1, "first");
+  p.error(1, "second");  // stderr has both; stdout keeps exactly one object
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "{\"error\": \"bench: first\"}\n");
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "bench: first\nbench: second\n");
+  // --json declared with flag() (a tool whose --json means something else): no JSON errors.
+  Opts o;
+  Parser q = makeParser(&o);
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  run(q, {"--json"});
+  EXPECT_FALSE(q.jsonRequested());
+  q.error(1, "failed");
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+  testing::internal::GetCapturedStderr();
+}
+
+// While a JsonStdout lives, stdout (fd 1) goes to stderr and the one object to the real stdout;
+// error() writes its object through it and not a second time after the tool's own.
+TEST(CliParser, JsonErrorThroughJsonStdout) {
+  bool json = false;
+  Parser p("bench", "usage");
+  p.json(&json);
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  run(p, {"--json"});
+  {
+    edgeloc::cli::JsonStdout jout(p.jsonRequested());
+    p.setJsonStdout(&jout);
+    EXPECT_TRUE(jout.enabled());
+    std::printf("a library's progress line\n");
+    p.error(1, "failed");
+    jout.print("{\"late\": 1}");  // ignored: one object per run
+  }
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "{\"error\": \"bench: failed\"}\n");
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("a library's progress line\n"), std::string::npos) << err;
+  EXPECT_NE(err.find("bench: failed\n"), std::string::npos) << err;
+}

@@ -142,7 +142,6 @@ TEST(BagReader, BadFilesAreNamed) {
 TEST(BagReader, JsonHelpers) {
   EXPECT_EQ(jsonString("a\"b\\c\nd"), "\"a\\\"b\\\\c\\nd\"");
   EXPECT_EQ(jsonString(std::string("\x01", 1)), "\"\\u0001\"");
-  EXPECT_EQ(jsonError("tool", "bad \"x\""), "{\"error\": \"tool: bad \\\"x\\\"\"}");
 }
 
 TEST(CliArgs, NonFiniteAndAbsurdValuesAreRefused) {

@@ -109,28 +109,10 @@ class BagReader {
   std::map<std::string, std::size_t> wrong_type_;
 };
 
-/// For a tool's --json: while it lives, file descriptor 1 points at stderr (so ROS, library and
-/// progress output cannot reach stdout), and print() writes the one JSON object to the real
-/// stdout. Disabled (enabled = false): print() writes to stdout as usual.
-class JsonStdout {
- public:
-  explicit JsonStdout(bool enabled);
-  ~JsonStdout();
-  JsonStdout(const JsonStdout&) = delete;
-  JsonStdout& operator=(const JsonStdout&) = delete;
-  bool enabled() const { return fd_ >= 0; }
-  /// Writes `json` and a newline to the real stdout (once; later calls are ignored).
-  void print(const std::string& json);
-
- private:
-  int fd_ = -1;
-  bool printed_ = false;
-};
-
 /// A string as a JSON string literal (quotes, backslashes and control characters escaped).
+/// A tool's --json output and its {"error": ...} on failure are cli::JsonStdout and
+/// cli::Parser::error() (include/edgeloc/tools/cli.h).
 std::string jsonString(const std::string& s);
-/// `{"error": "<tool>: <message>"}` as one line.
-std::string jsonError(const std::string& tool, const std::string& message);
 
 /// The package's own directory (for default parameter, calibration and map paths): the
 /// ROS_PACKAGE_PATH entry or rospack's answer for "edgeloc", else the directory above the tool's

@@ -12,6 +12,11 @@
 //                        parse() throws UsageError; main() prints
 //                        "<tool>: <message> (see <tool> --help)" on stderr and exits 2 (fail());
 //   a run that fails     exit 1; success exit 0 (kExitFailed, kExitOk).
+//   --json               declared with json(): the tool prints exactly one JSON object on
+//                        stdout, on failure too: error() and fail() print
+//                        {"error": "<tool>: <message>"} (the message of the stderr line)
+//                        whenever --json is on the command line, also when parsing stopped
+//                        before it (issue 13). A JsonStdout keeps everything else off stdout.
 // Numbers are read with parseNumber / parseCount (include/edgeloc/core/cli_args.h), so their
 // messages are the same in every tool ("--gate expects a finite number, got 'nan'").
 #pragma once
@@ -42,6 +47,29 @@ inline bool hasFlag(int argc, char** argv, const std::string& name) {
   return hasFlag(argc, const_cast<const char* const*>(argv), name);
 }
 
+/// `{"error": "<tool>: <message>"}`, one line: what a --json tool prints on stdout on failure.
+std::string jsonError(const std::string& tool, const std::string& message);
+
+/// For a tool's --json: while it lives, file descriptor 1 points at stderr (so ROS, library and
+/// progress output cannot reach stdout), and print() writes the one JSON object to the real
+/// stdout. Disabled (enabled = false): print() writes to stdout as usual.
+class JsonStdout {
+ public:
+  explicit JsonStdout(bool enabled);
+  ~JsonStdout();
+  JsonStdout(const JsonStdout&) = delete;
+  JsonStdout& operator=(const JsonStdout&) = delete;
+  bool enabled() const { return fd_ >= 0; }
+  /// Writes `json` and a newline to the real stdout (once; later calls are ignored).
+  void print(const std::string& json);
+  /// Whether print() has written its object.
+  bool printed() const { return printed_; }
+
+ private:
+  int fd_ = -1;
+  bool printed_ = false;
+};
+
 class Parser {
  public:
   /// `tool`: the program's name in messages; `usage`: the text --help prints (a newline is
@@ -59,6 +87,9 @@ class Parser {
   Parser& value(const std::string& name, std::string* out);
   /// --name VALUE, repeatable: `on` sees every value in order (e.g. --site a --site b).
   Parser& list(const std::string& name, std::function<void(const std::string&)> on);
+  /// --json into *out: the tool prints one JSON object on stdout. With it, error() and fail()
+  /// print jsonError() on stdout when --json is on the command line.
+  Parser& json(bool* out);
   /// --name NUMBER: a finite number (parseNumber).
   Parser& number(const std::string& name, double* out);
   /// --name N: a whole number in [min, max] ("--name expects a whole number from MIN to MAX, got
@@ -84,8 +115,19 @@ class Parser {
   const std::string& usage() const { return usage_; }
   /// "<tool>: <message> (see <tool> --help)", the one stderr line of a bad command line.
   std::string usageLine(const std::string& message) const;
-  /// Prints usageLine(message) on stderr and returns kExitUsage: `return p.fail(e.what());`.
-  int fail(const std::string& message) const;
+  /// Whether the tool declared json() and --json is on the command line (known once parse()
+  /// has been called, also when it threw).
+  bool jsonRequested() const { return json_requested_; }
+  /// Where error() writes its JSON object while `out` redirects stdout (nullptr: stdout).
+  void setJsonStdout(JsonStdout* out) { json_stdout_ = out; }
+
+  /// The one failure path of the tools: prints "<tool>: <message>" on stderr (usageLine(message)
+  /// when `code` is kExitUsage) and, when jsonRequested(), jsonError(tool, message) on stdout
+  /// (through the JsonStdout given to setJsonStdout(), if any; at most one object per run);
+  /// returns `code`: `return p.error(cli::kExitFailed, e.what());`.
+  int error(int code, const std::string& message) const;
+  /// error(kExitUsage, message): `return p.fail(e.what());` after parse() threw.
+  int fail(const std::string& message) const { return error(kExitUsage, message); }
 
  private:
   struct Option {
@@ -98,6 +140,9 @@ class Parser {
   std::string tool_, usage_;
   std::map<std::string, Option> options_;
   std::map<std::string, std::string> last_;
+  bool json_declared_ = false, json_requested_ = false;
+  JsonStdout* json_stdout_ = nullptr;
+  mutable bool json_error_printed_ = false;
 };
 
 }  // namespace cli

@@ -1,13 +1,52 @@
 #include "edgeloc/tools/cli.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <utility>
 
+#include "edgeloc/core/calibration/cli.h"
 #include "edgeloc/core/cli_args.h"
 
 namespace edgeloc {
 namespace cli {
+
+std::string jsonError(const std::string& tool, const std::string& message) {
+  return "{\"error\": " + calib::Json::quote(tool + ": " + message) + "}";
+}
+
+JsonStdout::JsonStdout(bool enabled) {
+  if (!enabled) return;
+  std::fflush(stdout);
+  fd_ = ::dup(STDOUT_FILENO);
+  if (fd_ >= 0) ::dup2(STDERR_FILENO, STDOUT_FILENO);
+}
+
+JsonStdout::~JsonStdout() {
+  if (fd_ < 0) return;
+  std::fflush(stdout);
+  ::dup2(fd_, STDOUT_FILENO);
+  ::close(fd_);
+}
+
+void JsonStdout::print(const std::string& json) {
+  if (printed_) return;
+  printed_ = true;
+  const std::string line = json + "\n";
+  if (fd_ < 0) {
+    std::fwrite(line.data(), 1, line.size(), stdout);
+    std::fflush(stdout);
+    return;
+  }
+  std::fflush(stdout);
+  std::size_t off = 0;
+  while (off < line.size()) {
+    const ssize_t n = ::write(fd_, line.data() + off, line.size() - off);
+    if (n <= 0) break;
+    off += static_cast<std::size_t>(n);
+  }
+}
 
 bool hasFlag(int argc, const char* const* argv, const std::string& name) {
   for (int i = 1; i < argc; ++i)
@@ -57,6 +96,11 @@ Parser& Parser::list(const std::string& name, std::function<void(const std::stri
   return add(name, std::move(o));
 }
 
+Parser& Parser::json(bool* out) {
+  json_declared_ = true;
+  return flag("--json", out);
+}
+
 Parser& Parser::number(const std::string& name, double* out) {
   return value(name, [name, out](const std::string& v) { *out = parseNumber(name, v); });
 }
@@ -73,6 +117,8 @@ long long Parser::readCount(const std::string& name, const std::string& v, doubl
 
 bool Parser::parse(int argc, const char* const* argv) {
   last_.clear();
+  // Before anything can throw: an unknown option ahead of --json still gets its JSON error.
+  json_requested_ = json_declared_ && hasFlag(argc, argv, "--json");
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i] ? argv[i] : "";
     if (arg == "--help" || arg == "-h") {
@@ -119,9 +165,21 @@ std::string Parser::usageLine(const std::string& message) const {
   return tool_ + ": " + message + " (see " + tool_ + " --help)";
 }
 
-int Parser::fail(const std::string& message) const {
-  std::fprintf(stderr, "%s\n", usageLine(message).c_str());
-  return kExitUsage;
+int Parser::error(int code, const std::string& message) const {
+  const std::string line = code == kExitUsage ? usageLine(message) : tool_ + ": " + message;
+  std::fflush(stdout);
+  std::fprintf(stderr, "%s\n", line.c_str());
+  if (json_requested_ && !json_error_printed_ && !(json_stdout_ && json_stdout_->printed())) {
+    json_error_printed_ = true;
+    const std::string json = jsonError(tool_, message);
+    if (json_stdout_) {
+      json_stdout_->print(json);
+    } else {
+      std::fprintf(stdout, "%s\n", json.c_str());
+      std::fflush(stdout);
+    }
+  }
+  return code;
 }
 
 }  // namespace cli
