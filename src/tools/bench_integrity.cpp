@@ -124,7 +124,7 @@ bool parse(edgeloc::cli::Parser& p, int argc, char** argv, Args* a) {
       .value("--bin", &a->bin)
       .value("--calib", &a->calib)
       .value("--params", &a->params)
-      .flag("--json", &a->json)
+      .json(&a->json)
       .value("--json-out", &a->json_out)
       .flag("--keep", &a->keep)
       .flag("--list", &a->list)
@@ -319,6 +319,9 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     return p.fail(e.what());
   }
+  // With --json, stdout carries only the one JSON object (the result or {"error": ...}).
+  edgeloc::cli::JsonStdout jout(p.jsonRequested());
+  p.setJsonStdout(&jout);
   try {
     if (a.bin.empty()) a.bin = fs::canonical("/proc/self/exe").parent_path().string();
     for (const char* tool : {"simulate", "make_map", "localize_bag"})
@@ -398,9 +401,17 @@ int main(int argc, char** argv) {
           runs.push_back(r);
         }
     if (a.list) {
-      for (const auto& r : runs)
-        std::printf("%s %s seed %d%s\n", label(r).c_str(), r.cell.name.c_str(), r.seed,
-                    fs::exists(r.bag) ? "" : " (bag to render)");
+      std::ostringstream os;  // --json: the same list as one object
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        const Run& r = runs[i];
+        if (!a.json)
+          std::printf("%s %s seed %d%s\n", label(r).c_str(), r.cell.name.c_str(), r.seed,
+                      fs::exists(r.bag) ? "" : " (bag to render)");
+        os << (i ? ", " : "") << "{\"scenario\": \"" << label(r) << "\", \"cell\": \""
+           << r.cell.name << "\", \"seed\": " << r.seed
+           << ", \"bag_cached\": " << (fs::exists(r.bag) ? "true" : "false") << "}";
+      }
+      if (a.json) jout.print("{\"runs\": [" + os.str() + "]}");
       return 0;
     }
     const auto t_all = std::chrono::steady_clock::now();
@@ -576,7 +587,7 @@ int main(int argc, char** argv) {
         if (!f) throw std::runtime_error(a.json_out + ": cannot write");
       }
       if (a.json) {
-        std::printf("%s\n", os.str().c_str());
+        jout.print(os.str());
         return 0;
       }
     }
@@ -612,7 +623,6 @@ int main(int argc, char** argv) {
       std::printf("rendered %s in %.0f s\n", kv.first.c_str(), kv.second);
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_integrity: %s\n", e.what());
-    return 1;
+    return p.error(edgeloc::cli::kExitFailed, e.what());
   }
 }

@@ -241,7 +241,7 @@ int main(int argc, char** argv) {
   double max_side = 100.0;
   unsigned seed = 1;
   edgeloc::cli::Parser p("bench_localization", kUsage);
-  p.flag("--json", &json)
+  p.json(&json)
       .value("--map",
              [&](const std::string& v) {
                map_path = v;
@@ -268,13 +268,10 @@ int main(int argc, char** argv) {
       map_name = "synthetic corridor 15 m x 2 m (" + map_path + " not found)";
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_localization: cannot load the map: %s\n", e.what());
-    return 1;
+    return p.error(edgeloc::cli::kExitFailed, std::string("cannot load the map: ") + e.what());
   }
-  if (map.edges.empty()) {
-    std::fprintf(stderr, "bench_localization: map %s has no vertical edges\n", map_path.c_str());
-    return 1;
-  }
+  if (map.edges.empty())
+    return p.error(edgeloc::cli::kExitFailed, "map " + map_path + " has no vertical edges");
   std::mt19937 rng(seed);
   const auto tb = Clock::now();
   const Localizer loc(map);

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
       std::string(data_env && *data_env ? data_env : "../shared/data") + "/yud_train";
   EdgeStereoOptions opt;
   edgeloc::cli::Parser p("bench_perception", kUsage);
-  p.flag("--json", &json)
+  p.json(&json)
       .count("--pairs", &pairs, 1, 1e6)
       .count("--repeats", &repeats, 1, 1e6)
       .count("--threads", &threads, 0, 1024)
@@ -143,10 +143,8 @@ int main(int argc, char** argv) {
       EdgeStereoResult r2 = proc.process(L, R, model, base_left);
       if (r2.times.total < r.times.total) r = std::move(r2);
     }
-    if (!r.ok()) {
-      std::cerr << "bench_perception: pair " << k << ": " << r.message << "\n";
-      return 1;
-    }
+    if (!r.ok())
+      return p.error(edgeloc::cli::kExitFailed, "pair " + std::to_string(k) + ": " + r.message);
     t_el.push_back(r.times.edges_left);
     t_er.push_back(r.times.edges_right);
     t_vp.push_back(r.times.vanishing);
@@ -245,9 +243,8 @@ int main(int argc, char** argv) {
         ++y_images;
       }
     } catch (const std::exception& e) {
-      std::cerr << "bench_perception: York Urban data " << gt_path << ": " << e.what()
-                << " (pass --yud DIR or --no-yud)\n";
-      return 1;
+      return p.error(edgeloc::cli::kExitFailed, "York Urban data " + gt_path + ": " + e.what() +
+                                                    " (pass --yud DIR or --no-yud)");
     }
   }
 

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   std::string data;
   bool json = false, quiet = false;
   edgeloc::cli::Parser p("calib_benchmark", kHelp);
-  p.value("--data", &data).flag("--json", &json).flag("--quiet", &quiet);
+  p.value("--data", &data).json(&json).flag("--quiet", &quiet);
   try {
     if (!p.parse(argc, argv)) return 0;
     if (data.empty()) throw std::invalid_argument("--data DIR is required");
@@ -229,7 +229,6 @@ int main(int argc, char** argv) {
     }
     return all_ok ? 0 : 1;
   } catch (const std::exception& e) {
-    std::cerr << "calib_benchmark: " << e.what() << "\n";
-    return 1;
+    return p.error(edgeloc::cli::kExitFailed, e.what());
   }
 }

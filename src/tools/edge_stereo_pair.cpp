@@ -49,13 +49,6 @@ const char* kHelp =
     "  --help\n"
     "Exit status: 0 ok, 1 input refused (files, calibration, images), 2 bad arguments.\n";
 
-int fail(bool json, const std::string& msg) {
-  std::cerr << "edge_stereo_pair: " << msg << "\n";
-  if (json)
-    std::cout << "{\"ok\": false, \"error\": " << calib::Json::quote(msg) << "}" << std::endl;
-  return 1;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -79,7 +72,7 @@ int main(int argc, char** argv) {
       .value("--detector", &detector)
       .value("--debug-image", &debug_path)
       .count("--repeat", &repeat, 1, 10000)
-      .flag("--json", &json);
+      .json(&json);
   try {
     if (!p.parse(argc, argv)) return 0;
     if (left_path.empty() || right_path.empty())
@@ -105,9 +98,6 @@ int main(int argc, char** argv) {
     if (p.given("--detector")) opt.edge_stereo.edges.detector = lineDetectorFromString(detector);
     opt.validate();
   } catch (const std::exception& e) {
-    if (cli::hasFlag(argc, argv, "--json"))
-      std::cout << "{\"ok\": false, \"error\": " << calib::Json::quote(e.what()) << "}"
-                << std::endl;
     return p.fail(e.what());
   }
   cv::setNumThreads(1);  // the step's cost on one core, as the benchmark measures it
@@ -117,17 +107,17 @@ int main(int argc, char** argv) {
     li = loadCameraInfoYaml(left_yaml);
     ri = loadCameraInfoYaml(right_yaml);
   } catch (const std::exception& e) {
-    return fail(json, std::string("calibration refused: ") + e.what());
+    return p.error(cli::kExitFailed, std::string("calibration refused: ") + e.what());
   }
   std::string err;
   const cv::Mat left = loadMono8Image(left_path, "left", &err);
-  if (left.empty()) return fail(json, err);
+  if (left.empty()) return p.error(cli::kExitFailed, err);
   const cv::Mat right = loadMono8Image(right_path, "right", &err);
-  if (right.empty()) return fail(json, err);
+  if (right.empty()) return p.error(cli::kExitFailed, err);
 
   StereoPair pair;
   err = prepareStereoPair(left, li, right, ri, opt.rectify, &pair);
-  if (!err.empty()) return fail(json, err);
+  if (!err.empty()) return p.error(cli::kExitFailed, err);
 
   double gravity_ms = 0;
   if (opt.gravity_from_image) {
@@ -135,7 +125,7 @@ int main(int argc, char** argv) {
     std::string why;
     if (!gravityFromImage(pair.left, pair.model, opt.edge_stereo.edges, &opt.camera_tilt,
                           &opt.camera_roll, &why))
-      return fail(json, "--tilt auto: " + why + "; give --tilt and --roll instead");
+      return p.error(cli::kExitFailed, "--tilt auto: " + why + "; give --tilt and --roll instead");
     gravity_ms = (static_cast<double>(cv::getTickCount()) - t0) * 1e3 / cv::getTickFrequency();
   }
   const Eigen::Isometry3d T = levelCameraPose(opt.camera_height, opt.camera_tilt, opt.camera_roll);
@@ -146,7 +136,7 @@ int main(int argc, char** argv) {
     res = processor.process(pair.left, pair.right, pair.model, T);
     ms.push_back(res.times.total);
   }
-  if (!res.ok()) return fail(json, res.message);
+  if (!res.ok()) return p.error(cli::kExitFailed, res.message);
   std::sort(ms.begin(), ms.end());
   res.times.total = ms[ms.size() / 2];
 
@@ -158,17 +148,18 @@ int main(int argc, char** argv) {
       written = false;
     }
     if (!written)
-      return fail(json, "cannot write the debug image " + debug_path +
-                            " (check the directory and the extension, e.g. .png)");
+      return p.error(cli::kExitFailed, "cannot write the debug image " + debug_path +
+                                           " (check the directory and the extension, e.g. .png)");
   }
   // Left and right exchanged: few matches as given, many with the sides exchanged.
   const int swapped = swappedMatchCount(res, pair.model, opt.edge_stereo.stereo);
   if (swapped >= 3 && swapped >= 3 * std::max(1, static_cast<int>(res.matches.size())))
-    return fail(json, "the left and right images look swapped: " + std::to_string(swapped) +
-                          " vertical edges match with the two exchanged, " +
-                          std::to_string(res.matches.size()) +
-                          " as given (the right camera sits on the left's +x side; check "
-                          "--left/--right and --calib-left/--calib-right)");
+    return p.error(cli::kExitFailed,
+                   "the left and right images look swapped: " + std::to_string(swapped) +
+                       " vertical edges match with the two exchanged, " +
+                       std::to_string(res.matches.size()) +
+                       " as given (the right camera sits on the left's +x side; check "
+                       "--left/--right and --calib-left/--calib-right)");
   if (res.matches.empty() && res.left_vertical.size() >= 5)
     std::cerr << "edge_stereo_pair: " << res.left_vertical.size() << " left and "
               << res.right_vertical.size()

@@ -715,6 +715,73 @@ def main():
                           [f"{t}: unknown option '--no-such-option' (see {t} --help)"], rc=2,
                           check=quiet_stdout, timeout=60))
 
+    # --- --json on failure (issue 13): every tool with --json prints exactly one
+    # {"error": "<tool>: <message>"} on stdout, the message it printed on stderr, with exit 2 for
+    # bad arguments (an unknown option before --json: the parser stops before it sees --json)
+    # and 1 for a run that fails. A tool that gains --json needs a failing run here.
+    json_failures = {  # tool: (arguments of a run that fails, a word its message must hold)
+        "bench_integrity": (["--maps", J("no_such_maps")], "no_such_maps"),
+        "bench_localization": (["--map", J("no_such_map.yaml")], "no_such_map.yaml"),
+        "bench_perception": (["--pairs", "1", "--repeats", "1", "--yud", J("no_such_yud")],
+                             "no_such_yud"),
+        "calib_benchmark": (["--data", J("no_such_data")], "no_such_data"),
+        "calibrate_intrinsics": (["--images", J("no_such_image*.png"), "--out", J("ci_out")],
+                                 "no_such_image"),
+        "calibrate_stereo": (["--left", J("no_such_left*.png"), "--right",
+                              J("no_such_right*.png"), "--out", J("cs_out")], "no_such_left"),
+        "calibrate_wheel_eye": (["--intrinsics", J("no_such_intrinsics.yaml"), "--pan-tilt",
+                                 J("no_such_pan_tilt.yaml"), "--out", J("we_out")],
+                                "no_such_intrinsics.yaml"),
+        "edge_stereo_pair": (["--left", J("no_such_left.png"), "--right", J("no_such_right.png"),
+                              "--calib", calib], "no_such_left.png"),
+        "eval_perception": (["--world", world, "--calib", calib, "--bag", J("no_such.bag")],
+                            "no_such.bag"),
+        "evaluate": (["--bag", J("no_such.bag")], "no_such.bag"),
+        "localize_bag": (["--bag", J("no_such.bag"), "--out", J("no_such_out.bag")] + common,
+                         "no_such.bag"),
+        "vp_benchmark": (["--yud", J("no_such_yud")], "no_such_yud"),
+    }
+
+    def json_error_as_stderr(t, word):
+        def f(o, e, r):
+            msg = json.loads(o).get("error")
+            if not isinstance(msg, str) or not msg.startswith(t + ": "):
+                return f"JSON \"error\" {msg!r} does not start with '{t}: '"
+            if word not in msg:
+                return f"JSON \"error\" {msg!r} lacks {word!r}"
+            if msg not in e:
+                return f"JSON \"error\" {msg!r} is not the message printed on stderr"
+            return None
+        return f
+    # A York Urban ground truth whose image has no name: vp_benchmark aborted (YAML::InvalidNode
+    # thrown outside any try, exit 134).
+    os.makedirs(J("yud_no_name"), exist_ok=True)
+    with open(J("yud_no_name", "ground_truth.yaml"), "w") as f:
+        f.write("camera: {fx: 674.9, fy: 674.9, cx: 307.5, cy: 251.5}\n"
+                "images:\n  - {vp_dirs: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}\n")
+    cases.append(Case("vp_ground_truth_image_without_name",
+                      [tool("vp_benchmark"), "--yud", J("yud_no_name"), "--json"],
+                      ["yud_no_name/ground_truth.yaml", "name"], rc=1, json_mode=True))
+    json_tools = []  # the tools whose --help offers --json
+    for src in sorted(os.listdir(os.path.join(S, "src", "tools"))):
+        if src.endswith(".cpp"):
+            h = subprocess.run([tool(src[:-4]), "--help"], stdout=subprocess.PIPE,
+                               stderr=subprocess.DEVNULL, timeout=60)
+            if "--json" in h.stdout.decode(errors="replace"):
+                json_tools.append(src[:-4])
+    for t in json_tools:
+        cases.append(Case(f"cli_{t}_unknown_option_json", [tool(t), "--no-such-option", "--json"],
+                          [f"{t}: unknown option '--no-such-option' (see {t} --help)"], rc=2,
+                          json_mode=True, timeout=60,
+                          check=json_error_as_stderr(t, "unknown option '--no-such-option'")))
+        if t not in json_failures:
+            cases.append(Case(f"cli_{t}_failure_json", ["/bin/false"], [f"a failing run of {t}"],
+                              rc=0))  # fails: the suite lacks a failing run of this tool
+            continue
+        args, word = json_failures[t]
+        cases.append(Case(f"cli_{t}_failure_json", [tool(t)] + args + ["--json"], [word], rc=1,
+                          json_mode=True, timeout=120, check=json_error_as_stderr(t, word)))
+
     if a.only:
         cases = [c for c in cases if a.only in c.name]
     # --- run ---------------------------------------------------------------------------------
