@@ -267,9 +267,14 @@ int main(int argc, char** argv) {
       }
       std::cerr << "\n";
     }
+    // Invalid estimates are named by the file they came from (the estimate or odometry CSV
+    // beside a truth CSV; it named the truth CSV).
+    const std::string est_source = !bag_path.empty() ? bag_path
+                                   : odometry_only   ? odom_csv
+                                                     : est_csv;
     std::string invalid;
     if (!r.ok())
-      invalid = source + ": " + std::to_string(r.summary.invalid_estimates) +
+      invalid = est_source + ": " + std::to_string(r.summary.invalid_estimates) +
                 " invalid estimate(s) (non-finite values or a covariance that is not positive "
                 "definite; first: " +
                 r.summary.first_invalid + ")";

@@ -596,6 +596,12 @@ def main():
                       check=json_key("invalid_estimates", lambda v: v == 1, "1")))
     cases.append(Case("ev_negative_variance", ev("--bag", J("res_neg.bag")),
                       ["positive definite"], json_mode=True))
+    cases.append(Case("ev_nan_orientation", ev("--bag", J("res_nan_q.bag")),
+                      ["res_nan_q.bag", "non-finite heading"], json_mode=True,
+                      check=json_key("invalid_estimates", lambda v: v == 1, "1")))
+    cases.append(Case("ev_nan_covariance", ev("--bag", J("res_nan_cov.bag")),
+                      ["res_nan_cov.bag", "non-finite covariance"], json_mode=True,
+                      check=json_key("invalid_estimates", lambda v: v == 1, "1")))
     cases.append(Case("ev_truncated_bag", ev("--bag", J("truncated.bag")),
                       ["truncated.bag", "rosbag reindex"], json_mode=True))
     cases.append(Case("ev_empty_bag", ev("--bag", J("empty.bag")), ["empty.bag"], json_mode=True))
@@ -608,6 +614,13 @@ def main():
     cases.append(Case("ev_csv_nan_truth", ev("--truth-csv", J("truth_nan.csv"), "--estimate-csv",
                                              J("est.csv")),
                       ["truth_nan.csv", "not finite"], json_mode=True))
+    with open(J("est_nan.csv"), "w") as f:
+        f.write("0.5,0.5,0,0\n1.5,nan,0,0\n")
+    # The invalid estimate is named by its own file (it was named by the truth CSV).
+    cases.append(Case("ev_csv_nan_estimate", ev("--truth-csv", J("est.csv"), "--estimate-csv",
+                                                J("est_nan.csv")),
+                      ["est_nan.csv: 1 invalid estimate", "non-finite position"], json_mode=True,
+                      check=json_key("invalid_estimates", lambda v: v == 1, "1")))
     with open(J("est_junk.csv"), "w") as f:
         f.write("t,x,y,theta\n0.5,0.5abc,0,0\n")
     cases.append(Case("ev_csv_trailing_junk", ev("--truth-csv", J("est.csv"), "--estimate-csv",
