@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstdlib>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -145,4 +146,36 @@ TEST(CalibrationStereo, SwappedOrSameImagesAreRefused) {
   bool named = false;
   for (const auto& s : problems) named |= s.find("same") != std::string::npos;
   EXPECT_TRUE(named) << problems[0];
+}
+
+// The checks of stereoSanityProblems on made-up results (no data needed): a baseline of zero,
+// below the bound or not a number, and a non-finite projection each refuse the calibration.
+TEST(CalibrationStereo, SanityChecksOnBaselineAndFiniteness) {
+  auto view = [](const std::string& name, double dx) {
+    View v;
+    v.name = name;
+    for (int k = 0; k < 4; ++k) v.image_points.push_back({100.0 + 10 * k + dx, 200.0});
+    return v;
+  };
+  const std::vector<View> lv{view("l1", 0), view("l2", 0)}, rv{view("r1", -40), view("r2", -40)};
+  auto result = [](double baseline) {
+    StereoResult r;
+    r.baseline_m = baseline;
+    r.left.P(0, 0) = r.right.P(0, 0) = 500.0;
+    r.right.P(0, 3) = -500.0 * baseline;
+    r.right_T_left.translation() = Eigen::Vector3d(-baseline, 0, 0);
+    return r;
+  };
+  EXPECT_TRUE(stereoSanityProblems(result(0.1), lv, rv).empty());
+  for (double b : {0.0, 0.001, -0.1, std::nan("")}) {
+    const auto p = stereoSanityProblems(result(b), lv, rv);
+    bool named = false;  // a NaN baseline also makes P not finite: two problems
+    for (const auto& s : p) named |= s.find("baseline") != std::string::npos;
+    EXPECT_TRUE(named) << "baseline " << b << ": " << (p.empty() ? "no problem" : p[0]);
+  }
+  StereoResult nan_p = result(0.1);
+  nan_p.right.P(0, 2) = std::nan("");
+  const auto p = stereoSanityProblems(nan_p, lv, rv);
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_NE(p[0].find("not finite"), std::string::npos) << p[0];
 }
