@@ -256,12 +256,8 @@ class LocalizationNodelet : public nodelet::Nodelet {
     geometry_msgs::PoseStamped ps;
     ps.header = out.header;
     ps.pose = out.pose.pose;
-    path_.header = out.header;
-    path_.poses.push_back(ps);
     // Bounded: the last kMaxPathPoses poses (about 17 min at 10 Hz).
-    if (path_.poses.size() > kMaxPathPoses)
-      path_.poses.erase(path_.poses.begin(),
-                        path_.poses.begin() + (path_.poses.size() - kMaxPathPoses));
+    ros_conv::appendBounded(&path_, ps, kMaxPathPoses);
     path_pub_.publish(path_);
     publishTf(m->header.stamp + ros::Duration(transform_tolerance_));
     if (cycles_ % 20 == 0 && !localizer_->mapChanges().promoted().empty()) publishMap();

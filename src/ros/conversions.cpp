@@ -49,5 +49,13 @@ Eigen::Matrix3d planarCovariance(const geometry_msgs::PoseWithCovariance& p) {
   return cov;
 }
 
+void appendBounded(nav_msgs::Path* path, const geometry_msgs::PoseStamped& pose,
+                   std::size_t max_poses) {
+  path->header = pose.header;
+  path->poses.push_back(pose);
+  if (path->poses.size() > max_poses)
+    path->poses.erase(path->poses.begin(), path->poses.begin() + (path->poses.size() - max_poses));
+}
+
 }  // namespace ros_conv
 }  // namespace edgeloc

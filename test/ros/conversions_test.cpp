@@ -1,6 +1,7 @@
 // Round trips through the ROS seam (tf2 / geometry_msgs) for every conversion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "edgeloc/ros/conversions.h"
@@ -46,4 +47,24 @@ TEST(Conversions, QuaternionMatchesYaw) {
   EXPECT_NEAR(p.orientation.z, std::sqrt(0.5), 1e-12);
   EXPECT_NEAR(p.orientation.w, std::sqrt(0.5), 1e-12);
   EXPECT_DOUBLE_EQ(p.position.x, 1.0);
+}
+
+// The Localization nodelet's path (issue 13: it grew without bound): the last N poses, in order,
+// with the newest pose's header.
+TEST(Conversions, PathIsBounded) {
+  nav_msgs::Path path;
+  for (int i = 0; i < 25; ++i) {
+    geometry_msgs::PoseStamped ps;
+    ps.header.stamp = ros::Time(100 + i);
+    ps.header.frame_id = "map";
+    ps.pose.position.x = i;
+    ros_conv::appendBounded(&path, ps, 10);
+    EXPECT_EQ(path.poses.size(), std::min<std::size_t>(i + 1, 10));
+  }
+  EXPECT_EQ(path.header.stamp, ros::Time(124));
+  EXPECT_EQ(path.header.frame_id, "map");
+  EXPECT_EQ(path.poses.front().pose.position.x, 15.0);
+  EXPECT_EQ(path.poses.back().pose.position.x, 24.0);
+  ros_conv::appendBounded(&path, path.poses.back(), 0);
+  EXPECT_TRUE(path.poses.empty());
 }
