@@ -190,8 +190,22 @@ int main(int argc, char** argv) {
     out.addRaw("simulated_b21", jsim.str());
 
     bool all_ok = true;
-    for (const auto& row : rows) all_ok = all_ok && row.value <= row.target;
+    std::string missed;  // "name value unit > target; ..."
+    int n_missed = 0;
+    for (const auto& row : rows) {
+      if (row.value <= row.target) continue;
+      all_ok = false;
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " %.4g %s > %.2f", row.value, row.unit.c_str(), row.target);
+      missed += (n_missed++ ? "; " : "") + row.name + buf;
+    }
     out.add("all_targets_met", all_ok);
+    // A missed target fails the run (exit 1): said on stderr, and as "error" in the JSON.
+    const std::string failure = all_ok ? ""
+                                       : std::to_string(n_missed) + " of " +
+                                             std::to_string(rows.size()) +
+                                             " targets missed: " + missed;
+    if (!all_ok) out.add("error", "calib_benchmark: " + failure);
     if (json) {
       std::cout << out.str() << "\n";
     } else {
@@ -227,6 +241,7 @@ int main(int argc, char** argv) {
           sim.error.rot_deg, sim.error.trans_mm);
       std::printf("pan-only: %s\n", refusal.c_str());
     }
+    if (!all_ok) std::cerr << "calib_benchmark: " << failure << "\n";
     return all_ok ? 0 : 1;
   } catch (const std::exception& e) {
     return p.error(edgeloc::cli::kExitFailed, e.what());

@@ -670,6 +670,36 @@ def main():
         cases.append(Case("cs_same_images_for_both",
                           cs(os.path.join(st, "left0[1-6].jpg"), os.path.join(st, "left0[1-6].jpg")),
                           ["same images were given for both cameras"], timeout=300))
+    # calib_benchmark on a copy of the data whose left03.jpg is warped (barrel): the board is
+    # found, the image is rejected as an outlier, and the "all 13 images" RMS misses its target.
+    # It exited 1 with --json printing the figures and no "error", and said nothing on stderr.
+    if os.path.isdir(st) and all(os.path.isdir(os.path.join(data, "calib", d))
+                                 for d in ("visp_circles", "visp_eye_in_hand", "visp_grid36")):
+        import cv2
+        import numpy as np
+        cbd = J("cb_data", "calib")
+        os.makedirs(os.path.join(cbd, "opencv_chessboard_stereo"))
+        for d in ("visp_circles", "visp_eye_in_hand", "visp_grid36"):
+            os.symlink(os.path.join(data, "calib", d), os.path.join(cbd, d))
+        for f in os.listdir(st):
+            dst = os.path.join(cbd, "opencv_chessboard_stereo", f)
+            if f != "left03.jpg":
+                os.symlink(os.path.join(st, f), dst)
+                continue
+            img = cv2.imread(os.path.join(st, f))
+            h, w = img.shape[:2]
+            ys, xs = np.indices((h, w), dtype=np.float32)
+            rad = min(w, h) / 2.0
+            dx, dy = (xs - w / 2.0) / rad, (ys - h / 2.0) / rad
+            g = 0.85 + 0.15 * np.sqrt(dx * dx + dy * dy)  # ImageMagick's Barrel "0 0 0.15"
+            cv2.imwrite(dst, cv2.remap(img, (w / 2.0 + dx * g * rad).astype(np.float32),
+                                       (h / 2.0 + dy * g * rad).astype(np.float32),
+                                       cv2.INTER_LINEAR))
+        cases.append(Case("cb_target_missed_json",
+                          [tool("calib_benchmark"), "--data", J("cb_data"), "--json", "--quiet"],
+                          ["calib_benchmark: 1 of", "targets missed", "all 13 images"], rc=1,
+                          json_mode=True, timeout=300,
+                          check=json_key("all_targets_met", lambda v: v is False, "false")))
     eih = os.path.join(data, "calib", "visp_eye_in_hand")
     if os.path.isdir(eih):
         with open(J("pose_nan.yaml"), "w") as f:
