@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
   EvaluationOptions opts;
   edgeloc::cli::Parser p("evaluate", kUsage);
   p.flag("--odometry", &odometry_only)
-      .flag("--json", &json)
+      .json(&json)
       .flag("--per-cycle", &per_cycle)
       .value("--bag", &bag_path)
       .value("--truth-topic", &truth_topic)
@@ -157,16 +157,11 @@ int main(int argc, char** argv) {
       throw std::invalid_argument("give either --bag or --truth-csv");
     opts.validate();
   } catch (const std::exception& e) {
-    if (edgeloc::cli::hasFlag(argc, argv, "--json"))
-      std::puts(edgeloc::jsonError("evaluate", e.what()).c_str());
     return p.fail(e.what());
   }
-  edgeloc::JsonStdout jout(json);
-  auto fail = [&](int code, const std::string& msg) {
-    std::cerr << "evaluate: " << msg << "\n";
-    if (json) jout.print(edgeloc::jsonError("evaluate", msg));
-    return code;
-  };
+  edgeloc::cli::JsonStdout jout(json);
+  p.setJsonStdout(&jout);
+  auto fail = [&](int code, const std::string& msg) { return p.error(code, msg); };
 
   try {
     Trajectory2 truth, odom, est;
@@ -272,9 +267,14 @@ int main(int argc, char** argv) {
       }
       std::cerr << "\n";
     }
+    // Invalid estimates are named by the file they came from (the estimate or odometry CSV
+    // beside a truth CSV; it named the truth CSV).
+    const std::string est_source = !bag_path.empty() ? bag_path
+                                   : odometry_only   ? odom_csv
+                                                     : est_csv;
     std::string invalid;
     if (!r.ok())
-      invalid = source + ": " + std::to_string(r.summary.invalid_estimates) +
+      invalid = est_source + ": " + std::to_string(r.summary.invalid_estimates) +
                 " invalid estimate(s) (non-finite values or a covariance that is not positive "
                 "definite; first: " +
                 r.summary.first_invalid + ")";

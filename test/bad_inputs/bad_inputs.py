@@ -596,6 +596,12 @@ def main():
                       check=json_key("invalid_estimates", lambda v: v == 1, "1")))
     cases.append(Case("ev_negative_variance", ev("--bag", J("res_neg.bag")),
                       ["positive definite"], json_mode=True))
+    cases.append(Case("ev_nan_orientation", ev("--bag", J("res_nan_q.bag")),
+                      ["res_nan_q.bag", "non-finite heading"], json_mode=True,
+                      check=json_key("invalid_estimates", lambda v: v == 1, "1")))
+    cases.append(Case("ev_nan_covariance", ev("--bag", J("res_nan_cov.bag")),
+                      ["res_nan_cov.bag", "non-finite covariance"], json_mode=True,
+                      check=json_key("invalid_estimates", lambda v: v == 1, "1")))
     cases.append(Case("ev_truncated_bag", ev("--bag", J("truncated.bag")),
                       ["truncated.bag", "rosbag reindex"], json_mode=True))
     cases.append(Case("ev_empty_bag", ev("--bag", J("empty.bag")), ["empty.bag"], json_mode=True))
@@ -608,6 +614,13 @@ def main():
     cases.append(Case("ev_csv_nan_truth", ev("--truth-csv", J("truth_nan.csv"), "--estimate-csv",
                                              J("est.csv")),
                       ["truth_nan.csv", "not finite"], json_mode=True))
+    with open(J("est_nan.csv"), "w") as f:
+        f.write("0.5,0.5,0,0\n1.5,nan,0,0\n")
+    # The invalid estimate is named by its own file (it was named by the truth CSV).
+    cases.append(Case("ev_csv_nan_estimate", ev("--truth-csv", J("est.csv"), "--estimate-csv",
+                                                J("est_nan.csv")),
+                      ["est_nan.csv: 1 invalid estimate", "non-finite position"], json_mode=True,
+                      check=json_key("invalid_estimates", lambda v: v == 1, "1")))
     with open(J("est_junk.csv"), "w") as f:
         f.write("t,x,y,theta\n0.5,0.5abc,0,0\n")
     cases.append(Case("ev_csv_trailing_junk", ev("--truth-csv", J("est.csv"), "--estimate-csv",
@@ -657,6 +670,36 @@ def main():
         cases.append(Case("cs_same_images_for_both",
                           cs(os.path.join(st, "left0[1-6].jpg"), os.path.join(st, "left0[1-6].jpg")),
                           ["same images were given for both cameras"], timeout=300))
+    # calib_benchmark on a copy of the data whose left03.jpg is warped (barrel): the board is
+    # found, the image is rejected as an outlier, and the "all 13 images" RMS misses its target.
+    # It exited 1 with --json printing the figures and no "error", and said nothing on stderr.
+    if os.path.isdir(st) and all(os.path.isdir(os.path.join(data, "calib", d))
+                                 for d in ("visp_circles", "visp_eye_in_hand", "visp_grid36")):
+        import cv2
+        import numpy as np
+        cbd = J("cb_data", "calib")
+        os.makedirs(os.path.join(cbd, "opencv_chessboard_stereo"))
+        for d in ("visp_circles", "visp_eye_in_hand", "visp_grid36"):
+            os.symlink(os.path.join(data, "calib", d), os.path.join(cbd, d))
+        for f in os.listdir(st):
+            dst = os.path.join(cbd, "opencv_chessboard_stereo", f)
+            if f != "left03.jpg":
+                os.symlink(os.path.join(st, f), dst)
+                continue
+            img = cv2.imread(os.path.join(st, f))
+            h, w = img.shape[:2]
+            ys, xs = np.indices((h, w), dtype=np.float32)
+            rad = min(w, h) / 2.0
+            dx, dy = (xs - w / 2.0) / rad, (ys - h / 2.0) / rad
+            g = 0.85 + 0.15 * np.sqrt(dx * dx + dy * dy)  # ImageMagick's Barrel "0 0 0.15"
+            cv2.imwrite(dst, cv2.remap(img, (w / 2.0 + dx * g * rad).astype(np.float32),
+                                       (h / 2.0 + dy * g * rad).astype(np.float32),
+                                       cv2.INTER_LINEAR))
+        cases.append(Case("cb_target_missed_json",
+                          [tool("calib_benchmark"), "--data", J("cb_data"), "--json", "--quiet"],
+                          ["calib_benchmark: 1 of", "targets missed", "all 13 images"], rc=1,
+                          json_mode=True, timeout=300,
+                          check=json_key("all_targets_met", lambda v: v is False, "false")))
     eih = os.path.join(data, "calib", "visp_eye_in_hand")
     if os.path.isdir(eih):
         with open(J("pose_nan.yaml"), "w") as f:
@@ -714,6 +757,73 @@ def main():
         cases.append(Case(f"cli_{t}_unknown_option", [tool(t), "--no-such-option"],
                           [f"{t}: unknown option '--no-such-option' (see {t} --help)"], rc=2,
                           check=quiet_stdout, timeout=60))
+
+    # --- --json on failure (issue 13): every tool with --json prints exactly one
+    # {"error": "<tool>: <message>"} on stdout, the message it printed on stderr, with exit 2 for
+    # bad arguments (an unknown option before --json: the parser stops before it sees --json)
+    # and 1 for a run that fails. A tool that gains --json needs a failing run here.
+    json_failures = {  # tool: (arguments of a run that fails, a word its message must hold)
+        "bench_integrity": (["--maps", J("no_such_maps")], "no_such_maps"),
+        "bench_localization": (["--map", J("no_such_map.yaml")], "no_such_map.yaml"),
+        "bench_perception": (["--pairs", "1", "--repeats", "1", "--yud", J("no_such_yud")],
+                             "no_such_yud"),
+        "calib_benchmark": (["--data", J("no_such_data")], "no_such_data"),
+        "calibrate_intrinsics": (["--images", J("no_such_image*.png"), "--out", J("ci_out")],
+                                 "no_such_image"),
+        "calibrate_stereo": (["--left", J("no_such_left*.png"), "--right",
+                              J("no_such_right*.png"), "--out", J("cs_out")], "no_such_left"),
+        "calibrate_wheel_eye": (["--intrinsics", J("no_such_intrinsics.yaml"), "--pan-tilt",
+                                 J("no_such_pan_tilt.yaml"), "--out", J("we_out")],
+                                "no_such_intrinsics.yaml"),
+        "edge_stereo_pair": (["--left", J("no_such_left.png"), "--right", J("no_such_right.png"),
+                              "--calib", calib], "no_such_left.png"),
+        "eval_perception": (["--world", world, "--calib", calib, "--bag", J("no_such.bag")],
+                            "no_such.bag"),
+        "evaluate": (["--bag", J("no_such.bag")], "no_such.bag"),
+        "localize_bag": (["--bag", J("no_such.bag"), "--out", J("no_such_out.bag")] + common,
+                         "no_such.bag"),
+        "vp_benchmark": (["--yud", J("no_such_yud")], "no_such_yud"),
+    }
+
+    def json_error_as_stderr(t, word):
+        def f(o, e, r):
+            msg = json.loads(o).get("error")
+            if not isinstance(msg, str) or not msg.startswith(t + ": "):
+                return f"JSON \"error\" {msg!r} does not start with '{t}: '"
+            if word not in msg:
+                return f"JSON \"error\" {msg!r} lacks {word!r}"
+            if msg not in e:
+                return f"JSON \"error\" {msg!r} is not the message printed on stderr"
+            return None
+        return f
+    # A York Urban ground truth whose image has no name: vp_benchmark aborted (YAML::InvalidNode
+    # thrown outside any try, exit 134).
+    os.makedirs(J("yud_no_name"), exist_ok=True)
+    with open(J("yud_no_name", "ground_truth.yaml"), "w") as f:
+        f.write("camera: {fx: 674.9, fy: 674.9, cx: 307.5, cy: 251.5}\n"
+                "images:\n  - {vp_dirs: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}\n")
+    cases.append(Case("vp_ground_truth_image_without_name",
+                      [tool("vp_benchmark"), "--yud", J("yud_no_name"), "--json"],
+                      ["yud_no_name/ground_truth.yaml", "name"], rc=1, json_mode=True))
+    json_tools = []  # the tools whose --help offers --json
+    for src in sorted(os.listdir(os.path.join(S, "src", "tools"))):
+        if src.endswith(".cpp"):
+            h = subprocess.run([tool(src[:-4]), "--help"], stdout=subprocess.PIPE,
+                               stderr=subprocess.DEVNULL, timeout=60)
+            if "--json" in h.stdout.decode(errors="replace"):
+                json_tools.append(src[:-4])
+    for t in json_tools:
+        cases.append(Case(f"cli_{t}_unknown_option_json", [tool(t), "--no-such-option", "--json"],
+                          [f"{t}: unknown option '--no-such-option' (see {t} --help)"], rc=2,
+                          json_mode=True, timeout=60,
+                          check=json_error_as_stderr(t, "unknown option '--no-such-option'")))
+        if t not in json_failures:
+            cases.append(Case(f"cli_{t}_failure_json", ["/bin/false"], [f"a failing run of {t}"],
+                              rc=0))  # fails: the suite lacks a failing run of this tool
+            continue
+        args, word = json_failures[t]
+        cases.append(Case(f"cli_{t}_failure_json", [tool(t)] + args + ["--json"], [word], rc=1,
+                          json_mode=True, timeout=120, check=json_error_as_stderr(t, word)))
 
     if a.only:
         cases = [c for c in cases if a.only in c.name]
