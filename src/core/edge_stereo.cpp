@@ -12,6 +12,7 @@ void EdgeStereoOptions::validate() const {
   edges.validate();
   heading.validate();
   stereo.validate();
+  walls.validate();
   if (!(min_image_stddev >= 0))
     throw std::invalid_argument("EdgeStereoOptions.min_image_stddev: must be >= 0 [grey levels]");
 }
@@ -158,11 +159,15 @@ EdgeStereoResult EdgeStereoProcessor::process(const cv::Mat& left, const cv::Mat
   r.view = stereoViewCone(m, T, options_.stereo);
   mergeEdgePieces(&r.matches, &r.floor_points, options_.stereo);
   const double t4 = cpu_ms();
+  if (r.heading.supporting_lines > 0)
+    r.walls = extractWallSegments(r.left_groups, rs, m, T, options_.walls, &r.wall_stats);
+  const double t5 = cpu_ms();
   r.times.edges_left = t1 - t0;
   r.times.edges_right = t2 - t1;
   r.times.vanishing = t3 - t2;
   r.times.matching = t4 - t3;
-  r.times.total = t4 - t0;
+  r.times.walls = t5 - t4;
+  r.times.total = t5 - t0;
   r.times.total_wall =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
   return r;

@@ -153,6 +153,15 @@ MatureMap MapFuser::mature() const {
       v.yaw = wrapAngle(v.yaw + T.theta);
       out.views.push_back(v);
     }
+    for (WallSegment w : maps_[i].map.walls) {
+      w.a = T * w.a;
+      w.b = T * w.b;
+      w.normal = R * w.normal;
+      w.cov = R * w.cov * R.transpose() + Eigen::Matrix2d::Identity() * extra * extra;
+      w.sigma_normal = std::sqrt(w.sigma_normal * w.sigma_normal + extra * extra);
+      w.sigma_along = std::sqrt(w.sigma_along * w.sigma_along + extra * extra);
+      out.walls.push_back(w);
+    }
   }
   std::vector<FloorPoint> fused = fusePointSets(sets, opt_);
   const unsigned need = std::min<unsigned>(opt_.min_observations, out.maps_merged);

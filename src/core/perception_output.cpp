@@ -37,6 +37,7 @@ LocalMap toLocalMap(const EdgeStereoResult& r, double stamp) {
     m.points.push_back(p);
   }
   if (r.view.valid()) m.views.push_back(r.view);
+  m.walls = r.walls;
   return m;
 }
 

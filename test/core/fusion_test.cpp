@@ -149,3 +149,27 @@ TEST(Fusion, NonFiniteOdometryIsRefusedAndTheFusionStaysFinite) {
   for (const auto& p : m.points) EXPECT_TRUE(p.p.allFinite() && p.cov.allFinite());
   EXPECT_TRUE(std::isfinite(m.distance_travelled));
 }
+
+// Wall segments (issue 17, part 1) are carried into the newest frame, not fused.
+TEST(MapFuser, WallSegmentsAreMovedIntoTheNewestFrame) {
+  MapFuser f;
+  LocalMap m1;
+  m1.stamp = 1.0;
+  WallSegment w;
+  w.a = Eigen::Vector2d(2.0, -1.0);
+  w.b = Eigen::Vector2d(3.0, -1.0);
+  w.normal = Eigen::Vector2d(0.0, -1.0);
+  m1.walls.push_back(w);
+  f.addLocalMap(m1, Pose2(0, 0, 0));
+  LocalMap m2 = m1;
+  m2.stamp = 2.0;
+  f.addLocalMap(m2, Pose2(0.2, 0.0, kPi / 2));  // moved 0.2 m along x, turned left
+  const MatureMap mm = f.mature();
+  ASSERT_EQ(mm.walls.size(), 2u);
+  // The first map's wall, seen from the newest base: (2 - 0.2, -1) rotated by -90 deg.
+  EXPECT_NEAR((mm.walls[0].a - Eigen::Vector2d(-1.0, -1.8)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((mm.walls[0].normal - Eigen::Vector2d(-1.0, 0.0)).norm(), 0.0, 1e-9);
+  EXPECT_GT(mm.walls[0].sigma_normal, w.sigma_normal);    // odometry noise over 0.2 m
+  EXPECT_NEAR((mm.walls[1].a - w.a).norm(), 0.0, 1e-12);  // the newest map's own
+  EXPECT_TRUE(mm.points.empty());
+}

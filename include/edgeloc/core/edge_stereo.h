@@ -16,6 +16,7 @@
 #include "edgeloc/core/local_map.h"
 #include "edgeloc/core/stereo_edges.h"
 #include "edgeloc/core/vanishing.h"
+#include "edgeloc/core/wall_segments.h"
 
 namespace edgeloc {
 
@@ -23,6 +24,8 @@ struct EdgeStereoOptions {
   EdgeOptions edges;
   HeadingOptions heading;
   StereoMatchOptions stereo;
+  /// Floor-wall junctions put on the floor (issue 17, part 1); carried in the local map only.
+  WallSegmentOptions walls;
   /// Images whose grey-level standard deviation is below this are rejected as blank (lens cap,
   /// all black, saturated) [grey levels], >= 0.
   double min_image_stddev = 2.0;
@@ -45,6 +48,7 @@ const char* toString(EdgeStereoStatus s);
 /// independent of other load on the machine); total_wall is the wall-clock time of process().
 struct EdgeStereoTimes {
   double edges_left = 0, edges_right = 0, vanishing = 0, matching = 0, total = 0;
+  double walls = 0;  ///< wall segments (issue 17), included in total
   double total_wall = 0;
 };
 
@@ -65,6 +69,10 @@ struct EdgeStereoResult {
   /// Where this pair could see vertical edges (stereo field of view between the matcher's depth
   /// limits), on the floor in base_link; not valid when the input was refused.
   ViewCone view;
+  /// Floor-wall junctions on the floor in base_link (wall_segments.h); empty without along /
+  /// across groups (no Manhattan frame found in the left image).
+  std::vector<WallSegment> walls;
+  WallSegmentStats wall_stats;  ///< what each rule did to this pair's candidates
   EdgeStereoTimes times;
 };
 

@@ -38,10 +38,37 @@ struct ViewCone {
                 double depth_margin = 0.0) const;
 };
 
+/// A wall seen where it meets the floor (issue 17): a floor-wall junction line of the left image
+/// (baseboard bottom) put on the floor plane z = 0 of base_link through the camera's pose, from
+/// the camera's height and tilt alone (wall_segments.h). Not used by the localizer yet.
+struct WallSegment {
+  Eigen::Vector2d a = Eigen::Vector2d::Zero();  ///< floor end point [m] in base_link
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();  ///< the other end [m]
+  /// Unit normal of the line on the floor, pointing away from the camera (into the wall).
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
+  double sigma_normal = 0.01;  ///< std of the line's position along `normal` at its middle [m]
+  double sigma_along = 0.1;    ///< std of each end point along the line [m]
+  /// Covariance of the middle point [m^2]: sigma_normal^2 n n^T + sigma_along^2 t t^T.
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-4;
+  float length_px = 0.0f;    ///< segment length in the left image [px]
+  float contrast = 0.0f;     ///< mean grey step across the line [0..255]
+  int8_t contrast_sign = 0;  ///< Segment::contrast_sign of the left segment
+  uint8_t group = 0;         ///< LineGroup of the left segment: 1 along, 2 across
+  /// True when the right image confirmed the floor depth (an oblique line, see
+  /// WallSegmentOptions::stereo_min_angle); false when the line was too close to horizontal.
+  bool stereo_checked = false;
+  float disparity_residual_px = 0.0f;  ///< measured - floor-predicted disparity when checked [px]
+  uint32_t observations = 1;           ///< local maps in which it was seen
+  Eigen::Vector2d midpoint() const { return 0.5 * (a + b); }
+  double length() const { return (b - a).norm(); }  ///< [m]
+};
+
 struct LocalMap {
   double stamp = 0.0;  ///< image time [s]
   std::vector<FloorPoint> points;
   std::vector<ViewCone> views;  ///< the pair's view (one; empty when unknown)
+  /// Floor-wall junctions seen by the pair (issue 17, part 1): carried, not yet used.
+  std::vector<WallSegment> walls;
 };
 
 struct HeadingObs {
@@ -61,6 +88,9 @@ struct MatureMap {
   double distance_travelled = 0.0;  ///< [m]
   HeadingObs heading;               ///< closest valid heading to `stamp` (valid = false if none)
   std::vector<ViewCone> views;      ///< views of the fused local maps, in base_link at `stamp`
+  /// Wall segments of the fused local maps moved into base_link at `stamp`, each kept as it was
+  /// seen (not merged or filtered across maps yet; issue 17).
+  std::vector<WallSegment> walls;
 };
 
 }  // namespace edgeloc
