@@ -238,4 +238,104 @@ double PerceptionScore::recallInRange(double lo, double hi) const {
   return n ? double(m) / n : std::numeric_limits<double>::quiet_NaN();
 }
 
+void WallEvalOptions::validate() const {
+  auto bad = [](const std::string& f, const std::string& why) {
+    throw std::invalid_argument("WallEvalOptions." + f + ": " + why);
+  };
+  if (!(gate > 0) || !std::isfinite(gate)) bad("gate", "must be > 0 [m]");
+  if (!(search_gate >= gate) || !std::isfinite(search_gate))
+    bad("search_gate", "must be >= gate [m]");
+  if (!(max_angle > 0) || !(max_angle < kPi / 2)) bad("max_angle", "must be in (0, pi/2) [rad]");
+  if (!(min_overlap >= 0) || !std::isfinite(min_overlap)) bad("min_overlap", "must be >= 0 [m]");
+  if (!(band_min >= 0) || !std::isfinite(band_min)) bad("band_min", "must be >= 0 [m]");
+  if (!(band_max > band_min) || !std::isfinite(band_max)) bad("band_max", "must be > band_min [m]");
+}
+
+WallFrameResult evaluateWallFrame(const PerceptionTruth& truth, const PerceptionView& view,
+                                  const std::vector<WallSegment>& walls, const WallEvalOptions& o) {
+  o.validate();
+  checkView(view);
+  WallFrameResult r;
+  r.stamp = view.stamp;
+  r.segments = int(walls.size());
+  const Eigen::Vector2d c2 =
+      (view.map_to_base.toIsometry() * view.base_to_left_optical).translation().head<2>();
+  const double cos_max = std::cos(o.max_angle);
+  for (int k = 0; k < r.segments; ++k) {
+    const Eigen::Vector2d a = view.map_to_base * walls[k].a, b = view.map_to_base * walls[k].b;
+    r.segments_map.emplace_back(a, b);
+    const Eigen::Vector2d mid = 0.5 * (a + b);
+    WallSegmentMatch m;
+    m.segment = k;
+    m.range = (mid - c2).norm();
+    const Eigen::Vector2d sd =
+        (b - a).norm() > 0 ? Eigen::Vector2d((b - a).normalized()) : Eigen::Vector2d::UnitX();
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < truth.map.walls.size(); ++i) {
+      const MapWall& w = truth.map.walls[i];
+      const double len = (w.b - w.a).norm();
+      if (len <= 0) continue;
+      const Eigen::Vector2d t = (w.b - w.a) / len;
+      if (std::abs(t.dot(sd)) < cos_max) continue;
+      const double sa = t.dot(a - w.a), sb = t.dot(b - w.a);
+      const double overlap = std::min(len, std::max(sa, sb)) - std::max(0.0, std::min(sa, sb));
+      if (!(overlap > o.min_overlap)) continue;
+      Eigen::Vector2d n(-t.y(), t.x());
+      if (n.dot(w.a - c2) < 0) n = -n;  // away from the camera
+      const double e = n.dot(mid - w.a);
+      if (std::abs(e) > o.search_gate || std::abs(e) >= std::abs(best)) continue;
+      best = e;
+      m.wall = int(i);
+      m.error = e;
+      m.overlap = overlap;
+    }
+    m.correct = m.wall >= 0 && std::abs(m.error) <= o.gate;
+    r.correct += m.correct;
+    r.matches.push_back(m);
+  }
+  return r;
+}
+
+WallScore::WallScore(const WallEvalOptions& options) : o_(options) { o_.validate(); }
+
+void WallScore::add(const WallFrameResult& f) {
+  ++frames_;
+  all_.insert(all_.end(), f.matches.begin(), f.matches.end());
+}
+
+long WallScore::correct() const {
+  return long(
+      std::count_if(all_.begin(), all_.end(), [](const WallSegmentMatch& m) { return m.correct; }));
+}
+
+double WallScore::precision() const {
+  return all_.empty() ? std::numeric_limits<double>::quiet_NaN() : double(correct()) / all_.size();
+}
+
+double WallScore::precisionInRange(double lo, double hi, long* count) const {
+  long n = 0, c = 0;
+  for (const auto& m : all_)
+    if (m.range >= lo && m.range <= hi) {
+      ++n;
+      c += m.correct;
+    }
+  if (count) *count = n;
+  return n ? double(c) / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+double WallScore::medianAbsErrorInRange(double lo, double hi, long* count) const {
+  std::vector<double> v;
+  for (const auto& m : all_)
+    if (m.wall >= 0 && m.range >= lo && m.range <= hi) v.push_back(std::abs(m.error));
+  if (count) *count = long(v.size());
+  return median(v);
+}
+
+double WallScore::medianErrorInRange(double lo, double hi) const {
+  std::vector<double> v;
+  for (const auto& m : all_)
+    if (m.wall >= 0 && m.range >= lo && m.range <= hi) v.push_back(m.error);
+  return median(v);
+}
+
 }  // namespace edgeloc

@@ -12,6 +12,18 @@
 // core; wall-clock on a shared machine measures its load), medians over the pairs of the fastest of
 // --repeats runs (default 3) per pair, single-threaded OpenCV by default (--threads 1); the
 // wall-clock median of the whole step is reported too (edge_stereo_wall_ms_median).
+//
+// Wall segments (issue 17, part 1), on a simulated bag instead:
+//   rosrun edgeloc bench_perception --bag BAG --world maps/<site>/world.yaml [--json]
+//        [--calib DIR] [--params DIR] [--every N] [--max-frames N] [--wall-* options]
+// runs the EdgeStereo step with the shipped parameters (launch/params/edge_stereo.yaml) on the
+// bag's stereo pairs, the camera pose from head.yaml and /ptu/state, and scores its wall segments
+// against the world's true wall faces with the true pose (/ground_truth/pose):
+// core/perception_eval.h WallScore.
+#include <geometry_msgs/PoseStamped.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/JointState.h>
 #include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <chrono>
@@ -20,6 +32,8 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <limits>
+#include <map>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -30,7 +44,15 @@
 #include "edgeloc/core/edge_stereo.h"
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/core/head.h"
+#include "edgeloc/core/perception_eval.h"
+#include "edgeloc/core/pose_check.h"
 #include "edgeloc/core/synthetic_corridor.h"
+#include "edgeloc/core/world.h"
+#include "edgeloc/ros/bag_reader.h"
+#include "edgeloc/ros/conversions.h"
+#include "edgeloc/ros/image_input.h"
+#include "edgeloc/ros/options.h"
+#include "edgeloc/ros/param_reader.h"
 #include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
@@ -67,7 +89,266 @@ const char* const kUsage =
     "truth (edges on both images, vanishing point, matching + triangulation), checks their\n"
     "accuracy, runs OpenCV StereoSGBM on the same pairs, and times edges and vanishing\n"
     "points on the York Urban images (default $EDGELOC_DATA_DIR/yud_train, else "
-    "../shared/data/yud_train). --no-subpixel: canny segments stay on Canny's pixels.\n";
+    "../shared/data/yud_train). --no-subpixel: canny segments stay on Canny's pixels.\n"
+    "Wall segments (issue 17) on a simulated bag instead of the synthetic pairs:\n"
+    "  --bag BAG --world maps/<site>/world.yaml   score the bag's wall segments against the\n"
+    "                    world's true wall faces (precision, error along the normal)\n"
+    "  --calib DIR       head.yaml [<package>/calib/b21]\n"
+    "  --params DIR      edge_stereo.yaml [<package>/launch/params]\n"
+    "  --every N         every N-th stereo pair [1]; --max-frames N  at most N pairs\n"
+    "  --wall-gate M     correct within M of a face along its normal [0.05]\n"
+    "  --wall-min-length M, --wall-max-range M, --wall-behind-max M (0: rule off),\n"
+    "  --wall-stereo-tolerance PX, --wall-no-stereo (no line is checked),\n"
+    "  --wall-require-stereo, --wall-min-contrast G   the WallSegmentOptions\n";
+
+// Linear interpolation of the pan and tilt joints (as eval_perception).
+struct JointTrack {
+  std::vector<double> t, pan, tilt;
+  bool at(double s, double* p, double* q) const {
+    if (t.empty() || s < t.front() - 1e-6 || s > t.back() + 1e-6) return false;
+    const size_t k = std::lower_bound(t.begin(), t.end(), s) - t.begin();
+    if (k == 0 || t[k] == s) {
+      *p = pan[k];
+      *q = tilt[k];
+      return true;
+    }
+    if (t[k] - t[k - 1] > 0.5) return false;
+    const double w = (s - t[k - 1]) / (t[k] - t[k - 1]);
+    *p = pan[k - 1] + w * (pan[k] - pan[k - 1]);
+    *q = tilt[k - 1] + w * (tilt[k] - tilt[k - 1]);
+    return true;
+  }
+};
+
+std::string jnum(double v, int prec = 4) {
+  if (!std::isfinite(v)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", prec, v);
+  return b;
+}
+
+struct BagArgs {
+  std::string bag, world, calib, params;
+  int every = 1, max_frames = 1000000;
+  bool json = false, wall_no_stereo = false;
+  WallEvalOptions eval;
+};
+
+// The wall-segment benchmark on one simulated bag.
+int runBag(const char* argv0, BagArgs a, EdgeStereoOptions overrides,
+           const edgeloc::cli::Parser& given, edgeloc::cli::JsonStdout* jout) {
+  const std::string pkg = packageDir(argv0);
+  if (a.calib.empty()) a.calib = pkg + "/calib/b21";
+  if (a.params.empty()) a.params = pkg + "/launch/params";
+  ParamReader pe(a.params + "/edge_stereo.yaml", "edge_stereo");
+  EdgeStereoOptions opt = loadEdgeStereoOptions(pe);
+  allowRosKeys(pe);
+  for (const auto& k : pe.finish())
+    std::fprintf(stderr, "bench_perception: warning: unknown parameter %s/%s ignored\n",
+                 pe.where().c_str(), k.c_str());
+  opt.edges.detector = overrides.edges.detector;
+  opt.edges.subpixel = overrides.edges.subpixel;
+  const WallSegmentOptions& w = overrides.walls;
+  if (given.given("--wall-min-length")) opt.walls.min_length = w.min_length;
+  if (given.given("--wall-max-range")) opt.walls.max_range = w.max_range;
+  if (given.given("--wall-behind-max")) opt.walls.behind_max = w.behind_max;
+  if (given.given("--wall-stereo-tolerance")) opt.walls.stereo_tolerance_px = w.stereo_tolerance_px;
+  if (given.given("--wall-min-contrast")) opt.walls.min_contrast = w.min_contrast;
+  if (given.given("--wall-require-stereo")) opt.walls.require_stereo = true;
+  if (a.wall_no_stereo) opt.walls.stereo_min_angle = kPi / 2;
+  opt.validate();
+  const EdgeStereoProcessor proc(opt);
+  const World world = loadWorldYaml(a.world);
+  const PerceptionTruth truth = perceptionTruthFromWorld(world, false);
+  const HeadGeometry head = loadHeadYaml(a.calib + "/head.yaml");
+
+  BagReader bag(a.bag);
+  PoseChecker truth_poses(PoseCheckOptions{});
+  JointTrack joints;
+  long n_truth = 0;
+  bag.forEach({"/ground_truth/pose", "/ptu/state"}, [&](const rosbag::MessageInstance& m) {
+    if (m.getTopic() == "/ground_truth/pose") {
+      if (auto ps = bag.as<geometry_msgs::PoseStamped>(m)) {
+        truth_poses.addTruth(ps->header.stamp.toSec(), ros_conv::pose2FromPose(ps->pose));
+        ++n_truth;
+      }
+      return;
+    }
+    auto js = bag.as<sensor_msgs::JointState>(m);
+    if (!js) return;
+    double pan = 0, tilt = 0;
+    for (size_t i = 0; i < js->name.size() && i < js->position.size(); ++i) {
+      if (js->name[i] == "ptu_pan") pan = js->position[i];
+      if (js->name[i] == "ptu_tilt") tilt = js->position[i];
+    }
+    const double t = js->header.stamp.toSec();
+    if (!std::isfinite(pan) || !std::isfinite(tilt) || (!joints.t.empty() && t <= joints.t.back()))
+      return;
+    joints.t.push_back(t);
+    joints.pan.push_back(pan);
+    joints.tilt.push_back(tilt);
+  });
+  if (n_truth == 0 || joints.t.empty())
+    throw std::runtime_error(a.bag + ": needs /ground_truth/pose and /ptu/state (a simulated bag)");
+
+  struct Pending {
+    sensor_msgs::ImageConstPtr l, r;
+    sensor_msgs::CameraInfoConstPtr lc, rc;
+  };
+  std::map<double, Pending> pending;
+  WallScore score(a.eval);
+  WallSegmentStats stats;
+  std::vector<double> t_walls, per_frame;
+  long pairs_seen = 0, processed = 0, skipped = 0, no_groups = 0;
+  const std::string li = "/stereo/left/image_raw", lci = "/stereo/left/camera_info",
+                    ri = "/stereo/right/image_raw", rci = "/stereo/right/camera_info";
+  auto run = [&](const Pending& q) {
+    if (processed >= a.max_frames || pairs_seen++ % a.every != 0) return;
+    StereoInput si;
+    const std::string err = prepareStereoInput(q.l, q.lc, q.r, q.rc, &si);
+    if (!err.empty() || ros_conv::fromMsg(*q.lc).hasDistortion()) {
+      ++skipped;
+      return;
+    }
+    const double t = q.l->header.stamp.toSec();
+    PerceptionView v;
+    v.stamp = t;
+    v.left = ros_conv::fromMsg(*q.lc);
+    v.baseline = head.baseline;
+    double pan = 0, tilt = 0;
+    if (!truth_poses.truthAt(t, &v.map_to_base) || !joints.at(t, &pan, &tilt)) {
+      ++skipped;
+      return;
+    }
+    v.base_to_left_optical = head.baseToLeftOptical(pan, tilt);
+    const EdgeStereoResult r = proc.process(si.left, si.right, si.stereo, v.base_to_left_optical);
+    if (!r.ok()) {
+      ++skipped;
+      return;
+    }
+    ++processed;
+    if (r.heading.supporting_lines == 0) ++no_groups;
+    stats += r.wall_stats;
+    t_walls.push_back(r.times.walls);
+    per_frame.push_back(double(r.walls.size()));
+    const WallFrameResult f = evaluateWallFrame(truth, v, r.walls, a.eval);
+    if (std::getenv("EDGELOC_BENCH_DEBUG"))
+      for (const auto& mt : f.matches) {
+        const WallSegment& ws = r.walls[mt.segment];
+        std::fprintf(stderr,
+                     "wall t %.3f group %d checked %d range %.2f face %d error %+.3f base (%.2f, "
+                     "%.2f)-(%.2f, %.2f) length_px %.0f contrast %.0f residual %+.2f\n",
+                     t, ws.group, int(ws.stereo_checked), mt.range, mt.wall, mt.error, ws.a.x(),
+                     ws.a.y(), ws.b.x(), ws.b.y(), ws.length_px, ws.contrast,
+                     ws.disparity_residual_px);
+      }
+    score.add(f);
+  };
+  bag.forEach({li, lci, ri, rci}, [&](const rosbag::MessageInstance& m) {
+    const std::string& topic = m.getTopic();
+    double stamp = 0;
+    Pending* q = nullptr;
+    if (topic == li || topic == ri) {
+      auto im = bag.as<sensor_msgs::Image>(m);
+      if (!im) return;
+      stamp = im->header.stamp.toSec();
+      q = &pending[stamp];
+      (topic == li ? q->l : q->r) = im;
+    } else {
+      auto ci = bag.as<sensor_msgs::CameraInfo>(m);
+      if (!ci) return;
+      stamp = ci->header.stamp.toSec();
+      q = &pending[stamp];
+      (topic == lci ? q->lc : q->rc) = ci;
+    }
+    if (q->l && q->r && q->lc && q->rc) {
+      run(*q);
+      pending.erase(stamp);
+    }
+    while (pending.size() > 20) pending.erase(pending.begin());
+  });
+  if (processed == 0) throw std::runtime_error(a.bag + ": no stereo pair could be scored");
+
+  const double inf = std::numeric_limits<double>::infinity();
+  long n_all = 0, n14 = 0, n2 = 0, e14 = 0, e2 = 0;
+  const double prec = score.precisionInRange(0, inf, &n_all);
+  const double prec14 = score.precisionInRange(1, 4, &n14);
+  const double prec2 = score.precisionInRange(a.eval.band_min, a.eval.band_max, &n2);
+  const double err14 = score.medianAbsErrorInRange(1, 4, &e14);
+  const double err2 = score.medianAbsErrorInRange(a.eval.band_min, a.eval.band_max, &e2);
+  const double serr14 = score.medianErrorInRange(1, 4);
+  const double serr2 = score.medianErrorInRange(a.eval.band_min, a.eval.band_max);
+  const double bands[4][2] = {{1, 2}, {2, 3}, {3, 4}, {0, inf}};
+  if (a.json) {
+    std::string j = "{\"bag\": " + jsonString(a.bag) + ", \"world\": " + jsonString(world.name) +
+                    ", \"wall_frames\": " + std::to_string(processed) +
+                    ", \"wall_frames_skipped\": " + std::to_string(skipped) +
+                    ", \"wall_frames_without_groups\": " + std::to_string(no_groups) +
+                    ", \"wall_segments\": " + std::to_string(n_all) +
+                    ", \"wall_segments_per_frame\": " + jnum(double(n_all) / processed, 3) +
+                    ", \"wall_precision\": " + jnum(prec) +
+                    ", \"wall_precision_1_4m\": " + jnum(prec14) +
+                    ", \"wall_segments_1_4m\": " + std::to_string(n14) +
+                    ", \"wall_precision_2m\": " + jnum(prec2) +
+                    ", \"wall_segments_2m\": " + std::to_string(n2) +
+                    ", \"wall_err_median_1_4m_m\": " + jnum(err14, 5) +
+                    ", \"wall_signed_err_median_1_4m_m\": " + jnum(serr14, 5) +
+                    ", \"wall_with_face_1_4m\": " + std::to_string(e14) +
+                    ", \"wall_err_median_2m_m\": " + jnum(err2, 5) +
+                    ", \"wall_signed_err_median_2m_m\": " + jnum(serr2, 5) +
+                    ", \"wall_with_face_2m\": " + std::to_string(e2);
+    const char* names[3] = {"1_2m", "2_3m", "3_4m"};
+    for (int b = 0; b < 3; ++b) {
+      long n = 0;
+      const double pr = score.precisionInRange(bands[b][0], bands[b][1], &n);
+      j += std::string(", \"wall_precision_") + names[b] + "\": " + jnum(pr) +
+           ", \"wall_err_median_" + names[b] +
+           "_m\": " + jnum(score.medianAbsErrorInRange(bands[b][0], bands[b][1]), 5) +
+           ", \"wall_segments_" + names[b] + "\": " + std::to_string(n);
+    }
+    j += ", \"wall_candidates\": " + std::to_string(stats.candidates) +
+         ", \"wall_refused_weak\": " + std::to_string(stats.weak) +
+         ", \"wall_refused_horizon\": " + std::to_string(stats.horizon) +
+         ", \"wall_refused_range\": " + std::to_string(stats.range) +
+         ", \"wall_refused_length\": " + std::to_string(stats.length) +
+         ", \"wall_refused_stereo\": " + std::to_string(stats.stereo) +
+         ", \"wall_refused_unchecked\": " + std::to_string(stats.unchecked) +
+         ", \"wall_refused_behind\": " + std::to_string(stats.behind) +
+         ", \"wall_accepted\": " + std::to_string(stats.accepted) +
+         ", \"wall_accepted_stereo_checked\": " + std::to_string(stats.accepted_checked) +
+         ", \"wall_ms_median\": " + jnum(median(t_walls), 3) +
+         ", \"wall_ms_p90\": " + jnum(percentile(t_walls, 0.9), 3) + "}";
+    jout->print(j);
+  } else {
+    std::printf("wall segments of %s (%s): %ld pairs scored (%ld skipped, %ld without groups)\n",
+                a.bag.c_str(), world.name.c_str(), processed, skipped, no_groups);
+    std::printf(
+        "  candidates %d: refused weak %d, horizon %d, range %d, length %d, stereo %d, "
+        "unchecked %d, behind %d; accepted %d (%d stereo-checked)\n",
+        stats.candidates, stats.weak, stats.horizon, stats.range, stats.length, stats.stereo,
+        stats.unchecked, stats.behind, stats.accepted, stats.accepted_checked);
+    std::printf("  %ld segments (%.2f per pair), precision %.1f %% (within %.0f cm of a face)\n",
+                n_all, double(n_all) / processed, 100 * prec, 100 * a.eval.gate);
+    for (int b = 0; b < 3; ++b) {
+      long n = 0;
+      const double pr = score.precisionInRange(bands[b][0], bands[b][1], &n);
+      std::printf("  %.0f-%.0f m: %ld segments, precision %.1f %%, median |error| %.2f cm\n",
+                  bands[b][0], bands[b][1], n, 100 * pr,
+                  100 * score.medianAbsErrorInRange(bands[b][0], bands[b][1]));
+    }
+    std::printf(
+        "  1-4 m: precision %.1f %% of %ld, median |error| %.2f cm (signed %+.2f cm) over %ld "
+        "with a face within %.0f cm\n",
+        100 * prec14, n14, 100 * err14, 100 * serr14, e14, 100 * a.eval.search_gate);
+    std::printf(
+        "  %.2f-%.2f m: precision %.1f %% of %ld, median |error| %.2f cm (signed %+.2f cm) over "
+        "%ld\n",
+        a.eval.band_min, a.eval.band_max, 100 * prec2, n2, 100 * err2, 100 * serr2, e2);
+    std::printf("  wall step %.3f ms CPU median (p90 %.3f)\n", median(t_walls),
+                percentile(t_walls, 0.9));
+  }
+  return 0;
+}
 
 }  // namespace
 
@@ -79,6 +360,7 @@ int main(int argc, char** argv) {
   std::string yud_dir =
       std::string(data_env && *data_env ? data_env : "../shared/data") + "/yud_train";
   EdgeStereoOptions opt;
+  BagArgs bag;
   edgeloc::cli::Parser p("bench_perception", kUsage);
   p.json(&json)
       .count("--pairs", &pairs, 1, 1e6)
@@ -88,12 +370,41 @@ int main(int argc, char** argv) {
              [&](const std::string& v) { opt.edges.detector = lineDetectorFromString(v); })
       .value("--yud", &yud_dir)
       .flag("--no-yud", &yud, false)
-      .flag("--no-subpixel", &opt.edges.subpixel, false);
+      .flag("--no-subpixel", &opt.edges.subpixel, false)
+      .value("--bag", &bag.bag)
+      .value("--world", &bag.world)
+      .value("--calib", &bag.calib)
+      .value("--params", &bag.params)
+      .count("--every", &bag.every, 1, 1e6)
+      .count("--max-frames", &bag.max_frames, 1, 1e9)
+      .number("--wall-gate", &bag.eval.gate)
+      .number("--wall-min-length", &opt.walls.min_length)
+      .number("--wall-max-range", &opt.walls.max_range)
+      .number("--wall-behind-max", &opt.walls.behind_max)
+      .number("--wall-stereo-tolerance", &opt.walls.stereo_tolerance_px)
+      .number("--wall-min-contrast", &opt.walls.min_contrast)
+      .flag("--wall-require-stereo", &opt.walls.require_stereo)
+      .flag("--wall-no-stereo", &bag.wall_no_stereo);
   try {
     if (!p.parse(argc, argv)) return 0;
     opt.validate();
+    if (bag.bag.empty() != bag.world.empty())
+      throw std::invalid_argument("--bag and --world go together");
+    bag.eval.validate();
   } catch (const std::exception& e) {
     return p.fail(e.what());
+  }
+  if (!bag.bag.empty()) {
+    bag.json = json;
+    // Loggers (the parameter loader's configuration line) write to stdout: --json keeps it for
+    // the one object.
+    edgeloc::cli::JsonStdout jout(p.jsonRequested());
+    p.setJsonStdout(&jout);
+    try {
+      return runBag(argv[0], bag, opt, p, &jout);
+    } catch (const std::exception& e) {
+      return p.error(edgeloc::cli::kExitFailed, e.what());
+    }
   }
   cv::setNumThreads(threads);
   const bool debug = std::getenv("EDGELOC_BENCH_DEBUG") != nullptr;

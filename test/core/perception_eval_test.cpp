@@ -338,3 +338,70 @@ TEST(PerceptionEval, TruthFromWorldUsesUnperturbedEdgesAndUnmappedAsOptional) {
   EXPECT_EQ(t.optional_edges.size(), 4u);
   EXPECT_TRUE(perceptionTruthFromWorld(w, false).optional_edges.empty());
 }
+
+// Wall segments (issue 17) against the true wall faces.
+TEST(PerceptionEval, WallSegmentsAreScoredAlongTheFaceNormal) {
+  // A wall face at y = -1 from x = 0 to 6, and an end wall at x = 6; the robot at (1, 0.2)
+  // looking along +x.
+  const PerceptionTruth truth =
+      truthOf({}, {MapWall{Eigen::Vector2d(0, -1), Eigen::Vector2d(6, -1)},
+                   MapWall{Eigen::Vector2d(6, -1), Eigen::Vector2d(6, 1)}});
+  const PerceptionView v = view(Pose2(1.0, 0.2, 0.0));
+  auto seg = [](Eigen::Vector2d a, Eigen::Vector2d b) {  // map -> base_link at (1, 0.2)
+    WallSegment w;
+    w.a = a - Eigen::Vector2d(1.0, 0.2);
+    w.b = b - Eigen::Vector2d(1.0, 0.2);
+    return w;
+  };
+  const std::vector<WallSegment> walls = {
+      seg({2.0, -0.99}, {3.0, -0.99}),  // 1 cm in front of the face: correct, error -0.01
+      seg({2.0, -1.10}, {3.0, -1.10}),  // 10 cm behind: not correct, error +0.10
+      seg({5.98, -0.5}, {5.98, 0.5}),   // the end wall, 2 cm in front
+      seg({2.0, -0.5}, {2.0, 0.5}),     // across the corridor, no face there: 4 m from x = 6
+      seg({7.0, -1.0}, {8.0, -1.0}),    // on the face's line, beyond its end: no overlap
+  };
+  WallEvalOptions o;
+  const WallFrameResult f = evaluateWallFrame(truth, v, walls, o);
+  ASSERT_EQ(f.matches.size(), 5u);
+  EXPECT_EQ(f.segments, 5);
+  EXPECT_EQ(f.correct, 2);
+  EXPECT_TRUE(f.matches[0].correct);
+  EXPECT_EQ(f.matches[0].wall, 0);
+  EXPECT_NEAR(f.matches[0].error, -0.01, 1e-9);
+  EXPECT_NEAR(f.matches[0].overlap, 1.0, 1e-9);
+  EXPECT_FALSE(f.matches[1].correct);
+  EXPECT_NEAR(f.matches[1].error, 0.10, 1e-9);
+  EXPECT_TRUE(f.matches[2].correct);
+  EXPECT_EQ(f.matches[2].wall, 1);
+  EXPECT_NEAR(f.matches[2].error, -0.02, 1e-9);
+  EXPECT_EQ(f.matches[3].wall, -1);
+  EXPECT_EQ(f.matches[4].wall, -1);
+  const Eigen::Vector2d cam(1.05, 0.3);
+  EXPECT_NEAR(f.matches[0].range, (Eigen::Vector2d(2.5, -0.99) - cam).norm(), 1e-9);
+
+  WallScore score(o);
+  score.add(f);
+  EXPECT_EQ(score.frames(), 1);
+  EXPECT_EQ(score.segments(), 5);
+  EXPECT_EQ(score.correct(), 2);
+  EXPECT_NEAR(score.precision(), 0.4, 1e-12);
+  long n = 0;
+  // Segments 0 and 1 lie at 1.94 and 2.02 m, the others nearer than 1 m or beyond 4 m.
+  EXPECT_NEAR(score.medianAbsErrorInRange(1, 2.1, &n), 0.055, 1e-9);
+  EXPECT_EQ(n, 2);
+  EXPECT_NEAR(score.medianErrorInRange(1, 2.1), 0.045, 1e-9);
+  EXPECT_NEAR(score.precisionInRange(1, 2.1, &n), 0.5, 1e-12);
+  EXPECT_EQ(n, 2);
+  EXPECT_TRUE(std::isnan(WallScore(o).precision()));
+
+  o.gate = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o = {};
+  o.search_gate = 0.01;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("WallEvalOptions.search_gate"), std::string::npos);
+  }
+}

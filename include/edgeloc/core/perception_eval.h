@@ -24,6 +24,7 @@
 #include "edgeloc/core/camera.h"
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/core/global_map.h"
+#include "edgeloc/core/local_map.h"
 
 namespace edgeloc {
 
@@ -150,6 +151,75 @@ class PerceptionScore {
   std::vector<std::pair<double, double>> errors_;        ///< (range, error) per match
   std::vector<std::pair<double, double>> range_errors_;  ///< (range, range_error) per match
   std::vector<std::pair<double, bool>> visible_ranges_;  ///< (range, matched) per visible edge
+};
+
+// ---------------------------------------------------------------------------------------------
+// Wall segments (issue 17, part 1) against the true wall faces (PerceptionTruth::map.walls: every
+// visible face of the world's outline, door frames and panels included). Each segment, moved into
+// the map with the true pose, is compared with the faces parallel to it (within max_angle) that
+// it overlaps along their line; the nearest one along its normal is its face. The error is the
+// signed distance of the segment's middle from that face's line, along the face normal that
+// points away from the camera (> 0: the segment lies behind the face, as a baseboard top would;
+// a baseboard's foot is `depth` in front of it, < 0). The range is the horizontal distance from
+// the left optical centre to the segment's middle.
+struct WallEvalOptions {
+  double gate = 0.05;         ///< correct: |error| within this [m], > 0
+  double search_gate = 0.30;  ///< a face farther than this is no face of the segment [m], >= gate
+  double max_angle = 0.1;     ///< segment and face directions differ by at most this [rad], > 0
+  double min_overlap = 0.0;   ///< the overlap along the face must exceed this [m], >= 0
+  double band_min = 1.75;     ///< band of the median error "at 2 m" [m], < band_max
+  double band_max = 2.25;
+  /// Throws std::invalid_argument naming the field ("WallEvalOptions.gate: ...").
+  void validate() const;
+};
+
+struct WallSegmentMatch {
+  int segment = -1;      ///< index into the frame's segments
+  int wall = -1;         ///< index into truth.map.walls, -1: no face within search_gate
+  double error = 0.0;    ///< signed, see above [m] (0 without a face)
+  double range = 0.0;    ///< [m]
+  double overlap = 0.0;  ///< along the face [m]
+  bool correct = false;  ///< |error| <= gate
+};
+
+struct WallFrameResult {
+  double stamp = 0.0;
+  int segments = 0;
+  int correct = 0;
+  std::vector<WallSegmentMatch> matches;  ///< one per segment, same order
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> segments_map;  ///< a, b in the map
+  double precision() const { return segments ? double(correct) / segments : 1.0; }
+};
+
+/// Scores one image's wall segments (base_link at view.stamp). Throws std::invalid_argument for
+/// bad options or a camera without P / width.
+WallFrameResult evaluateWallFrame(const PerceptionTruth& truth, const PerceptionView& view,
+                                  const std::vector<WallSegment>& walls_base,
+                                  const WallEvalOptions& options);
+
+/// A run's wall figures, accumulated frame by frame.
+class WallScore {
+ public:
+  explicit WallScore(const WallEvalOptions& options = {});
+  void add(const WallFrameResult& frame);
+  int frames() const { return frames_; }
+  long segments() const { return long(all_.size()); }
+  long correct() const;
+  double precision() const;  ///< correct / segments (NaN without segments)
+  /// Of the segments whose range lies in [lo, hi] [m]; *count gets their number.
+  double precisionInRange(double lo, double hi, long* count = nullptr) const;
+  /// Median |error| of the segments with a face (within search_gate) and range in [lo, hi] [m]
+  /// (NaN when none); *count gets their number.
+  double medianAbsErrorInRange(double lo, double hi, long* count = nullptr) const;
+  /// Median signed error, same selection [m].
+  double medianErrorInRange(double lo, double hi) const;
+  const WallEvalOptions& options() const { return o_; }
+  const std::vector<WallSegmentMatch>& matches() const { return all_; }
+
+ private:
+  WallEvalOptions o_;
+  int frames_ = 0;
+  std::vector<WallSegmentMatch> all_;
 };
 
 }  // namespace edgeloc
