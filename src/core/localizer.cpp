@@ -249,7 +249,7 @@ Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool g
   double weight = accumulate ? bank_.evidenceWeight(delta) : mergedViewWeight();
   const bool standing = std::hypot(delta.x, delta.y) < opt_.sweep_max_travel &&
                         std::abs(wrapAngle(delta.theta)) < opt_.sweep_max_turn;
-  const double change = viewChange(m, odom, evs);
+  const double change = viewChange(m, odom, evs, standing);
   view_changed_ = standing && change >= opt_.view_change_check;
   if (view_changed_) ++diag_.view_changes;
   if (accumulate && standing) weight = std::max(weight, std::min(change, 1.0));
@@ -302,7 +302,7 @@ Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool g
 }
 
 double Localizer::viewChange(const MatureMap& m, const Pose2& odom,
-                             const std::vector<ViewEvaluation>& evaluations) {
+                             const std::vector<ViewEvaluation>& evaluations, bool count) {
   if (!opt_.view_change_evidence) {
     recent_views_.clear();
     return 0.0;
@@ -316,7 +316,7 @@ double Localizer::viewChange(const MatureMap& m, const Pose2& odom,
   for (const FloorPoint& fp : m.points) now.points.push_back(odom * fp.p);
   std::size_t fresh = 0;
   const double r2 = opt_.view_change_radius * opt_.view_change_radius;
-  const bool remembered = !recent_views_.empty();
+  const bool remembered = count && !recent_views_.empty();
   for (std::size_t i = 0; remembered && i < now.points.size(); ++i) {
     // Structure: a map edge explains the point at some held place (people and clutter that
     // no place explains do not make a view new).

@@ -54,6 +54,7 @@
 #include "edgeloc/ros/options.h"
 #include "edgeloc/ros/param_reader.h"
 #include "edgeloc/tools/cli.h"
+#include "edgeloc/tools/joint_track.h"
 
 using namespace edgeloc;
 
@@ -101,31 +102,8 @@ const char* const kUsage =
     "  --wall-stereo-tolerance PX, --wall-no-stereo (no line is checked),\n"
     "  --wall-require-stereo, --wall-min-contrast G   the WallSegmentOptions\n";
 
-// Linear interpolation of the pan and tilt joints (as eval_perception).
-struct JointTrack {
-  std::vector<double> t, pan, tilt;
-  bool at(double s, double* p, double* q) const {
-    if (t.empty() || s < t.front() - 1e-6 || s > t.back() + 1e-6) return false;
-    const size_t k = std::lower_bound(t.begin(), t.end(), s) - t.begin();
-    if (k == 0 || t[k] == s) {
-      *p = pan[k];
-      *q = tilt[k];
-      return true;
-    }
-    if (t[k] - t[k - 1] > 0.5) return false;
-    const double w = (s - t[k - 1]) / (t[k] - t[k - 1]);
-    *p = pan[k - 1] + w * (pan[k] - pan[k - 1]);
-    *q = tilt[k - 1] + w * (tilt[k] - tilt[k - 1]);
-    return true;
-  }
-};
-
-std::string jnum(double v, int prec = 4) {
-  if (!std::isfinite(v)) return "null";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", prec, v);
-  return b;
-}
+using tools::jnum;
+using tools::JointTrack;
 
 struct BagArgs {
   std::string bag, world, calib, params;

@@ -320,9 +320,10 @@ class Localizer {
   };
   std::deque<RecentView> recent_views_;  ///< the last view_change_memory seconds of views
   /// The fraction of the view's points that are new structure (view_change_evidence), and
-  /// remembers the view; 0 when off or on an empty view.
+  /// remembers the view; 0 when off, on an empty view, or without `count` (moving: only
+  /// remembered, the odometry measures the news).
   double viewChange(const MatureMap& m, const Pose2& odom,
-                    const std::vector<ViewEvaluation>& evaluations);
+                    const std::vector<ViewEvaluation>& evaluations, bool count);
   bool view_changed_ = false;  ///< the last cycle's view changed by view_change_check
   double last_weight_ = 0.0;   ///< the evidence weight of the last view weighed
   double past_travel_ = 0.0;   ///< odometry path length so far [m]
