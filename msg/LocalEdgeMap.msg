@@ -4,3 +4,5 @@ std_msgs/Header header
 EdgePoint[] points
 # The pair's stereo field of view on the floor (one; empty when unknown).
 FieldOfView[] views
+# Floor-wall junctions seen (issue 17), in header.frame_id.
+WallLine[] walls

@@ -10,3 +10,5 @@ float64 distance_travelled
 HeadingObservation heading
 # The views of the fused local maps, in header.frame_id at header.stamp.
 FieldOfView[] views
+# Floor-wall junctions seen (issue 17), in header.frame_id.
+WallLine[] walls

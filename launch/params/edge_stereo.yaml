@@ -32,6 +32,19 @@ vertical_tolerance: 0.07     # vertical lines within this of the tf gravity dire
 min_supporting_lines: 8      # fewer lines give "no heading"
 max_heading_std: 0.035       # a less certain heading is reported as "no heading" [rad]
 
+# Floor-wall junctions (issue 17, include/edgeloc/core/wall_segments.h): horizontal lines put
+# on the floor through the camera's height and tilt (tf), for the localizer's wall match.
+walls_enabled: true
+wall_min_range: 0.5          # [m] floor band kept, horizontal range from the camera
+wall_max_range: 4.0          # [m]
+wall_min_length: 0.4         # [m] shorter floor segments are refused (floor tile edges)
+wall_min_length_px: 25.0     # [px]
+wall_min_contrast: 8.0       # [grey levels]
+wall_require_stereo: false   # true: refuse lines too close to horizontal to check in stereo
+wall_behind_max: 0.3         # [m] unchecked lines this far behind another are baseboard tops
+wall_tilt_sigma: 0.003       # [rad] std of the camera's tilt (tf, pan-tilt unit)
+wall_height_sigma: 0.003     # [m] std of the camera's height above the floor
+
 min_image_stddev: 2.0        # flatter images (black, saturated, covered) are skipped [grey levels]
 
 # ROS plumbing.

@@ -60,6 +60,15 @@ robot_radius: 0.2            # [m] poses closer to a wall face are inside the wa
 door_close_radius: 0.5       # [m] gaps up to twice this are closed when flooding the outside
 behind_wall_clutter_ratio: 0.1  # a point seen through a wall costs log(this)
 heading_outlier_probability: 0.05  # a vanishing-point heading from a wrong frame
+# Wall segments (floor-wall junctions, issue 17) in the likelihood and the tracker's update.
+use_walls: true
+wall_detection_probability: 0.5  # a wall face in view is seen as a junction line
+wall_clutter_density: 0.5        # [1/m] junction lines no wall explains, per m of offset
+wall_position_sigma: 0.02        # [m] a plan's wall face along its normal (+ height/tilt bias)
+wall_max_angle: 0.14             # [rad] line vs wall direction at the pose, at most (8 deg)
+wall_max_distance: 0.3           # [m] |offset from the face| at most
+wall_min_overlap: 0.2            # [m] overlap along the face (or half the line when shorter)
+wall_max_gain: 3.0               # [nats] cap of one wall's term
 
 # Places compared over time (include/edgeloc/core/hypotheses.h).
 max_hypotheses: 8

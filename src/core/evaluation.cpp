@@ -20,6 +20,12 @@ void EvaluationOptions::validate() const {
     throw std::invalid_argument("EvaluationOptions.table_spacing must be > 0 [m]");
   if (!(max_interpolation_gap > 0.0))
     throw std::invalid_argument("EvaluationOptions.max_interpolation_gap must be > 0 [s]");
+  if (!region.empty() &&
+      (region.size() != 4 ||
+       !std::all_of(region.begin(), region.end(), [](double v) { return std::isfinite(v); }) ||
+       !(region[0] < region[2]) || !(region[1] < region[3])))
+    throw std::invalid_argument(
+        "EvaluationOptions.region must be empty or x0, y0, x1, y1 with x0 < x1, y0 < y1 [m]");
 }
 
 Trajectory2 sortedTrajectory(Trajectory2 traj, const std::string& what) {
@@ -131,7 +137,7 @@ EvaluationResult evaluateTrajectory(const Trajectory2& truth_in, const Trajector
   s.first_invalid = first_invalid;
   s.start_time = odom.empty() ? truth.front().t : odom.front().t;
   const double d_start = distanceAt(s.start_time);
-  double sum = 0.0, sum2 = 0.0, sum_h = 0.0;
+  double sum = 0.0, sum2 = 0.0, sum_h = 0.0, sum_l = 0.0, sum_rl = 0.0;
   for (const auto& e : estimates) {
     EvaluationRow row;
     row.t = e.t;
@@ -143,6 +149,11 @@ EvaluationResult evaluateTrajectory(const Trajectory2& truth_in, const Trajector
     row.distance = std::max(0.0, distanceAt(e.t) - d_start);
     row.position_error = (e.pose.translation() - row.truth.translation()).norm();
     row.heading_error = angleDiff(e.pose.theta, row.truth.theta);
+    row.lateral_error = -std::sin(row.truth.theta) * (e.pose.x - row.truth.x) +
+                        std::cos(row.truth.theta) * (e.pose.y - row.truth.y);
+    const auto& box = options.region;
+    row.in_region = box.size() == 4 && row.truth.x >= box[0] && row.truth.y >= box[1] &&
+                    row.truth.x <= box[2] && row.truth.y <= box[3];
     if (interpolateTrajectory(odom, e.t, gap, &row.odometry)) {
       row.has_odometry = true;
       row.odometry_position_error = (row.odometry.translation() - row.truth.translation()).norm();
@@ -153,6 +164,15 @@ EvaluationResult evaluateTrajectory(const Trajectory2& truth_in, const Trajector
     sum_h += std::abs(row.heading_error);
     s.max_position_error = std::max(s.max_position_error, row.position_error);
     s.max_heading_error = std::max(s.max_heading_error, std::abs(row.heading_error));
+    sum_l += std::abs(row.lateral_error);
+    s.max_lateral_error = std::max(s.max_lateral_error, std::abs(row.lateral_error));
+    if (row.in_region) {
+      ++s.region_cycles;
+      sum_rl += std::abs(row.lateral_error);
+      s.region_max_position_error = std::max(s.region_max_position_error, row.position_error);
+      s.region_max_lateral_error =
+          std::max(s.region_max_lateral_error, std::abs(row.lateral_error));
+    }
     if (row.position_error > options.lost_threshold) ++s.lost_cycles;
     if (std::isnan(s.time_to_first_good_fix) && row.position_error < options.good_fix_threshold &&
         e.t >= s.start_time)
@@ -165,6 +185,8 @@ EvaluationResult evaluateTrajectory(const Trajectory2& truth_in, const Trajector
     s.mean_position_error = sum / n;
     s.rms_position_error = std::sqrt(sum2 / n);
     s.mean_heading_error = sum_h / n;
+    s.mean_lateral_error = sum_l / n;
+    if (s.region_cycles > 0) s.region_mean_lateral_error = sum_rl / double(s.region_cycles);
     s.distance_travelled = r.rows.back().distance;
   }
   // Odometry error over the whole common span (not only at the estimates).
@@ -223,7 +245,13 @@ std::string formatEvaluationTable(const EvaluationResult& r, bool per_cycle) {
      << num(s.rms_position_error, 3) << " m, max " << num(s.max_position_error, 3) << " m\n"
      << "heading error: mean " << num(rad2deg(s.mean_heading_error), 2) << " deg, max "
      << num(rad2deg(s.max_heading_error), 2) << " deg\n"
-     << "odometry error: final " << num(s.odometry_final_error, 3) << " m, max "
+     << "lateral error: mean " << num(s.mean_lateral_error, 3) << " m, max "
+     << num(s.max_lateral_error, 3) << " m\n";
+  if (s.region_cycles > 0)
+    os << "in the region: " << s.region_cycles << " cycles, lateral error mean "
+       << num(s.region_mean_lateral_error, 3) << " m, max " << num(s.region_max_lateral_error, 3)
+       << " m, position error max " << num(s.region_max_position_error, 3) << " m\n";
+  os << "odometry error: final " << num(s.odometry_final_error, 3) << " m, max "
      << num(s.odometry_max_error, 3) << " m\n"
      << "time to first good fix: " << num(s.time_to_first_good_fix, 2) << " s; lost cycles "
      << s.lost_cycles << "\n";
@@ -242,6 +270,12 @@ std::string evaluationJson(const EvaluationResult& r) {
      << ", \"max_position_error_m\": " << num(s.max_position_error, 6)
      << ", \"mean_heading_error_deg\": " << num(rad2deg(s.mean_heading_error), 6)
      << ", \"max_heading_error_deg\": " << num(rad2deg(s.max_heading_error), 6)
+     << ", \"mean_lateral_error_m\": " << num(s.mean_lateral_error, 6)
+     << ", \"max_lateral_error_m\": " << num(s.max_lateral_error, 6)
+     << ", \"region_cycles\": " << s.region_cycles
+     << ", \"region_max_position_error_m\": " << num(s.region_max_position_error, 6)
+     << ", \"region_mean_lateral_error_m\": " << num(s.region_mean_lateral_error, 6)
+     << ", \"region_max_lateral_error_m\": " << num(s.region_max_lateral_error, 6)
      << ", \"odometry_final_error_m\": " << num(s.odometry_final_error, 6)
      << ", \"odometry_max_error_m\": " << num(s.odometry_max_error, 6)
      << ", \"distance_travelled_m\": " << num(s.distance_travelled, 6)
@@ -254,7 +288,8 @@ std::string evaluationJson(const EvaluationResult& r) {
 std::string evaluationCsv(const EvaluationResult& r) {
   std::ostringstream os;
   os << "t,distance,truth_x,truth_y,truth_theta,est_x,est_y,est_theta,position_error,"
-        "heading_error,odom_x,odom_y,odom_theta,odom_position_error,odom_heading_error\n";
+        "heading_error,odom_x,odom_y,odom_theta,odom_position_error,odom_heading_error,"
+        "lateral_error\n";
   os << std::setprecision(10);
   for (const auto& row : r.rows) {
     os << row.t << "," << row.distance << "," << row.truth.x << "," << row.truth.y << ","
@@ -262,9 +297,10 @@ std::string evaluationCsv(const EvaluationResult& r) {
        << row.estimate.theta << "," << row.position_error << "," << row.heading_error << ",";
     if (row.has_odometry)
       os << row.odometry.x << "," << row.odometry.y << "," << row.odometry.theta << ","
-         << row.odometry_position_error << "," << row.odometry_heading_error << "\n";
+         << row.odometry_position_error << "," << row.odometry_heading_error << ",";
     else
-      os << ",,,,\n";
+      os << ",,,,,";
+    os << row.lateral_error << "\n";
   }
   return os.str();
 }

@@ -183,6 +183,33 @@ GlobalSearchResult Localizer::globalLocalize(const std::vector<FloorPoint>& poin
 
 Localizer::Step Localizer::refine(PlaceHypothesis& h, const MatureMap& m, bool gate_heading,
                                   double independence) {
+  Step s = refineEdges(h, m, gate_heading, independence);
+  updateWalls(h, m, independence, &s);
+  return s;
+}
+
+void Localizer::updateWalls(PlaceHypothesis& h, const MatureMap& m, double independence, Step* s) {
+  // Issue 17: each wall face that the view's floor-wall junctions see is a measurement of the
+  // pose along its normal, so the across-corridor position (and through the lever arm the
+  // heading) is held where no vertical edge is in view. Matched at the pose the edges gave.
+  if (!opt_.model.use_walls || m.walls.empty() || !opt_.fuse_odometry) return;
+  const Eigen::Vector2d cam = m.views.empty() ? Eigen::Vector2d::Zero() : m.views.back().origin;
+  const Pose2 p0 = h.track.pose();
+  const std::vector<WallMatch> matches = model_->matchWalls(m.walls, cam, p0, h.track.covariance());
+  for (const WallMatch& w : matches) {
+    // The residual at the pose the walls before moved the state to: r(p) = r(p0) + H (p - p0).
+    const Pose2 p = h.track.pose();
+    const Eigen::Vector3d dp(p.x - p0.x, p.y - p0.y, angleDiff(p.theta, p0.theta));
+    const double r = w.residual + (w.jacobian * dp)(0, 0);
+    if (h.track.updateScalar(r, w.jacobian, w.variance, opt_.tracker, nullptr, independence))
+      ++s->walls_used;
+    else
+      ++s->walls_gated;
+  }
+}
+
+Localizer::Step Localizer::refineEdges(PlaceHypothesis& h, const MatureMap& m, bool gate_heading,
+                                       double independence) {
   Step s;
   const Pose2 pred = h.track.pose();
   const double pvar = gate_heading ? h.track.covariance()(2, 2) : -1.0;
@@ -557,6 +584,7 @@ void Localizer::publish(const PlaceHypothesis& h, const Step& s, const Pose2& od
   r.heading_only = s.heading_only;
   r.outlier = s.outlier || s.heading_outlier;
   r.innovation = s.innovation;
+  r.walls_used = s.walls_used;
   r.pose_valid = true;
   correction_.update(r.stamp, r.pose, odom);
   r.map_to_odom = correction_.mapToOdom();

@@ -44,6 +44,20 @@ void ObservationModelOptions::validate() const {
   if (!std::isfinite(map_axis_offset)) bad("map_axis_offset", "must be finite [rad]");
   if (!(free_space_resolution > 0.0) || !std::isfinite(free_space_resolution))
     bad("free_space_resolution", "must be > 0 [m]");
+  if (!(wall_detection_probability > 0.0 && wall_detection_probability <= 1.0))
+    bad("wall_detection_probability", "must be in (0, 1]");
+  if (!(wall_clutter_density > 0.0) || !std::isfinite(wall_clutter_density))
+    bad("wall_clutter_density", "must be > 0 [1/m]");
+  if (!(wall_position_sigma > 0.0) || !std::isfinite(wall_position_sigma))
+    bad("wall_position_sigma", "must be > 0 [m]");
+  if (!(wall_max_angle > 0.0 && wall_max_angle < kPi / 4))
+    bad("wall_max_angle", "must be in (0, pi/4) [rad]");
+  if (!(wall_max_distance > 0.0) || !std::isfinite(wall_max_distance))
+    bad("wall_max_distance", "must be > 0 [m]");
+  if (!(wall_min_overlap >= 0.0) || !std::isfinite(wall_min_overlap))
+    bad("wall_min_overlap", "must be >= 0 [m]");
+  if (!(wall_max_gain > 0.0) || !std::isfinite(wall_max_gain))
+    bad("wall_max_gain", "must be > 0 [nats]");
 }
 
 namespace {
@@ -238,10 +252,121 @@ bool ObservationModel::motionAllowed(const Eigen::Vector2d& a, const Eigen::Vect
   return isFree(b) && !occluded(a, b);
 }
 
+std::vector<WallMatch> ObservationModel::matchWalls(const std::vector<WallSegment>& segs,
+                                                    const Eigen::Vector2d& cam, const Pose2& pose,
+                                                    const Eigen::Matrix3d& pose_cov,
+                                                    int* behind) const {
+  if (behind) *behind = 0;
+  if (!opt_.use_walls || segs.empty() || !pose.translation().allFinite() ||
+      !std::isfinite(pose.theta))
+    return {};
+  double radius = 1.0;
+  for (const WallSegment& w : segs)
+    if (w.a.allFinite() && w.b.allFinite()) radius = std::max({radius, w.a.norm(), w.b.norm()});
+  std::vector<int> walls;
+  indexCandidates(pose.translation(), radius + opt_.wall_max_distance, nullptr, &walls);
+  return matchWallsIn(segs, walls, pose * cam, pose, pose_cov, behind);
+}
+
+std::vector<WallMatch> ObservationModel::matchWallsIn(const std::vector<WallSegment>& segs,
+                                                      const std::vector<int>& walls,
+                                                      const Eigen::Vector2d& cam, const Pose2& pose,
+                                                      const Eigen::Matrix3d& pose_cov,
+                                                      int* behind) const {
+  if (behind) *behind = 0;
+  std::vector<WallMatch> out;
+  if (!opt_.use_walls || segs.empty()) return out;
+  const Eigen::Matrix2d R = pose.rotation();
+  const double cos_max = std::cos(opt_.wall_max_angle);
+  const double wall_var = opt_.wall_position_sigma * opt_.wall_position_sigma;
+  const bool with_pose = pose_cov.allFinite() && !pose_cov.isZero();
+  // Per face: sum of 1 / v, of r / v, of H / v over its sightings (v without the pose).
+  struct Acc {
+    int n = 0;
+    double w = 0.0, r = 0.0;
+    Eigen::RowVector3d H = Eigen::RowVector3d::Zero();
+  };
+  std::vector<Acc> acc(walls.size());
+  for (const WallSegment& s : segs) {
+    if (!s.valid()) continue;
+    const Eigen::Vector2d A = pose * s.a, B = pose * s.b, M = pose * s.midpoint();
+    const Eigen::Vector2d N = R * s.normal;
+    const double line_var = s.sigma_normal * s.sigma_normal + wall_var;
+    const Eigen::Vector2d rm = R * s.midpoint();
+    int best = -1;
+    double best_m2 = std::numeric_limits<double>::infinity(), best_r = 0.0;
+    Eigen::RowVector3d best_H;
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+      const MapWall& wl = map_->walls[walls[k]];
+      const Eigen::Vector2d d = wl.b - wl.a;
+      const double len = d.norm();
+      if (!(len > 1e-6)) continue;
+      const Eigen::Vector2d t = d / len;
+      Eigen::Vector2d n(-t.y(), t.x());
+      const double side = n.dot(wl.a - cam);
+      if (std::abs(side) < 1e-3) continue;  // the camera on the face's line
+      if (side < 0.0) n = -n;               // away from the camera
+      if (N.dot(n) < cos_max) continue;
+      const double r = n.dot(M - wl.a);
+      if (std::abs(r) > opt_.wall_max_distance) continue;
+      double sa = t.dot(A - wl.a), sb = t.dot(B - wl.a);
+      if (sa > sb) std::swap(sa, sb);
+      const double overlap = std::min(sb, len) - std::max(sa, 0.0);
+      if (overlap < std::min(opt_.wall_min_overlap, 0.5 * (sb - sa))) continue;
+      Eigen::RowVector3d H;
+      H << n.x(), n.y(), n.x() * -rm.y() + n.y() * rm.x();
+      double v = line_var;
+      if (with_pose) v += H * pose_cov * H.transpose();
+      const double m2 = r * r / v;
+      if (m2 >= best_m2) continue;
+      // The face behind the line must be in sight from the camera (not another wall between).
+      const Eigen::Vector2d foot = M - r * n;
+      if (crosses(walls, cam, shortened(cam, foot, kSightShort))) continue;
+      best = static_cast<int>(k);
+      best_m2 = m2;
+      best_r = r;
+      best_H = H;
+    }
+    if (best < 0) {
+      if (behind) {
+        const double slack = std::clamp(2.5 * std::sqrt(line_var), kSightShort, 0.3);
+        if (crosses(walls, cam, shortened(cam, M, slack))) ++*behind;
+      }
+      continue;
+    }
+    Acc& a = acc[best];
+    ++a.n;
+    a.w += 1.0 / line_var;
+    a.r += best_r / line_var;
+    a.H += best_H / line_var;
+  }
+  const double base = std::log(opt_.wall_detection_probability) -
+                      std::log(opt_.wall_clutter_density) - 0.5 * std::log(2.0 * kPi);
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    const Acc& a = acc[k];
+    if (a.n == 0) continue;
+    WallMatch m;
+    m.wall = walls[k];
+    m.sightings = a.n;
+    m.residual = a.r / a.w;
+    m.jacobian = a.H / a.w;
+    // The sightings share the camera's height and tilt error: taken as one line of their mean
+    // variance (n / sum(1 / v)), not as n independent ones.
+    m.variance = a.n / a.w;
+    double v = m.variance;
+    if (with_pose) v += m.jacobian * pose_cov * m.jacobian.transpose();
+    m.gain =
+        std::min(base - 0.5 * std::log(v) - 0.5 * m.residual * m.residual / v, opt_.wall_max_gain);
+    out.push_back(m);
+  }
+  return out;
+}
+
 ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
                                           const std::vector<ViewCone>& views, const Pose2& pose,
                                           const HeadingObs& heading,
-                                          const Eigen::Matrix3d& pose_cov) const {
+                                          const Eigen::Matrix3d& pose_cov,
+                                          const std::vector<WallSegment>* wall_segs) const {
   ViewEvaluation ev;
   ev.points = static_cast<int>(points.size());
   ev.point_edge.assign(points.size(), -1);
@@ -363,6 +488,30 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
     const double n =
         std::exp(-0.5 * ev.heading_error * ev.heading_error / var) / std::sqrt(2.0 * kPi * var);
     ev.log_likelihood += std::log((1.0 - e) * n * (kPi / 2.0) + e);
+  }
+  if (wall_segs && opt_.use_walls && !wall_segs->empty()) {
+    ev.wall_segments = static_cast<int>(wall_segs->size());
+    double wr = 0.0;
+    for (const WallSegment& w : *wall_segs)
+      if (w.valid()) wr = std::max({wr, w.a.norm(), w.b.norm()});
+    std::vector<int> wcand = walls;
+    if (wr + opt_.wall_max_distance > radius) {
+      wcand.clear();
+      indexCandidates(pose.translation(), wr + opt_.wall_max_distance, nullptr, &wcand);
+    }
+    const Eigen::Vector2d wcam = views.empty() || !views.back().valid()
+                                     ? pose.translation()
+                                     : Eigen::Vector2d(pose * views.back().origin);
+    ev.wall_matches = matchWallsIn(*wall_segs, wcand, wcam, pose, pose_cov, &ev.walls_behind);
+    // A face whose lines fit worse than clutter explains nothing (the term is a max over
+    // the two explanations); the tracker still sees it (it gates on its own covariance).
+    for (const WallMatch& m : ev.wall_matches) {
+      if (!(m.gain > 0.0)) continue;
+      ev.walls_matched += m.sightings;
+      ev.wall_log_likelihood += m.gain;
+    }
+    ev.wall_log_likelihood += ev.walls_behind * std::log(opt_.behind_wall_clutter_ratio);
+    ev.log_likelihood += ev.wall_log_likelihood;
   }
   return ev;
 }

@@ -97,4 +97,21 @@ bool PoseTracker::updateHeading(double heading, double variance, const PoseTrack
   return true;
 }
 
+bool PoseTracker::updateScalar(double residual, const Eigen::RowVector3d& H, double variance,
+                               const PoseTrackerOptions& o, double* innovation,
+                               double independence) {
+  if (!(independence > 0.0)) independence = 1.0;
+  const double r = o.measurement_correlation * variance / std::min(independence, 1.0);
+  const double s = (H * cov_ * H.transpose())(0, 0) + r;
+  const double nu = -residual;
+  const double d2 = nu * nu / s;
+  if (innovation) *innovation = d2;
+  if (!std::isfinite(d2) || !H.allFinite() || !(s > 0.0) || d2 > o.heading_gate) return false;
+  const Eigen::Vector3d k = cov_ * H.transpose() / s;
+  pose_ = Pose2(pose_.x + k(0) * nu, pose_.y + k(1) * nu, wrapAngle(pose_.theta + k(2) * nu));
+  Eigen::Matrix3d c = (Eigen::Matrix3d::Identity() - k * H) * cov_;
+  cov_ = 0.5 * (c + c.transpose());
+  return true;
+}
+
 }  // namespace edgeloc

@@ -226,6 +226,24 @@ class EdgeStereoNodelet : public nodelet::Nodelet {
       mk.points.push_back(q);
     }
     a.markers.push_back(mk);
+    // The floor-wall junctions (issue 17) as lines on the floor.
+    visualization_msgs::Marker wl = mk;
+    wl.ns = "wall_segments";
+    wl.type = visualization_msgs::Marker::LINE_LIST;
+    wl.scale.x = 0.03;
+    wl.color.r = 0.2;
+    wl.color.g = 0.6;
+    wl.color.b = 1.0;
+    wl.points.clear();
+    for (const auto& w : m.walls)
+      for (const Eigen::Vector2d& e : {w.a, w.b}) {
+        geometry_msgs::Point q;
+        q.x = e.x();
+        q.y = e.y();
+        wl.points.push_back(q);
+      }
+    if (wl.points.empty()) wl.action = visualization_msgs::Marker::DELETE;
+    a.markers.push_back(wl);
     marker_pub_.publish(a);
   }
 

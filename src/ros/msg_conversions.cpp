@@ -51,6 +51,45 @@ ViewCone fromMsg(const edgeloc::FieldOfView& m) {
   return v;
 }
 
+edgeloc::WallLine toMsg(const WallSegment& w) {
+  edgeloc::WallLine m;
+  m.ax = w.a.x();
+  m.ay = w.a.y();
+  m.bx = w.b.x();
+  m.by = w.b.y();
+  m.normal_x = w.normal.x();
+  m.normal_y = w.normal.y();
+  m.sigma_normal = w.sigma_normal;
+  m.sigma_along = w.sigma_along;
+  m.covariance = {w.cov(0, 0), w.cov(0, 1), w.cov(1, 0), w.cov(1, 1)};
+  m.length_px = w.length_px;
+  m.contrast = w.contrast;
+  m.contrast_sign = w.contrast_sign;
+  m.group = w.group;
+  m.stereo_checked = w.stereo_checked;
+  m.disparity_residual_px = w.disparity_residual_px;
+  m.observations = w.observations;
+  return m;
+}
+
+WallSegment fromMsg(const edgeloc::WallLine& m) {
+  WallSegment w;
+  w.a = Eigen::Vector2d(m.ax, m.ay);
+  w.b = Eigen::Vector2d(m.bx, m.by);
+  w.normal = Eigen::Vector2d(m.normal_x, m.normal_y);
+  w.sigma_normal = m.sigma_normal;
+  w.sigma_along = m.sigma_along;
+  w.cov << m.covariance[0], m.covariance[1], m.covariance[2], m.covariance[3];
+  w.length_px = m.length_px;
+  w.contrast = m.contrast;
+  w.contrast_sign = m.contrast_sign;
+  w.group = m.group;
+  w.stereo_checked = m.stereo_checked;
+  w.disparity_residual_px = m.disparity_residual_px;
+  w.observations = m.observations;
+  return w;
+}
+
 edgeloc::LocalEdgeMap toMsg(const LocalMap& m, const std::string& frame_id) {
   edgeloc::LocalEdgeMap out;
   out.header.stamp = ros::Time(m.stamp);
@@ -58,6 +97,7 @@ edgeloc::LocalEdgeMap toMsg(const LocalMap& m, const std::string& frame_id) {
   out.points.reserve(m.points.size());
   for (const auto& p : m.points) out.points.push_back(toMsg(p));
   for (const auto& v : m.views) out.views.push_back(toMsg(v));
+  for (const auto& w : m.walls) out.walls.push_back(toMsg(w));
   return out;
 }
 
@@ -70,6 +110,9 @@ LocalMap fromMsg(const edgeloc::LocalEdgeMap& m) {
   // then has no negative evidence from it, never a wrong one.
   for (const auto& v : m.views)
     if (fromMsg(v).valid()) out.views.push_back(fromMsg(v));
+  // The same for a wall segment (non-finite, no length, not a unit normal, no positive std).
+  for (const auto& w : m.walls)
+    if (fromMsg(w).valid()) out.walls.push_back(fromMsg(w));
   return out;
 }
 
@@ -108,6 +151,7 @@ edgeloc::MatureLocalMap toMsg(const MatureMap& m, const std::string& frame_id) {
   out.distance_travelled = m.distance_travelled;
   out.heading = toMsg(m.heading, "");
   for (const auto& v : m.views) out.views.push_back(toMsg(v));
+  for (const auto& w : m.walls) out.walls.push_back(toMsg(w));
   return out;
 }
 
@@ -121,6 +165,8 @@ MatureMap fromMsg(const edgeloc::MatureLocalMap& m) {
   out.heading = fromMsg(m.heading);
   for (const auto& v : m.views)
     if (fromMsg(v).valid()) out.views.push_back(fromMsg(v));
+  for (const auto& w : m.walls)
+    if (fromMsg(w).valid()) out.walls.push_back(fromMsg(w));
   return out;
 }
 

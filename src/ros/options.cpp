@@ -30,6 +30,17 @@ EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p, const EdgeStereoOptions&
   p.get("min_supporting_lines", o.heading.min_supporting_lines);
   p.get("max_heading_std", o.heading.max_heading_std);
   p.get("min_image_stddev", o.min_image_stddev);
+  // Floor-wall junctions (issue 17, include/edgeloc/core/wall_segments.h).
+  p.get("walls_enabled", o.walls.enabled);
+  p.get("wall_min_range", o.walls.min_range);
+  p.get("wall_max_range", o.walls.max_range);
+  p.get("wall_min_length", o.walls.min_length);
+  p.get("wall_min_length_px", o.walls.min_length_px);
+  p.get("wall_min_contrast", o.walls.min_contrast);
+  p.get("wall_require_stereo", o.walls.require_stereo);
+  p.get("wall_behind_max", o.walls.behind_max);
+  p.get("wall_tilt_sigma", o.walls.tilt_sigma);
+  p.get("wall_height_sigma", o.walls.height_sigma);
   p.validate(o);
   return o;
 }
@@ -115,6 +126,15 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p, const LocalizerOptions& st
   p.get("door_close_radius", o.model.door_close_radius);
   p.get("behind_wall_clutter_ratio", o.model.behind_wall_clutter_ratio);
   p.get("heading_outlier_probability", o.model.heading_outlier_probability);
+  // Wall segments in the match (issue 17).
+  p.get("use_walls", o.model.use_walls);
+  p.get("wall_detection_probability", o.model.wall_detection_probability);
+  p.get("wall_clutter_density", o.model.wall_clutter_density);
+  p.get("wall_position_sigma", o.model.wall_position_sigma);
+  p.get("wall_max_angle", o.model.wall_max_angle);
+  p.get("wall_max_distance", o.model.wall_max_distance);
+  p.get("wall_min_overlap", o.model.wall_min_overlap);
+  p.get("wall_max_gain", o.model.wall_max_gain);
   // Hypotheses.
   p.get("max_hypotheses", o.hypotheses.max_hypotheses);
   p.get("prune_log_ratio", o.hypotheses.prune_log_ratio);

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "edgeloc/core/cli_args.h"
 #include "edgeloc/core/evaluation.h"
 #include "edgeloc/core/tum.h"
 #include "edgeloc/ros/bag_reader.h"
@@ -62,6 +63,9 @@ const char* const kUsage =
     "  --lost M               lost-cycle threshold [m] (default 0.3)\n"
     "  --spacing M            table row spacing [m of travel] (default 2)\n"
     "  --max-gap S            longest truth gap to interpolate over [s] (default 1)\n"
+    "  --region X0,Y0,X1,Y1   also report the cycles whose true position is in this box of\n"
+    "                         the map [m] (a plain stretch): their lateral error (across the\n"
+    "                         true heading) and position error\n"
     "  -h, --help             this text\n";
 
 Trajectory2 readCsv(const std::string& path) {
@@ -150,7 +154,10 @@ int main(int argc, char** argv) {
       .number("--good-fix", &opts.good_fix_threshold)
       .number("--lost", &opts.lost_threshold)
       .number("--spacing", &opts.table_spacing)
-      .number("--max-gap", &opts.max_interpolation_gap);
+      .number("--max-gap", &opts.max_interpolation_gap)
+      .value("--region", [&opts](const std::string& v) {
+        opts.region = edgeloc::parseNumbers("--region", v, 4, "X0,Y0,X1,Y1");
+      });
   try {
     if (!p.parse(argc, argv)) return 0;
     if (bag_path.empty() == truth_csv.empty())

@@ -191,3 +191,37 @@ TEST(Evaluation, NonPositiveDefiniteCovarianceIsInvalid) {
   EXPECT_NE(r.summary.first_invalid.find("positive definite"), std::string::npos)
       << r.summary.first_invalid;
 }
+
+TEST(Evaluation, LateralErrorIsAcrossTheTrueHeadingAndTheRegionIsReportedApart) {
+  Trajectory2 est;
+  for (int i = 0; i <= 46; ++i) {
+    Pose2 p = truthAt(i);
+    p.x += 0.3;                            // along the heading: not lateral
+    p.y += i * 0.5 >= 10.0 ? 0.02 : 0.05;  // to the left: lateral
+    est.push_back({double(i), p});
+  }
+  EvaluationOptions o;
+  o.region = {11.0, 0.0, 30.0, 2.0};  // truth x >= 11: t >= 20
+  const EvaluationResult r = evaluateTrajectory(straightTruth(), {}, est, o);
+  const auto& s = r.summary;
+  EXPECT_NEAR(s.max_lateral_error, 0.05, 1e-9);
+  EXPECT_EQ(s.region_cycles, 27u);
+  EXPECT_NEAR(s.region_max_lateral_error, 0.02, 1e-9);
+  EXPECT_NEAR(s.region_mean_lateral_error, 0.02, 1e-9);
+  EXPECT_NEAR(s.region_max_position_error, std::hypot(0.3, 0.02), 1e-9);
+  EXPECT_NEAR(r.rows.front().lateral_error, 0.05, 1e-9);
+  EXPECT_NE(evaluationJson(r).find("\"region_max_lateral_error_m\": 0.02"), std::string::npos);
+  EXPECT_NE(evaluationCsv(r).find(",lateral_error\n"), std::string::npos);
+  // Heading pi/2: the lateral axis is -x.
+  Trajectory2 truth2, est2;
+  for (int i = 0; i <= 10; ++i) {
+    truth2.push_back({double(i), Pose2(1.0, double(i), kPi / 2)});
+    est2.push_back({double(i), Pose2(1.1, double(i), kPi / 2)});
+  }
+  EXPECT_NEAR(evaluateTrajectory(truth2, {}, est2).rows[3].lateral_error, -0.1, 1e-9);
+  // A malformed region is refused.
+  o.region = {1.0, 2.0, 0.0, 3.0};
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+  o.region = {1.0, 2.0};
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}

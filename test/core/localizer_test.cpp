@@ -611,3 +611,63 @@ TEST(Localizer, AViewsLookalikesAreWeighedBeforeACommit) {
   EXPECT_GE(run.most_held, 2u);
   EXPECT_FALSE(run.committed) << "committed to one of two places no view tells apart";
 }
+
+namespace {
+// The floor-wall junctions of a corridor's side walls (y = 0 and y = width) from 0.8 to 3.5 m
+// ahead of `truth`, in base_link, with `noise` [m] across each line.
+std::vector<WallSegment> sideJunctions(const Pose2& truth, double width, std::mt19937& rng,
+                                       double noise) {
+  std::normal_distribution<double> n(0.0, noise);
+  std::vector<WallSegment> out;
+  const Pose2 inv = truth.inverse();
+  for (double y : {0.0, width}) {
+    const double off = n(rng);
+    WallSegment w;
+    w.a = inv * Eigen::Vector2d(truth.x + 0.8, y + off);
+    w.b = inv * Eigen::Vector2d(truth.x + 3.5, y + off);
+    w.normal = truth.rotation().transpose() * Eigen::Vector2d(0.0, y > 0.0 ? 1.0 : -1.0);
+    w.sigma_normal = std::max(noise, 0.005);
+    w.sigma_along = 0.15;
+    out.push_back(w);
+  }
+  return out;
+}
+}  // namespace
+
+TEST(Localizer, WallJunctionsHoldTheAcrossCorridorPositionWithoutVerticalEdges) {
+  // A plain stretch: no vertical edge in view, odometry that slips 3 mm sideways per 10 cm.
+  const GlobalMap map = synthetic::corridor(20.0, 2.4, 5);
+  auto run = [&](bool walls) {
+    LocalizerOptions o;
+    o.model.use_walls = walls;
+    o.kidnap_check = false;
+    Localizer loc(map, o);
+    std::mt19937 rng(3);
+    Pose2 truth(2.0, 1.2, 0.0), odom;
+    loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
+    double worst = 0.0, worst_sigma = 0.0;
+    int used = 0;
+    for (int k = 1; k <= 80; ++k) {
+      truth = truth * Pose2(0.1, 0.0, 0.0);
+      odom = odom * Pose2(0.1, 0.003, 0.0);
+      MatureMap m;
+      m.stamp = k * 0.5;
+      synthetic::addHeading(m, truth);
+      m.walls = sideJunctions(truth, 2.4, rng, 0.01);
+      const LocalizationResult r = loc.update(m, odom);
+      EXPECT_TRUE(r.pose_valid);
+      used += r.walls_used;
+      worst = std::max(worst, std::abs(r.pose.y - truth.y));
+      worst_sigma =
+          std::max(worst_sigma, std::abs(r.pose.y - truth.y) / std::sqrt(r.covariance(1, 1)));
+    }
+    return std::make_tuple(worst, worst_sigma, used);
+  };
+  const auto [with_err, with_sigmas, with_used] = run(true);
+  const auto [without_err, without_sigmas, without_used] = run(false);
+  EXPECT_GT(with_used, 80);
+  EXPECT_EQ(without_used, 0);
+  EXPECT_LT(with_err, 0.03);
+  EXPECT_LT(with_sigmas, 3.0);  // and the covariance says so
+  EXPECT_GT(without_err, 0.2);  // on odometry alone it drifts with the slip (24 cm)
+}

@@ -245,3 +245,130 @@ TEST(ObservationModel, ASurveyedEdgeALittleInsideItsOwnWallIsStillInSight) {
   for (int e : nearer.missed_edges) EXPECT_NE(map->edges[e].p, back);
   EXPECT_TRUE(model.occluded(Eigen::Vector2d(3.0, 3.5), back));
 }
+
+namespace {
+// A floor-wall junction from a to b (base_link) seen from the camera at the origin.
+WallSegment junction(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double sigma = 0.01) {
+  WallSegment w;
+  w.a = a;
+  w.b = b;
+  const Eigen::Vector2d t = (b - a).normalized();
+  w.normal = Eigen::Vector2d(-t.y(), t.x());
+  if (w.normal.dot(0.5 * (a + b)) < 0.0) w.normal = -w.normal;
+  w.sigma_normal = sigma;
+  w.sigma_along = 0.15;
+  return w;
+}
+// The two side walls of a corridor 2 m wide along x, y in [0, 2], seen from (x, 1).
+std::vector<WallSegment> corridorJunctions(const Pose2& truth) {
+  const Pose2 inv = truth.inverse();
+  return {junction(inv * Eigen::Vector2d(truth.x + 0.8, 2.0),
+                   inv * Eigen::Vector2d(truth.x + 3.0, 2.0)),
+          junction(inv * Eigen::Vector2d(truth.x + 0.8, 0.0),
+                   inv * Eigen::Vector2d(truth.x + 3.0, 0.0))};
+}
+std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> corridor() {
+  return {{{0, 0}, {20, 0}}, {{20, 0}, {20, 2}}, {{20, 2}, {0, 2}}, {{0, 2}, {0, 0}}};
+}
+}  // namespace
+
+TEST(ObservationModel, WallJunctionsFixTheAcrossCorridorPositionNotTheAlongOne) {
+  const auto map = makeMap({{15, 0}}, corridor());
+  const ObservationModel model(map);
+  const Pose2 truth(5.0, 1.0, 0.0);
+  const std::vector<WallSegment> segs = corridorJunctions(truth);
+  const std::vector<FloorPoint> none;
+  const ViewEvaluation at =
+      model.evaluate(none, kViews, truth, HeadingObs(), Eigen::Matrix3d::Zero(), &segs);
+  ASSERT_TRUE(at.possible);
+  EXPECT_EQ(at.wall_segments, 2);
+  EXPECT_EQ(at.walls_matched, 2);
+  ASSERT_EQ(at.wall_matches.size(), 2u);
+  EXPECT_GT(at.wall_log_likelihood, 2.0);
+  EXPECT_NEAR(at.log_likelihood, at.wall_log_likelihood, 1e-9);
+  for (const WallMatch& m : at.wall_matches) {
+    EXPECT_NEAR(m.residual, 0.0, 1e-9);
+    // The jacobian: the residual grows as the pose moves towards the face it is behind.
+    EXPECT_NEAR(std::abs(m.jacobian(1)), 1.0, 1e-9);
+    EXPECT_NEAR(m.jacobian(0), 0.0, 1e-9);
+  }
+  // 5 cm across: both faces explain their lines worse; 1 m along: the same view (a corridor).
+  const ViewEvaluation across = model.evaluate(none, kViews, Pose2(5.0, 1.05, 0.0), HeadingObs(),
+                                               Eigen::Matrix3d::Zero(), &segs);
+  const ViewEvaluation along = model.evaluate(none, kViews, Pose2(6.0, 1.0, 0.0), HeadingObs(),
+                                              Eigen::Matrix3d::Zero(), &segs);
+  EXPECT_LT(across.log_likelihood, at.log_likelihood - 4.0);
+  EXPECT_NEAR(along.log_likelihood, at.log_likelihood, 1e-9);
+  for (const WallMatch& m : across.wall_matches) EXPECT_NEAR(std::abs(m.residual), 0.05, 1e-9);
+  // The same lines seen three times (three local maps) are one measurement, not three.
+  std::vector<WallSegment> thrice;
+  for (int k = 0; k < 3; ++k) thrice.insert(thrice.end(), segs.begin(), segs.end());
+  const ViewEvaluation three = model.evaluate(none, kViews, Pose2(5.0, 1.05, 0.0), HeadingObs(),
+                                              Eigen::Matrix3d::Zero(), &thrice);
+  EXPECT_EQ(three.walls_matched, 6);
+  EXPECT_NEAR(three.log_likelihood, across.log_likelihood, 1e-9);
+  // Off: nothing.
+  ObservationModelOptions o;
+  o.use_walls = false;
+  const ObservationModel off(map, o);
+  const ViewEvaluation none_ev =
+      off.evaluate(none, kViews, truth, HeadingObs(), Eigen::Matrix3d::Zero(), &segs);
+  EXPECT_EQ(none_ev.log_likelihood, 0.0);
+  EXPECT_TRUE(off.matchWalls(segs, Eigen::Vector2d::Zero(), truth).empty());
+}
+
+TEST(ObservationModel, AJunctionBehindAWallIsPenalisedOneInFreeSpaceIsClutter) {
+  const auto map = makeMap({{15, 0}}, corridor());
+  const ObservationModel model(map);
+  const Pose2 pose(5.0, 1.0, 0.0);
+  const std::vector<FloorPoint> none;
+  // 1 m beyond the left wall (y = 3): seen through it.
+  const std::vector<WallSegment> behind = {junction({1.0, 2.0}, {3.0, 2.0})};
+  const ViewEvaluation b =
+      model.evaluate(none, kViews, pose, HeadingObs(), Eigen::Matrix3d::Zero(), &behind);
+  EXPECT_EQ(b.walls_matched, 0);
+  EXPECT_EQ(b.walls_behind, 1);
+  EXPECT_NEAR(b.log_likelihood, std::log(model.options().behind_wall_clutter_ratio), 1e-9);
+  // In the middle of the corridor (a floor tile's edge): no wall explains it, no cost.
+  const std::vector<WallSegment> tile = {junction({1.0, 0.5}, {3.0, 0.5})};
+  const ViewEvaluation t =
+      model.evaluate(none, kViews, pose, HeadingObs(), Eigen::Matrix3d::Zero(), &tile);
+  EXPECT_EQ(t.walls_matched, 0);
+  EXPECT_EQ(t.walls_behind, 0);
+  EXPECT_EQ(t.log_likelihood, 0.0);
+  // A line across the view (the end wall's direction) is never matched to a side wall.
+  const std::vector<WallSegment> turned = {junction({1.0, 0.9}, {1.05, 1.0})};
+  EXPECT_TRUE(model.matchWalls(turned, Eigen::Vector2d::Zero(), pose).empty());
+}
+
+TEST(ObservationModel, WallOptionsValidated) {
+  auto expectBadField = [](const ObservationModelOptions& o, const std::string& field) {
+    try {
+      o.validate();
+      FAIL() << "accepted " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  ObservationModelOptions o;
+  o.wall_detection_probability = 0.0;
+  expectBadField(o, "wall_detection_probability");
+  o = ObservationModelOptions();
+  o.wall_clutter_density = -1.0;
+  expectBadField(o, "wall_clutter_density");
+  o = ObservationModelOptions();
+  o.wall_position_sigma = 0.0;
+  expectBadField(o, "wall_position_sigma");
+  o = ObservationModelOptions();
+  o.wall_max_angle = 1.0;
+  expectBadField(o, "wall_max_angle");
+  o = ObservationModelOptions();
+  o.wall_max_distance = std::nan("");
+  expectBadField(o, "wall_max_distance");
+  o = ObservationModelOptions();
+  o.wall_min_overlap = -0.1;
+  expectBadField(o, "wall_min_overlap");
+  o = ObservationModelOptions();
+  o.wall_max_gain = 0.0;
+  expectBadField(o, "wall_max_gain");
+}

@@ -89,3 +89,35 @@ TEST(PoseTracker, OptionsValidated) {
   o.odom_noise_xy = -1.0;
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }
+
+TEST(PoseTracker, AScalarMeasurementCorrectsAlongItsJacobianOnly) {
+  PoseTrackerOptions o;
+  o.measurement_correlation = 1.0;
+  // A wall face at y = 2 seen 1 m ahead: residual = 2 - y at the true pose y = 1; the state
+  // believes y = 1.1, so the line lies 0.1 m in front of the face (residual -0.1).
+  PoseTracker t(Pose2(3.0, 1.1, 0.0), Eigen::Matrix3d::Identity() * 0.01, Pose2());
+  Eigen::RowVector3d H(0.0, -1.0, 1.0);  // r = 2 - (y + 1 * sin(theta)) near theta = 0
+  double d2 = 0.0;
+  ASSERT_TRUE(t.updateScalar(-0.1, H, 1e-4, o, &d2));
+  EXPECT_NEAR(d2, 0.01 / (0.02 + 1e-4), 1e-12);
+  EXPECT_NEAR(t.pose().x, 3.0, 1e-12);  // along the wall: untouched
+  EXPECT_LT(t.pose().y, 1.06);
+  EXPECT_GT(t.pose().y, 1.0);
+  EXPECT_LT(t.covariance()(1, 1), 0.01);
+  EXPECT_NEAR(t.covariance()(0, 0), 0.01, 1e-12);
+  EXPECT_LT(t.covariance().ldlt().vectorD().minCoeff(), 1.0);
+  EXPECT_GT(t.covariance().ldlt().vectorD().minCoeff(), 0.0);
+  // Independence 0.5 doubles the variance; a far residual is gated; non-finite is refused.
+  PoseTracker a(Pose2(3.0, 1.1, 0.0), Eigen::Matrix3d::Identity() * 0.01, Pose2());
+  PoseTracker b = a;
+  ASSERT_TRUE(a.updateScalar(-0.1, H, 0.01, o, nullptr, 1.0));
+  ASSERT_TRUE(b.updateScalar(-0.1, H, 0.01, o, nullptr, 0.5));
+  EXPECT_LT(std::abs(b.pose().y - 1.1), std::abs(a.pose().y - 1.1));
+  const Pose2 before = t.pose();
+  EXPECT_FALSE(t.updateScalar(-3.0, H, 1e-4, o, &d2));
+  EXPECT_GT(d2, o.heading_gate);
+  EXPECT_EQ(t.pose().y, before.y);
+  EXPECT_FALSE(t.updateScalar(std::nan(""), H, 1e-4, o));
+  EXPECT_FALSE(t.updateScalar(0.0, Eigen::RowVector3d(std::nan(""), 0, 0), 1e-4, o));
+  EXPECT_EQ(t.pose().y, before.y);
+}

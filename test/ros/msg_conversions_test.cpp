@@ -102,3 +102,68 @@ TEST(MsgConversions, ViewConesRoundTripAndInvalidOnesDropped) {
   ASSERT_EQ(mback.views.size(), 2u);
   EXPECT_EQ(mback.views[1].yaw, v.yaw);
 }
+
+namespace {
+WallSegment randomWall(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-4, 4), a(-3.1, 3.1);
+  WallSegment w;
+  w.a = Eigen::Vector2d(u(rng), u(rng));
+  w.b = w.a + Eigen::Vector2d(1.5, -0.25);
+  const double t = a(rng);
+  w.normal = Eigen::Vector2d(std::cos(t), std::sin(t));
+  w.sigma_normal = 0.012;
+  w.sigma_along = 0.15;
+  w.cov << 2e-4, 3e-5, 3e-5, 1e-3;
+  w.length_px = 88.5f;
+  w.contrast = 21.0f;
+  w.contrast_sign = -1;
+  w.group = 2;
+  w.stereo_checked = true;
+  w.disparity_residual_px = -0.375f;
+  w.observations = 2;
+  return w;
+}
+void expectSame(const WallSegment& x, const WallSegment& y) {
+  EXPECT_EQ(x.a, y.a);
+  EXPECT_EQ(x.b, y.b);
+  EXPECT_EQ(x.normal, y.normal);
+  EXPECT_EQ(x.sigma_normal, y.sigma_normal);
+  EXPECT_EQ(x.sigma_along, y.sigma_along);
+  EXPECT_EQ(x.cov, y.cov);
+  EXPECT_EQ(x.length_px, y.length_px);
+  EXPECT_EQ(x.contrast, y.contrast);
+  EXPECT_EQ(x.contrast_sign, y.contrast_sign);
+  EXPECT_EQ(x.group, y.group);
+  EXPECT_EQ(x.stereo_checked, y.stereo_checked);
+  EXPECT_EQ(x.disparity_residual_px, y.disparity_residual_px);
+  EXPECT_EQ(x.observations, y.observations);
+}
+}  // namespace
+
+TEST(MsgConversions, WallSegmentsRoundTripInLocalAndMatureMaps) {
+  std::mt19937 rng(17);
+  LocalMap l;
+  MatureMap m;
+  for (int i = 0; i < 5; ++i) l.walls.push_back(randomWall(rng));
+  for (int i = 0; i < 4; ++i) m.walls.push_back(randomWall(rng));
+  const LocalMap lb = ros_conv::fromMsg(ros_conv::toMsg(l, "base_link"));
+  const MatureMap mb = ros_conv::fromMsg(ros_conv::toMsg(m, "base_link"));
+  ASSERT_EQ(lb.walls.size(), l.walls.size());
+  ASSERT_EQ(mb.walls.size(), m.walls.size());
+  for (size_t i = 0; i < l.walls.size(); ++i) expectSame(lb.walls[i], l.walls[i]);
+  for (size_t i = 0; i < m.walls.size(); ++i) expectSame(mb.walls[i], m.walls[i]);
+}
+
+TEST(MsgConversions, UnusableWallSegmentsAreDropped) {
+  std::mt19937 rng(18);
+  edgeloc::MatureLocalMap msg;
+  for (int i = 0; i < 5; ++i) msg.walls.push_back(ros_conv::toMsg(randomWall(rng)));
+  msg.walls[0].ax = std::numeric_limits<double>::quiet_NaN();
+  msg.walls[1].bx = msg.walls[1].ax;  // no length
+  msg.walls[1].by = msg.walls[1].ay;
+  msg.walls[2].normal_x = 3.0;  // not a unit normal
+  msg.walls[3].sigma_normal = 0.0;
+  const MatureMap back = ros_conv::fromMsg(msg);
+  ASSERT_EQ(back.walls.size(), 1u);
+  expectSame(back.walls[0], ros_conv::fromMsg(msg.walls[4]));
+}

@@ -28,7 +28,10 @@ struct EvaluationOptions {
   double table_spacing = 2.0;          ///< distance between table rows [m] of travel
   double max_interpolation_gap = 1.0;  ///< truth samples further apart than this do not
                                        ///< interpolate; estimates there are skipped [s]
-  void validate() const;               ///< throws std::invalid_argument naming the bad field
+  /// Empty, or {x0, y0, x1, y1} [m]: the summary also reports the cycles whose true position
+  /// lies in that box of the map (a plain stretch: EvaluationSummary::region_*).
+  std::vector<double> region;
+  void validate() const;  ///< throws std::invalid_argument naming the bad field
 };
 
 /// One localization cycle (one estimate) compared with the truth.
@@ -39,8 +42,12 @@ struct EvaluationRow {
   Pose2 estimate;
   double position_error = 0.0;  ///< |estimate - truth| [m]
   double heading_error = 0.0;   ///< estimate - truth, wrapped [rad]
-  bool has_odometry = false;    ///< odometry covers t
-  Pose2 odometry;               ///< odometry aligned to the truth at the start (map frame)
+  /// (estimate - truth) across the true heading (+ to the robot's left) [m]: across a
+  /// corridor when driving along it.
+  double lateral_error = 0.0;
+  bool in_region = false;     ///< the truth lies in EvaluationOptions::region
+  bool has_odometry = false;  ///< odometry covers t
+  Pose2 odometry;             ///< odometry aligned to the truth at the start (map frame)
   double odometry_position_error = std::numeric_limits<double>::quiet_NaN();  ///< [m]
   double odometry_heading_error = std::numeric_limits<double>::quiet_NaN();   ///< [rad]
 };
@@ -57,7 +64,14 @@ struct EvaluationSummary {
   double max_position_error = 0.0;   ///< [m]
   double mean_heading_error = 0.0;   ///< mean |heading error| [rad]
   double max_heading_error = 0.0;    ///< max |heading error| [rad]
-  double distance_travelled = 0.0;   ///< along the truth, start to last cycle [m]
+  double mean_lateral_error = 0.0;   ///< mean |lateral error| [m]
+  double max_lateral_error = 0.0;    ///< max |lateral error| [m]
+  /// The cycles in EvaluationOptions::region (0 without one) and their errors [m].
+  std::size_t region_cycles = 0;
+  double region_max_position_error = 0.0;
+  double region_mean_lateral_error = 0.0;
+  double region_max_lateral_error = 0.0;
+  double distance_travelled = 0.0;  ///< along the truth, start to last cycle [m]
   /// Time from the start to the first cycle with position error < good_fix_threshold [s];
   /// NaN when there is none.
   double time_to_first_good_fix = std::numeric_limits<double>::quiet_NaN();

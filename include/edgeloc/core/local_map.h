@@ -40,7 +40,8 @@ struct ViewCone {
 
 /// A wall seen where it meets the floor (issue 17): a floor-wall junction line of the left image
 /// (baseboard bottom) put on the floor plane z = 0 of base_link through the camera's pose, from
-/// the camera's height and tilt alone (wall_segments.h). Not used by the localizer yet.
+/// the camera's height and tilt alone (wall_segments.h). The localizer matches it against the
+/// map's wall faces (ObservationModel::matchWalls).
 struct WallSegment {
   Eigen::Vector2d a = Eigen::Vector2d::Zero();  ///< floor end point [m] in base_link
   Eigen::Vector2d b = Eigen::Vector2d::Zero();  ///< the other end [m]
@@ -60,6 +61,9 @@ struct WallSegment {
   float disparity_residual_px = 0.0f;  ///< measured - floor-predicted disparity when checked [px]
   uint32_t observations = 1;           ///< local maps in which it was seen
   Eigen::Vector2d midpoint() const { return 0.5 * (a + b); }
+  /// Finite, a != b, unit normal, positive finite stds (a message from an old recorder or a
+  /// hostile one may hold anything).
+  bool valid() const;
   double length() const { return (b - a).norm(); }  ///< [m]
 };
 
@@ -67,7 +71,7 @@ struct LocalMap {
   double stamp = 0.0;  ///< image time [s]
   std::vector<FloorPoint> points;
   std::vector<ViewCone> views;  ///< the pair's view (one; empty when unknown)
-  /// Floor-wall junctions seen by the pair (issue 17, part 1): carried, not yet used.
+  /// Floor-wall junctions seen by the pair (issue 17).
   std::vector<WallSegment> walls;
 };
 
@@ -89,7 +93,8 @@ struct MatureMap {
   HeadingObs heading;               ///< closest valid heading to `stamp` (valid = false if none)
   std::vector<ViewCone> views;      ///< views of the fused local maps, in base_link at `stamp`
   /// Wall segments of the fused local maps moved into base_link at `stamp`, each kept as it was
-  /// seen (not merged or filtered across maps yet; issue 17).
+  /// seen (not merged across maps: the localizer takes all sightings of one map wall as one
+  /// measurement, ObservationModel::matchWalls).
   std::vector<WallSegment> walls;
 };
 

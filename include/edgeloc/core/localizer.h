@@ -158,6 +158,7 @@ struct LocalizationResult {
   bool outlier = false;          ///< the registration was gated out against the prediction
   bool kidnap_detected = false;  ///< another place replaced the tracked one this cycle
   double innovation = 0.0;       ///< squared Mahalanobis distance registration vs prediction
+  int walls_used = 0;            ///< wall faces that corrected the pose this cycle (issue 17)
   bool global_search_run = false;
   bool recovered = false;  ///< this cycle ended a lost / global-search episode
   std::string message;     ///< what happened, for logs and diagnostics
@@ -238,6 +239,8 @@ class Localizer {
     bool heading_only = false, heading_refused = false;
     bool heading_outlier = false;  ///< heading-only update gated out
     double innovation = 0.0;
+    int walls_used = 0;   ///< wall faces whose measurement updated the tracker
+    int walls_gated = 0;  ///< wall faces gated out against the prediction
   };
   /// The vanishing-point heading resolved near `predicted`, if within max_heading_jump and,
   /// when predicted_var >= 0 [rad^2], within the tracker's heading gate of the prediction.
@@ -252,7 +255,12 @@ class Localizer {
   /// accumulate = false: the view's log-likelihood replaces the weights (a merged standstill
   /// view, which holds all the evidence of the standstill).
   Step advance(const MatureMap& m, const Pose2& odom, bool gate_heading, bool accumulate);
+  /// The registration (or the heading alone) and then the walls (updateWalls).
   Step refine(PlaceHypothesis& h, const MatureMap& m, bool gate_heading, double independence);
+  Step refineEdges(PlaceHypothesis& h, const MatureMap& m, bool gate_heading, double independence);
+  /// EKF updates of `h` with the view's wall faces (ObservationModel::matchWalls), counted in
+  /// *s.
+  void updateWalls(PlaceHypothesis& h, const MatureMap& m, double independence, Step* s);
   /// How a place a search found enters the bank: as likely as the best held (a fresh search,
   /// whose view the next cycle weighs every place on); against the best (as likely, less the
   /// lead the best has on this view beyond what fault_tolerance map errors could give: a place

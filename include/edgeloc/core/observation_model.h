@@ -13,6 +13,13 @@
 //   sum over expected, unmatched edges:  log(1 - p_d)              (negative evidence)
 //   per point behind a wall:             log(behind_wall_clutter_ratio)
 //   the vanishing-point heading:         log((1 - e) N(nu; sigma) pi / 2 + e)
+//   per map wall seen as floor-wall junctions (issue 17): min(log(wall_detection_probability
+//                                        N(r; v) / wall_clutter_density), wall_max_gain)
+//   per junction behind a wall from the camera: log(behind_wall_clutter_ratio)
+// where r is the distance of the junctions from the wall's face along its normal (their
+// sightings taken as one: one mature map sees a wall in up to three local maps with the same
+// camera height and tilt error) and v its variance (the lines', the plan's wall_position_sigma,
+// the pose's). A junction no wall face explains is clutter (floor tiles, furniture).
 // An observed point that would lie behind a wall from the camera, and a map edge hidden by a
 // wall, are never matched. A pose inside a wall slab (closer than robot_radius to a wall face)
 // or outside the building (cells reached from the map's border without crossing a wall, door
@@ -73,8 +80,45 @@ struct ObservationModelOptions {
   double heading_outlier_probability = 0.05;
   double min_heading_std = deg2rad(0.5);  ///< [rad], > 0 (the Localizer sets its own)
   double map_axis_offset = 0.0;           ///< map Manhattan axes [rad] (the Localizer sets its own)
+  /// Wall segments (floor-wall junctions, issue 17) in the likelihood and in the tracker's
+  /// update (Localizer). false: they are ignored.
+  bool use_walls = true;
+  /// Probability that a wall face in view is seen as a junction line (0, 1].
+  double wall_detection_probability = 0.5;
+  /// Junction lines no wall explains (floor tiles, furniture, people's feet), per metre of
+  /// offset along a wall's normal [1/m], > 0: about two such lines within the 4 m of the view.
+  double wall_clutter_density = 0.5;
+  /// Std of a wall face of the plan along its normal [m], > 0 (survey error; and the camera
+  /// height's and tilt's bias, which every line of a view shares).
+  double wall_position_sigma = 0.02;
+  double wall_max_angle = 0.14;    ///< line vs wall direction at the pose, at most [rad] (8 deg)
+  double wall_max_distance = 0.3;  ///< |offset from the face| at most [m], > 0
+  /// The line must overlap the wall face along it by this much, or half its own length when
+  /// shorter [m], >= 0.
+  double wall_min_overlap = 0.2;
+  /// Cap of one wall's term [nats], > 0: a wall the plan has but the building does not (a
+  /// partition moved) costs at most this against the view that saw it elsewhere.
+  double wall_max_gain = 3.0;
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
+};
+
+/// The sightings of one wall face of the map in a view (ObservationModel::matchWalls): a
+/// scalar measurement of the pose along the face's normal.
+struct WallMatch {
+  int wall = -1;      ///< index into GlobalMap::walls
+  int sightings = 0;  ///< wall segments of the view explained by it
+  /// Signed distance of the sightings (their middle points, inverse-variance mean) from the
+  /// face along its normal, positive behind the face as seen from the camera [m].
+  double residual = 0.0;
+  /// Variance of `residual` from the lines and the plan's wall_position_sigma, without the
+  /// pose's [m^2].
+  double variance = 0.0;
+  /// d residual / d(x, y, theta) of the pose (map -> base_link).
+  Eigen::RowVector3d jacobian = Eigen::RowVector3d::Zero();
+  /// Its term of the log-likelihood [nats]; <= 0: clutter explains the lines better (not
+  /// counted by evaluate()).
+  double gain = 0.0;
 };
 
 struct ViewEvaluation {
@@ -105,6 +149,14 @@ struct ViewEvaluation {
   /// log_likelihood = sum(point_gain) + expected * miss_term (+ the heading term).
   std::vector<int> missed_edges;
   double miss_term = 0.0;  ///< that log(1 - p_d) [nats]
+  /// Wall segments (issue 17): seen in the view, explained by a wall face (gain > 0), behind a
+  /// wall from the camera; every face associated with some (matchWalls); the walls' share of
+  /// log_likelihood [nats].
+  int wall_segments = 0;
+  int walls_matched = 0;
+  int walls_behind = 0;
+  std::vector<WallMatch> wall_matches;
+  double wall_log_likelihood = 0.0;
   /// matched / points (1 when there are no points).
   double explainedFraction() const { return points > 0 ? double(matched) / points : 1.0; }
 };
@@ -118,13 +170,27 @@ class ObservationModel {
   /// `pose_cov` (x, y, theta): the pose's own uncertainty, propagated into each point's
   /// covariance (the predictive likelihood of a hypothesis whose pose is not known exactly; a
   /// pose fitted to this very view would explain it too well).
+  /// `walls`: the view's wall segments (base_link), none when null.
   ViewEvaluation evaluate(const std::vector<FloorPoint>& points, const std::vector<ViewCone>& views,
                           const Pose2& pose, const HeadingObs& heading = HeadingObs(),
-                          const Eigen::Matrix3d& pose_cov = Eigen::Matrix3d::Zero()) const;
+                          const Eigen::Matrix3d& pose_cov = Eigen::Matrix3d::Zero(),
+                          const std::vector<WallSegment>* walls = nullptr) const;
   ViewEvaluation evaluate(const MatureMap& m, const Pose2& pose,
                           const Eigen::Matrix3d& pose_cov = Eigen::Matrix3d::Zero()) const {
-    return evaluate(m.points, m.views, pose, m.heading, pose_cov);
+    return evaluate(m.points, m.views, pose, m.heading, pose_cov, &m.walls);
   }
+  /// The wall faces of the map that explain the wall segments `segs` (base_link) seen from
+  /// camera position `cam` (base_link) at `pose` with covariance `pose_cov`: per segment the
+  /// face of the nearest (Mahalanobis) wall that runs within wall_max_angle of it, lies within
+  /// wall_max_distance along its normal, overlaps it along the wall and can be seen from the
+  /// camera; the segments of one face combined into one WallMatch (its gain may be <= 0: the
+  /// likelihood then takes them for clutter, evaluate()). `behind`
+  /// (optional): segments no face explains that lie behind a wall from the camera. Empty when
+  /// use_walls is false.
+  std::vector<WallMatch> matchWalls(const std::vector<WallSegment>& segs,
+                                    const Eigen::Vector2d& cam, const Pose2& pose,
+                                    const Eigen::Matrix3d& pose_cov = Eigen::Matrix3d::Zero(),
+                                    int* behind = nullptr) const;
   /// False inside a wall slab, outside the building or outside the grid.
   bool isFree(const Eigen::Vector2d& p) const;
   /// True when the straight motion a -> b stays in free space and crosses no wall.
@@ -156,6 +222,11 @@ class ObservationModel {
   /// 2.5 position_sigma to either side (a thick ray: its survey error).
   bool inSight(const std::vector<int>& walls, const Eigen::Vector2d& from,
                const Eigen::Vector2d& e) const;
+  /// matchWalls with the candidate walls and the camera already in the map frame.
+  std::vector<WallMatch> matchWallsIn(const std::vector<WallSegment>& segs,
+                                      const std::vector<int>& walls, const Eigen::Vector2d& cam,
+                                      const Pose2& pose, const Eigen::Matrix3d& pose_cov,
+                                      int* behind) const;
 
   std::shared_ptr<const GlobalMap> map_;
   ObservationModelOptions opt_;

@@ -57,6 +57,13 @@ class PoseTracker {
   /// The same with a heading alone (x, y follow through their correlation with theta).
   bool updateHeading(double heading, double variance, const PoseTrackerOptions& o,
                      double* innovation = nullptr);
+  /// The same with one scalar measurement of the pose: `residual` is its predicted value at the
+  /// current pose (0 when the pose is right: a wall line's distance from the map's face) and H
+  /// its derivative by (x, y, theta); `variance` is inflated by measurement_correlation and
+  /// divided by `independence` as in update(). Gated by heading_gate (1 dof).
+  bool updateScalar(double residual, const Eigen::RowVector3d& H, double variance,
+                    const PoseTrackerOptions& o, double* innovation = nullptr,
+                    double independence = 1.0);
   /// Replaces the state (a registration taken as it is).
   void reset(const Pose2& pose, const Eigen::Matrix3d& cov, const Pose2& odom);
 

@@ -7,6 +7,7 @@
 #include <edgeloc/HeadingObservation.h>
 #include <edgeloc/LocalEdgeMap.h>
 #include <edgeloc/MatureLocalMap.h>
+#include <edgeloc/WallLine.h>
 
 #include "edgeloc/core/local_map.h"
 
@@ -20,6 +21,9 @@ edgeloc::FieldOfView toMsg(const ViewCone& v);
 ViewCone fromMsg(const edgeloc::FieldOfView& m);
 
 /// stamp and frame go into the header; the core keeps the stamp only.
+edgeloc::WallLine toMsg(const WallSegment& w);
+WallSegment fromMsg(const edgeloc::WallLine& m);
+
 edgeloc::LocalEdgeMap toMsg(const LocalMap& m, const std::string& frame_id);
 LocalMap fromMsg(const edgeloc::LocalEdgeMap& m);
 
