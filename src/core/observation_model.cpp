@@ -280,13 +280,12 @@ std::vector<WallMatch> ObservationModel::matchWallsIn(const std::vector<WallSegm
   const double cos_max = std::cos(opt_.wall_max_angle);
   const double wall_var = opt_.wall_position_sigma * opt_.wall_position_sigma;
   const bool with_pose = pose_cov.allFinite() && !pose_cov.isZero();
-  // Per face: sum of 1 / v, of r / v, of H / v over its sightings (v without the pose).
-  struct Acc {
-    int n = 0;
-    double w = 0.0, r = 0.0;
-    Eigen::RowVector3d H = Eigen::RowVector3d::Zero();
+  // Per face: its sightings (residual, variance without the pose, jacobian).
+  struct Sighting {
+    double r, v, m2;
+    Eigen::RowVector3d H;
   };
-  std::vector<Acc> acc(walls.size());
+  std::vector<std::vector<Sighting>> acc(walls.size());
   for (const WallSegment& s : segs) {
     if (!s.valid()) continue;
     const Eigen::Vector2d A = pose * s.a, B = pose * s.b, M = pose * s.midpoint();
@@ -334,30 +333,42 @@ std::vector<WallMatch> ObservationModel::matchWallsIn(const std::vector<WallSegm
       }
       continue;
     }
-    Acc& a = acc[best];
-    ++a.n;
-    a.w += 1.0 / line_var;
-    a.r += best_r / line_var;
-    a.H += best_H / line_var;
+    acc[best].push_back({best_r, line_var, best_m2, best_H});
   }
   const double base = std::log(opt_.wall_detection_probability) -
                       std::log(opt_.wall_clutter_density) - 0.5 * std::log(2.0 * kPi);
   for (std::size_t k = 0; k < walls.size(); ++k) {
-    const Acc& a = acc[k];
-    if (a.n == 0) continue;
+    if (acc[k].empty()) continue;
+    // The sightings of one face that agree with its best (nearest) one: a floor tile's edge or
+    // a mat 10-30 cm in front of the face is another line, not a second look at the junction.
+    const Sighting& anchor =
+        *std::min_element(acc[k].begin(), acc[k].end(),
+                          [](const Sighting& a, const Sighting& b) { return a.m2 < b.m2; });
+    int n = 0;
+    double w = 0.0, r = 0.0;
+    Eigen::RowVector3d H = Eigen::RowVector3d::Zero();
+    for (const Sighting& s : acc[k]) {
+      if (std::abs(s.r - anchor.r) > 3.0 * std::sqrt(s.v + anchor.v)) continue;
+      ++n;
+      w += 1.0 / s.v;
+      r += s.r / s.v;
+      H += s.H / s.v;
+    }
     WallMatch m;
     m.wall = walls[k];
-    m.sightings = a.n;
-    m.residual = a.r / a.w;
-    m.jacobian = a.H / a.w;
+    m.sightings = n;
+    m.residual = r / w;
+    m.jacobian = H / w;
     // The sightings share the camera's height and tilt error: taken as one line of their mean
     // variance (n / sum(1 / v)), not as n independent ones.
-    m.variance = a.n / a.w;
+    m.variance = n / w;
     double v = m.variance;
     if (with_pose) v += m.jacobian * pose_cov * m.jacobian.transpose();
     m.gain =
         std::min(base - 0.5 * std::log(v) - 0.5 * m.residual * m.residual / v, opt_.wall_max_gain);
-    out.push_back(m);
+    // Only a face that explains its lines better than clutter does: its term is a max over the
+    // two explanations, and the tracker must not be pulled by lines the model calls clutter.
+    if (m.gain > 0.0) out.push_back(m);
   }
   return out;
 }
@@ -503,10 +514,7 @@ ViewEvaluation ObservationModel::evaluate(const std::vector<FloorPoint>& points,
                                      ? pose.translation()
                                      : Eigen::Vector2d(pose * views.back().origin);
     ev.wall_matches = matchWallsIn(*wall_segs, wcand, wcam, pose, pose_cov, &ev.walls_behind);
-    // A face whose lines fit worse than clutter explains nothing (the term is a max over
-    // the two explanations); the tracker still sees it (it gates on its own covariance).
     for (const WallMatch& m : ev.wall_matches) {
-      if (!(m.gain > 0.0)) continue;
       ev.walls_matched += m.sightings;
       ev.wall_log_likelihood += m.gain;
     }

@@ -372,3 +372,24 @@ TEST(ObservationModel, WallOptionsValidated) {
   o.wall_max_gain = 0.0;
   expectBadField(o, "wall_max_gain");
 }
+
+TEST(ObservationModel, ALineInFrontOfAFaceIsNotAveragedIntoIt) {
+  const auto map = makeMap({{15, 0}}, corridor());
+  const ObservationModel model(map);
+  const Pose2 truth(5.0, 1.0, 0.0);
+  // The junction at y = 2 and a floor tile's edge 15 cm in front of it (y = 1.85).
+  const std::vector<WallSegment> segs = {junction({1.0, 1.0}, {3.0, 1.0}),
+                                         junction({1.0, 0.85}, {3.0, 0.85})};
+  const auto m =
+      model.matchWalls(segs, Eigen::Vector2d::Zero(), truth, Eigen::Matrix3d::Identity() * 1e-4);
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m[0].sightings, 1);
+  EXPECT_NEAR(m[0].residual, 0.0, 1e-9);
+  // Seen alone from a pose 3 cm off with a tight covariance, the tile's edge is clutter (it
+  // fits the face worse than clutter does), not a pull on the pose.
+  const std::vector<WallSegment> tile = {junction({1.0, 0.85}, {3.0, 0.85})};
+  EXPECT_TRUE(model
+                  .matchWalls(tile, Eigen::Vector2d::Zero(), Pose2(5.0, 1.03, 0.0),
+                              Eigen::Matrix3d::Identity() * 1e-4)
+                  .empty());
+}

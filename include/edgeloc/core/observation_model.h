@@ -116,9 +116,7 @@ struct WallMatch {
   double variance = 0.0;
   /// d residual / d(x, y, theta) of the pose (map -> base_link).
   Eigen::RowVector3d jacobian = Eigen::RowVector3d::Zero();
-  /// Its term of the log-likelihood [nats]; <= 0: clutter explains the lines better (not
-  /// counted by evaluate()).
-  double gain = 0.0;
+  double gain = 0.0;  ///< its term of the log-likelihood [nats], > 0
 };
 
 struct ViewEvaluation {
@@ -149,9 +147,9 @@ struct ViewEvaluation {
   /// log_likelihood = sum(point_gain) + expected * miss_term (+ the heading term).
   std::vector<int> missed_edges;
   double miss_term = 0.0;  ///< that log(1 - p_d) [nats]
-  /// Wall segments (issue 17): seen in the view, explained by a wall face (gain > 0), behind a
-  /// wall from the camera; every face associated with some (matchWalls); the walls' share of
-  /// log_likelihood [nats].
+  /// Wall segments (issue 17): seen in the view, explained by a wall face, behind a wall from
+  /// the camera; the faces that explain them (matchWalls); the walls' share of log_likelihood
+  /// [nats].
   int wall_segments = 0;
   int walls_matched = 0;
   int walls_behind = 0;
@@ -183,8 +181,9 @@ class ObservationModel {
   /// camera position `cam` (base_link) at `pose` with covariance `pose_cov`: per segment the
   /// face of the nearest (Mahalanobis) wall that runs within wall_max_angle of it, lies within
   /// wall_max_distance along its normal, overlaps it along the wall and can be seen from the
-  /// camera; the segments of one face combined into one WallMatch (its gain may be <= 0: the
-  /// likelihood then takes them for clutter, evaluate()). `behind`
+  /// camera; the segments of one face that agree with its nearest one combined into one
+  /// WallMatch, kept when its gain is > 0 (the face explains them better than clutter: the
+  /// association window grows with the pose's uncertainty). `behind`
   /// (optional): segments no face explains that lie behind a wall from the camera. Empty when
   /// use_walls is false.
   std::vector<WallMatch> matchWalls(const std::vector<WallSegment>& segs,
