@@ -292,9 +292,12 @@ std::string evaluationCsv(const EvaluationResult& r) {
         "lateral_error\n";
   os << std::setprecision(10);
   for (const auto& row : r.rows) {
-    os << row.t << "," << row.distance << "," << row.truth.x << "," << row.truth.y << ","
-       << row.truth.theta << "," << row.estimate.x << "," << row.estimate.y << ","
-       << row.estimate.theta << "," << row.position_error << "," << row.heading_error << ",";
+    // The stamp in fixed notation with microseconds: 10 significant digits of an epoch stamp
+    // (1.7e9 s) are whole seconds.
+    os << std::fixed << std::setprecision(6) << row.t << std::defaultfloat << std::setprecision(10)
+       << "," << row.distance << "," << row.truth.x << "," << row.truth.y << "," << row.truth.theta
+       << "," << row.estimate.x << "," << row.estimate.y << "," << row.estimate.theta << ","
+       << row.position_error << "," << row.heading_error << ",";
     if (row.has_odometry)
       os << row.odometry.x << "," << row.odometry.y << "," << row.odometry.theta << ","
          << row.odometry_position_error << "," << row.odometry_heading_error << ",";

@@ -225,3 +225,14 @@ TEST(Evaluation, LateralErrorIsAcrossTheTrueHeadingAndTheRegionIsReportedApart) 
   o.region = {1.0, 2.0};
   EXPECT_THROW(o.validate(), std::invalid_argument);
 }
+
+TEST(Evaluation, CsvKeepsEpochStampsToTheMicrosecond) {
+  Trajectory2 truth, est;
+  const double t0 = 1700000000.0;
+  for (int i = 0; i <= 10; ++i) truth.push_back({t0 + 0.1 * i, Pose2(0.1 * i, 0.0, 0.0)});
+  est.push_back({t0 + 0.25, Pose2(0.025, 0.0, 0.0)});
+  est.push_back({t0 + 0.75, Pose2(0.075, 0.0, 0.0)});
+  const std::string csv = evaluationCsv(evaluateTrajectory(truth, {}, est));
+  EXPECT_NE(csv.find("\n1700000000.250000,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\n1700000000.750000,"), std::string::npos) << csv;
+}
