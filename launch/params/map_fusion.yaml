@@ -10,6 +10,9 @@ gate_euclidean_max: 0.3      # and never farther apart than this [m]
 min_observations: 2          # points seen in fewer local maps are dropped (capped at maps held)
 odom_noise_per_m: 0.02       # odometry uncertainty added to moved points [m per m]
 heading_max_age: 1.0         # headings farther than this from the map's stamp are not used [s]
+wall_min_observations: 2     # wall segments no other fused local map saw are dropped (capped)
+wall_gate_angle: 0.05        # [rad] two sightings of one wall line are this parallel
+wall_gate_sigma: 3.0         # and this close along the normal (combined stds)
 min_maps_to_publish: 1       # publish once this many local maps are held
 grid_resolution: 0.02        # cell of the mature_map_grid for rviz [m]
 tf_buffer_duration: 30.0     # [s]

@@ -25,7 +25,32 @@ void MapFuserOptions::validate() const {
     fail("odom_noise_per_m", "must be >= 0 [m/m]");
   if (!(heading_max_age >= 0.0) || !std::isfinite(heading_max_age))
     fail("heading_max_age", "must be >= 0 [s]");
+  if (wall_min_observations < 1) fail("wall_min_observations", "must be at least 1");
+  if (!(wall_gate_angle > 0.0 && wall_gate_angle < kPi / 4))
+    fail("wall_gate_angle", "must be in (0, pi/4) [rad]");
+  if (!(wall_gate_sigma > 0.0) || !std::isfinite(wall_gate_sigma))
+    fail("wall_gate_sigma", "must be positive");
 }
+
+namespace {
+// True when wall segments p and q (one frame) are sightings of one line: same group, parallel
+// within `angle`, each middle within `k` combined stds of the other's line, overlapping.
+bool sameWallLine(const WallSegment& p, const WallSegment& q, double angle, double k) {
+  if (p.group != q.group) return false;
+  if (std::abs(p.normal.dot(q.normal)) < std::cos(angle) || p.normal.dot(q.normal) < 0.0)
+    return false;
+  const double tol =
+      k * std::sqrt(p.sigma_normal * p.sigma_normal + q.sigma_normal * q.sigma_normal);
+  if (std::abs(p.normal.dot(q.midpoint() - p.midpoint())) > tol ||
+      std::abs(q.normal.dot(p.midpoint() - q.midpoint())) > tol)
+    return false;
+  const Eigen::Vector2d t(-p.normal.y(), p.normal.x());
+  double pa = t.dot(p.a), pb = t.dot(p.b), qa = t.dot(q.a), qb = t.dot(q.b);
+  if (pa > pb) std::swap(pa, pb);
+  if (qa > qb) std::swap(qa, qb);
+  return std::min(pb, qb) > std::max(pa, qa);
+}
+}  // namespace
 
 MapFuser::MapFuser(const MapFuserOptions& opt) : opt_(opt) { opt_.validate(); }
 
@@ -130,7 +155,8 @@ MatureMap MapFuser::mature() const {
   out.maps_merged = static_cast<uint32_t>(maps_.size());
   const Pose2 base_T_odom = newest.odom_T_base.inverse();
   std::vector<std::vector<FloorPoint>> sets;
-  double travel_after = 0.0;  // path length from map i to the newest
+  std::vector<std::size_t> wall_map;  // which local map each of out.walls came from
+  double travel_after = 0.0;          // path length from map i to the newest
   std::vector<double> travel(maps_.size(), 0.0);
   for (std::size_t i = maps_.size(); i-- > 0;) {
     travel[i] = travel_after;
@@ -161,7 +187,25 @@ MatureMap MapFuser::mature() const {
       w.sigma_normal = std::sqrt(w.sigma_normal * w.sigma_normal + extra * extra);
       w.sigma_along = std::sqrt(w.sigma_along * w.sigma_along + extra * extra);
       out.walls.push_back(w);
+      wall_map.push_back(i);
     }
+  }
+  // Walls: kept when enough of the fused maps saw the same line.
+  if (!out.walls.empty()) {
+    const unsigned need_w = std::min<unsigned>(opt_.wall_min_observations, out.maps_merged);
+    std::vector<WallSegment> kept;
+    for (std::size_t i = 0; i < out.walls.size(); ++i) {
+      std::vector<char> seen(maps_.size(), 0);
+      seen[wall_map[i]] = 1;
+      for (std::size_t j = 0; j < out.walls.size(); ++j)
+        if (!seen[wall_map[j]] &&
+            sameWallLine(out.walls[i], out.walls[j], opt_.wall_gate_angle, opt_.wall_gate_sigma))
+          seen[wall_map[j]] = 1;
+      WallSegment w = out.walls[i];
+      w.observations = static_cast<uint32_t>(std::count(seen.begin(), seen.end(), 1));
+      if (w.observations >= need_w) kept.push_back(w);
+    }
+    out.walls = std::move(kept);
   }
   std::vector<FloorPoint> fused = fusePointSets(sets, opt_);
   const unsigned need = std::min<unsigned>(opt_.min_observations, out.maps_merged);

@@ -57,6 +57,9 @@ MapFuserOptions loadMapFuserOptions(ParamReader& p, const MapFuserOptions& start
   p.get("min_observations", o.min_observations);
   p.get("odom_noise_per_m", o.odom_noise_per_m);
   p.get("heading_max_age", o.heading_max_age);
+  p.get("wall_min_observations", o.wall_min_observations);
+  p.get("wall_gate_angle", o.wall_gate_angle);
+  p.get("wall_gate_sigma", o.wall_gate_sigma);
   p.validate(o);
   return o;
 }

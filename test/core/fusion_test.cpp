@@ -152,7 +152,9 @@ TEST(Fusion, NonFiniteOdometryIsRefusedAndTheFusionStaysFinite) {
 
 // Wall segments (issue 17, part 1) are carried into the newest frame, not fused.
 TEST(MapFuser, WallSegmentsAreMovedIntoTheNewestFrame) {
-  MapFuser f;
+  MapFuserOptions o;
+  o.wall_min_observations = 1;  // the two sightings below are not of one line
+  MapFuser f(o);
   LocalMap m1;
   m1.stamp = 1.0;
   WallSegment w;
@@ -172,4 +174,56 @@ TEST(MapFuser, WallSegmentsAreMovedIntoTheNewestFrame) {
   EXPECT_GT(mm.walls[0].sigma_normal, w.sigma_normal);    // odometry noise over 0.2 m
   EXPECT_NEAR((mm.walls[1].a - w.a).norm(), 0.0, 1e-12);  // the newest map's own
   EXPECT_TRUE(mm.points.empty());
+}
+
+TEST(MapFuser, AWallSegmentIsKeptWhenAnotherFusedMapSawTheSameLine) {
+  MapFuser f;
+  WallSegment w;
+  w.a = Eigen::Vector2d(2.0, -1.0);
+  w.b = Eigen::Vector2d(3.0, -1.0);
+  w.normal = Eigen::Vector2d(0.0, -1.0);
+  w.sigma_normal = 0.01;
+  w.group = 1;
+  // The same junction from 0.1 m further on (1 cm of noise across it), and a line seen once.
+  LocalMap m1, m2;
+  m1.stamp = 1.0;
+  m1.walls = {w};
+  WallSegment w2 = w;
+  w2.a = Eigen::Vector2d(1.9, -1.01);
+  w2.b = Eigen::Vector2d(2.9, -1.01);
+  WallSegment once = w;
+  once.a = Eigen::Vector2d(1.5, 0.6);
+  once.b = Eigen::Vector2d(2.5, 0.6);
+  once.normal = Eigen::Vector2d(0.0, 1.0);
+  m2.stamp = 2.0;
+  m2.walls = {w2, once};
+  f.addLocalMap(m1, Pose2(0, 0, 0));
+  // One map held: the cap lets its lines through.
+  EXPECT_EQ(f.mature().walls.size(), 1u);
+  f.addLocalMap(m2, Pose2(0.1, 0.0, 0.0));
+  const MatureMap mm = f.mature();
+  ASSERT_EQ(mm.walls.size(), 2u);  // both sightings of the junction; the single line dropped
+  for (const WallSegment& s : mm.walls) {
+    EXPECT_EQ(s.observations, 2u);
+    EXPECT_NEAR(s.a.y(), -1.0, 0.011);
+  }
+  // Another group (an across line) or 0.1 m away along the normal: not the same line.
+  WallSegment far = w2;
+  far.a.y() = far.b.y() = -1.1;
+  WallSegment across = w2;
+  across.group = 2;
+  for (const WallSegment& other : {far, across}) {
+    MapFuser g;
+    g.addLocalMap(m1, Pose2(0, 0, 0));
+    LocalMap m3 = m2;
+    m3.walls = {other};
+    g.addLocalMap(m3, Pose2(0.1, 0.0, 0.0));
+    EXPECT_TRUE(g.mature().walls.empty());
+  }
+  MapFuserOptions bad;
+  bad.wall_gate_angle = 0.0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
+  bad = MapFuserOptions();
+  bad.wall_min_observations = 0;
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }

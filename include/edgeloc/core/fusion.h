@@ -24,6 +24,14 @@ struct MapFuserOptions {
   unsigned min_observations = 2;    ///< drop points seen in fewer maps (capped at maps held)
   double odom_noise_per_m = 0.02;   ///< std [m] added per metre travelled to moved points
   double heading_max_age = 1.0;     ///< a heading farther than this from the stamp is unused [s]
+  /// Wall segments (issue 17): a segment is kept when segments of at least this many of the
+  /// fused maps (its own included, capped at maps held) agree with it: the same group, within
+  /// wall_gate_angle of its direction, their middles within wall_gate_sigma combined stds of each
+  /// other's line along the normal, overlapping along it. A line seen once (a shadow, a person's
+  /// foot, a detector's mistake) stays out; WallSegment::observations counts the maps.
+  unsigned wall_min_observations = 2;
+  double wall_gate_angle = 0.05;  ///< [rad], in (0, pi/4)
+  double wall_gate_sigma = 3.0;   ///< [-], > 0
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
 };
