@@ -742,6 +742,70 @@ def main():
         cases.append(Case(t.replace("calibrate_", "c") + "_bad_arguments_json",
                           [tool(t)] + extra + ["--json"], [exp], rc=2, json_mode=True))
 
+    # --- floor plans (issue 16): plan_to_map, map_to_plan ---------------------------------------
+    import cv2
+    import numpy as np
+    os.makedirs(J("plans"), exist_ok=True)
+    room = np.full((40, 60), 205, np.uint8)
+    room[5:35, 5:55] = 0
+    room[8:32, 8:52] = 254
+    cv2.imwrite(J("plans", "room.pgm"), room)
+    cv2.imwrite(J("plans", "free.pgm"), np.full((20, 20), 254, np.uint8))
+    good_fields = "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n"
+
+    def plan_yaml(name, text):
+        with open(J("plans", name), "w") as f:
+            f.write(text)
+        return J("plans", name)
+    ptm = lambda *x: [tool("plan_to_map")] + list(x) + ["--out", J("plans", "out_map.yaml"),  # noqa
+                                                         "--json"]
+    cases.append(Case("ptm_good_plan", ptm("--plan", plan_yaml(
+        "good.yaml", "image: room.pgm\nresolution: 0.05\norigin: [-1, -1, 0]\n" + good_fields)),
+        [], rc="ok", json_mode=True, check=json_key("walls", lambda v: v == 4, "4")))
+    cases.append(Case("ptm_missing_image", ptm("--plan", plan_yaml(
+        "noimg.yaml", "image: nothing.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n" + good_fields)),
+        ["noimg.yaml", "nothing.pgm' does not exist"], json_mode=True))
+    cases.append(Case("ptm_zero_resolution", ptm("--plan", plan_yaml(
+        "zero.yaml", "image: room.pgm\nresolution: 0\norigin: [0, 0, 0]\n" + good_fields)),
+        ["zero.yaml", "resolution: must be > 0"], json_mode=True))
+    cases.append(Case("ptm_bad_yaml", ptm("--plan", plan_yaml("bad.yaml", "image: [room.pgm\n")),
+                      ["bad.yaml", "not valid YAML"], json_mode=True))
+    cases.append(Case("ptm_bad_field", ptm("--plan", plan_yaml(
+        "thr.yaml", "image: room.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\n")), ["thr.yaml", "free_thresh: missing"], json_mode=True))
+    cases.append(Case("ptm_raw_mode", ptm("--plan", plan_yaml(
+        "raw.yaml", "image: room.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n" + good_fields +
+        "mode: raw\n")), ["raw.yaml", "mode: 'raw' is not supported"], json_mode=True))
+    cases.append(Case("ptm_empty_plan", ptm("--plan", plan_yaml(
+        "free.yaml", "image: free.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n" + good_fields)),
+        ["free.yaml", "no boundary between free and occupied cells"], json_mode=True))
+    cases.append(Case("ptm_image_without_resolution", ptm("--image", J("plans", "room.pgm")),
+                      ["--image needs --resolution"], rc=2, json_mode=True))
+    cases.append(Case("ptm_image_zero_resolution",
+                      ptm("--image", J("plans", "room.pgm"), "--resolution", "0"),
+                      ["--resolution must be > 0"], rc=2, json_mode=True))
+    cases.append(Case("ptm_image_missing", ptm("--image", J("plans", "none.png"), "--resolution",
+                                               "0.05"), ["none.png' does not exist"],
+                      json_mode=True))
+    cases.append(Case("ptm_merge_edges_missing",
+                      ptm("--image", J("plans", "room.pgm"), "--resolution", "0.05",
+                          "--merge-edges", J("plans", "no_map.yaml")),
+                      ["no_map.yaml", "cannot open the global map"], json_mode=True))
+    mtp = lambda *x: [tool("map_to_plan")] + list(x) + ["--json"]  # noqa: E731
+    cases.append(Case("mtp_good_map", mtp("--map", mp, "--out", J("plans", "mmw4f", "plan.yaml")),
+                      [], rc="ok", json_mode=True,
+                      check=json_key("walls", lambda v: v and v > 100, "> 100")))
+    cases.append(Case("mtp_zero_resolution", mtp("--map", mp, "--out", J("plans", "p.yaml"),
+                                                 "--resolution", "0"),
+                      ["--resolution must be > 0"], rc=2, json_mode=True))
+    with open(J("plans", "no_walls.yaml"), "w") as f:
+        f.write("name: empty\nedges:\n  - [1, 1]\nwalls: []\n")
+    cases.append(Case("mtp_map_without_walls", mtp("--map", J("plans", "no_walls.yaml"), "--out",
+                                                   J("plans", "p.yaml")),
+                      ["no_walls.yaml", "no walls"], json_mode=True))
+    cases.append(Case("mtp_out_not_yaml", mtp("--map", mp, "--out", J("plans", "plan.png")),
+                      ["plan.png", "must end in .yaml"], json_mode=True))
+
     # --- one CLI style (issue 18): every tool of src/tools ------------------------------------
     def help_on_stdout(o, e, r):
         return None if "usage" in o.lower() else f"--help: no usage text on stdout: {o[:200]!r}"
@@ -767,6 +831,7 @@ def main():
         "bench_localization": (["--map", J("no_such_map.yaml")], "no_such_map.yaml"),
         "bench_perception": (["--pairs", "1", "--repeats", "1", "--yud", J("no_such_yud")],
                              "no_such_yud"),
+        "bench_plan": (["--maps", J("no_such_maps")], "no_such_maps"),
         "calib_benchmark": (["--data", J("no_such_data")], "no_such_data"),
         "calibrate_intrinsics": (["--images", J("no_such_image*.png"), "--out", J("ci_out")],
                                  "no_such_image"),
@@ -782,6 +847,10 @@ def main():
         "evaluate": (["--bag", J("no_such.bag")], "no_such.bag"),
         "localize_bag": (["--bag", J("no_such.bag"), "--out", J("no_such_out.bag")] + common,
                          "no_such.bag"),
+        "map_to_plan": (["--map", J("no_such_map.yaml"), "--out", J("plans", "x.yaml")],
+                        "no_such_map.yaml"),
+        "plan_to_map": (["--plan", J("no_such_plan.yaml"), "--out", J("plans", "x_map.yaml")],
+                        "no_such_plan.yaml"),
         "vp_benchmark": (["--yud", J("no_such_yud")], "no_such_yud"),
     }
 
