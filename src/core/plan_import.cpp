@@ -664,6 +664,49 @@ PlanImportResult extractWallFaces(const OccupancyPlan& plan, const PlanImportOpt
     }
     faces = out;
   }
+  // A face a little beyond the snap tolerance is usually two parallel faces a cell or two apart
+  // fitted as one tilted line (a notice board beside the wall on a rotated plan): its edges are
+  // taken along the nearest axis in order and cut where their offset across it jumps by more
+  // than 0.75 cell from the current piece's mean; each piece is a face on that axis.
+  {
+    std::vector<Face> out;
+    for (const Face& f : faces) {
+      const double a = std::atan2(f.d.y(), f.d.x());
+      const double delta = wrapQuarter(a - res.dominant_angle);
+      if (std::abs(delta) <= options.snap_tolerance ||
+          std::abs(delta) > 3.0 * options.snap_tolerance || f.es.size() < 4) {
+        out.push_back(f);
+        continue;
+      }
+      const double na = a - delta;
+      const Eigen::Vector2d ad(std::cos(na), std::sin(na));
+      const Eigen::Vector2d nn =
+          perpLeft(ad).dot(f.n) >= 0 ? perpLeft(ad) : Eigen::Vector2d(-perpLeft(ad));
+      std::vector<BoundaryEdge> es = f.es;
+      std::sort(es.begin(), es.end(), [&](const BoundaryEdge& p, const BoundaryEdge& q) {
+        return p.m.dot(ad) < q.m.dot(ad);
+      });
+      std::vector<std::vector<BoundaryEdge>> pieces(1);
+      double sum = 0.0;
+      for (const auto& e : es) {
+        const double o = e.m.dot(nn);
+        auto& cur = pieces.back();
+        if (!cur.empty() && std::abs(o - sum / cur.size()) > 0.75) {
+          pieces.emplace_back();
+          sum = 0.0;
+        }
+        pieces.back().push_back(e);
+        sum += o;
+      }
+      if (pieces.size() == 1) {
+        out.push_back(f);
+        continue;
+      }
+      for (const auto& pc : pieces)
+        out.push_back(faceFrom(pc, f.d.dot(ad) >= 0 ? ad : Eigen::Vector2d(-ad), nn));
+    }
+    faces = out;
+  }
   // Snap: refit the offset with the axis direction; the extent is re-projected.
   for (Face& f : faces) {
     const double a = std::atan2(f.d.y(), f.d.x());

@@ -47,7 +47,8 @@ const char* const kUsage =
     "                         probability P (default 0.002; 0: no noisy variant)\n"
     "  --seed N               noise seed (default 1)\n"
     "  --match-distance D     matching distance [m] (default 0.05)\n"
-    "  --work DIR             where the plans are written (default: a fresh temporary directory)\n"
+    "  --work DIR             keep the plans written there (default: a temporary directory,\n"
+    "                         removed at the end)\n"
     "  --list                 list the missed faces and those beyond 2 cm\n"
     "  --json                 print one JSON object on stdout\n"
     "  -h, --help             this text\n"
@@ -128,8 +129,10 @@ int main(int argc, char** argv) {
   cli::JsonStdout jout(json);
   p.setJsonStdout(&jout);
   std::vector<Row> rows;
+  bool own_work = false;
   try {
     if (work.empty()) {
+      own_work = true;
       std::string tmpl = (fs::temp_directory_path() / "edgeloc_bench_plan_XXXXXX").string();
       if (!::mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary directory");
       work = tmpl;
@@ -204,9 +207,13 @@ int main(int argc, char** argv) {
         }
     }
   } catch (const std::exception& e) {
+    std::error_code ec;
+    if (own_work && !work.empty()) fs::remove_all(work, ec);
     return p.error(cli::kExitFailed, e.what());
   }
   bool target_met = true;
+  std::vector<std::pair<double, bool>> met_by_res;  // the plan as drawn, per resolution
+  for (const double r : res_list) met_by_res.emplace_back(r, true);
   std::ostringstream table;
   table << "site        res[m]  variant          faces  recovered (>=0.1 m)   imported  spurious"
            "  dist max/median [cm]  >2cm  angle max[deg]  2cm target\n";
@@ -216,7 +223,11 @@ int main(int argc, char** argv) {
     // the target is read over the faces the importer keeps.
     const bool met = r.m.recovered_long == r.m.true_long && r.m.max_distance <= 0.02;
     // The target is stated for the plan as drawn; the variants are reported beside it.
-    if (r.variant == "as drawn") target_met = target_met && met;
+    if (r.variant == "as drawn") {
+      target_met = target_met && met;
+      for (auto& [res, ok] : met_by_res)
+        if (res == r.resolution) ok = ok && met;
+    }
     char line[400];
     std::snprintf(line, sizeof line,
                   "%-11s %-7.3f %-16s %5zu  %4zu %5.1f%% (%5.1f%%)   %6zu  %6zu     %5.2f / %5.2f"
@@ -249,17 +260,24 @@ int main(int argc, char** argv) {
     items.push_back(j.str());
   }
   if (json) {
+    calib::Json by;
+    for (const auto& [res, ok] : met_by_res) by.add(fixed(res, 3), ok);
     calib::Json j;
     j.add("maps", maps_dir)
         .add("match_distance", match_distance)
         .addRaw("cases", calib::jsonArray(items))
-        .add("target_met", target_met);
+        .add("target_met", target_met)
+        .addRaw("target_met_by_resolution", by.str());
     jout.print(j.str());
   } else {
     std::cout << table.str()
               << "bench_plan: 2 cm target (every face >= 0.10 m recovered, all within 2 cm, plan "
-                 "as drawn): "
-              << (target_met ? "met" : "missed") << " (plans in " << work << ")\n";
+                 "as drawn, every site):";
+    for (const auto& [res, ok] : met_by_res)
+      std::cout << " " << fixed(res, 3) << " m " << (ok ? "met" : "missed") << ";";
+    std::cout << (own_work ? std::string("\n") : " (plans in " + work + ")\n");
   }
+  std::error_code ec;
+  if (own_work) fs::remove_all(work, ec);
   return cli::kExitOk;
 }

@@ -15,6 +15,7 @@
 #include "edgeloc/tools/cli.h"
 
 using namespace edgeloc;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -120,13 +121,16 @@ int main(int argc, char** argv) {
     map.name = name;
     if (map.name.empty()) map.name = merged.name;
     if (map.name.empty()) {
-      const std::string dir = std::filesystem::absolute(out_path).parent_path().filename().string();
+      const std::string dir = fs::absolute(out_path).parent_path().filename().string();
       map.name = dir.empty() ? "plan" : dir;
     }
     map.edges = merged.edges;
     map.walls = r.walls;
     map.source_path = out_path;
     checkBuildingSize(map, max_building_size, "--max-building-size");
+    const fs::path out_dir = fs::path(out_path).parent_path();
+    std::error_code ec;
+    if (!out_dir.empty()) fs::create_directories(out_dir, ec);  // maps/<new site>/
     saveGlobalMapYaml(out_path, map);
     const Eigen::Vector4d b = map.bounds();
     const std::string src = plan_path.empty() ? image_path : plan_path;
