@@ -159,8 +159,10 @@ EdgeStereoResult EdgeStereoProcessor::process(const cv::Mat& left, const cv::Mat
   r.view = stereoViewCone(m, T, options_.stereo);
   mergeEdgePieces(&r.matches, &r.floor_points, options_.stereo);
   const double t4 = cpu_ms();
-  if (r.heading.supporting_lines > 0)
-    r.walls = extractWallSegments(r.left_groups, rs, m, T, options_.walls, &r.wall_stats);
+  if (r.heading.supporting_lines > 0) {
+    const WallImages images{left, right};  // for the band rule (wall_segments.h)
+    r.walls = extractWallSegments(r.left_groups, rs, m, T, options_.walls, &r.wall_stats, &images);
+  }
   const double t5 = cpu_ms();
   r.times.edges_left = t1 - t0;
   r.times.edges_right = t2 - t1;

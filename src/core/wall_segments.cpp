@@ -31,6 +31,22 @@ void WallSegmentOptions::validate() const {
   if (!(stereo_min_overlap_px > 0) || !fin(stereo_min_overlap_px))
     bad("stereo_min_overlap_px", "must be > 0 [px]");
   if (!(behind_max >= 0) || !fin(behind_max)) bad("behind_max", "must be >= 0 [m]");
+  if (!(beyond_min >= 0) || !fin(beyond_min)) bad("beyond_min", "must be >= 0 [m]");
+  if (!(beyond_max_start >= 0) || !fin(beyond_max_start))
+    bad("beyond_max_start", "must be >= 0 [m]");
+  if (!(beyond_end_margin >= 0) || !fin(beyond_end_margin))
+    bad("beyond_end_margin", "must be >= 0 [m]");
+  if (!(band_max_fit > 0) || !fin(band_max_fit)) bad("band_max_fit", "must be > 0");
+  if (!(band_near_px >= 0) || !fin(band_near_px)) bad("band_near_px", "must be >= 0 [px]");
+  if (!(band_far_px > band_near_px) || !fin(band_far_px))
+    bad("band_far_px", "must be > band_near_px [px]");
+  if (!(band_step_px > 0) || !fin(band_step_px)) bad("band_step_px", "must be > 0 [px]");
+  if (!(band_min_pixels >= 1)) bad("band_min_pixels", "must be >= 1");
+  if (!(band_min_texture >= 0) || !fin(band_min_texture))
+    bad("band_min_texture", "must be >= 0 [grey levels / px]");
+  if (!(band_min_separation_px >= 0) || !fin(band_min_separation_px))
+    bad("band_min_separation_px", "must be >= 0 [px]");
+  if (!(band_margin >= 0) || !fin(band_margin)) bad("band_margin", "must be >= 0");
   if (!(pixel_noise_px > 0) || !fin(pixel_noise_px)) bad("pixel_noise_px", "must be > 0 [px]");
   if (!(tilt_sigma >= 0) || !fin(tilt_sigma)) bad("tilt_sigma", "must be >= 0 [rad]");
   if (!(height_sigma >= 0) || !fin(height_sigma)) bad("height_sigma", "must be >= 0 [m]");
@@ -45,6 +61,9 @@ WallSegmentStats& WallSegmentStats::operator+=(const WallSegmentStats& o) {
   length += o.length;
   stereo += o.stereo;
   unchecked += o.unchecked;
+  beyond += o.beyond;
+  band += o.band;
+  band_unsure += o.band_unsure;
   behind += o.behind;
   accepted += o.accepted;
   accepted_checked += o.accepted_checked;
@@ -134,17 +153,130 @@ double stereoResidual(const Segment& s, const Eigen::Vector2d& fa, const Eigen::
   return best;
 }
 
+// The beyond rule: does a floor line of `others` (the other horizontal group) run on behind the
+// candidate line fa-fb (floor, unclipped; n its normal away from the camera)?
+bool floorGoesOnBehind(const Eigen::Vector2d& fa, const Eigen::Vector2d& fb,
+                       const Eigen::Vector2d& n, const std::vector<Segment>& others,
+                       const Intrinsics& K, const Eigen::Isometry3d& T,
+                       const WallSegmentOptions& o) {
+  const double L = (fb - fa).norm();
+  if (!(L > 2 * o.beyond_end_margin)) return false;
+  const Eigen::Vector2d t = (fb - fa) / L;
+  for (const Segment& e : others) {
+    Eigen::Vector2d g1, g2;
+    if (!floorPointOfPixel(K, T, e.p1.x(), e.p1.y(), o.min_depression, &g1) ||
+        !floorPointOfPixel(K, T, e.p2.x(), e.p2.y(), o.min_depression, &g2))
+      continue;
+    const Eigen::Vector2d te = g2 - g1;
+    const double le = te.norm();
+    if (!(le > 1e-6) || std::abs(te.dot(t)) > 0.5 * le) continue;  // not across the candidate
+    const double h1 = n.dot(g1 - fa), h2 = n.dot(g2 - fa);         // behind the line [m]
+    const double far = std::max(h1, h2);
+    if (!(far >= o.beyond_min)) continue;
+    // The near end at most beyond_max_start behind the line, or in front of it (crossing).
+    if (!(std::min(h1, h2) <= o.beyond_max_start)) continue;
+    // Where it meets the candidate's line, along the candidate [m].
+    const double denom = n.dot(te);
+    if (std::abs(denom) < 1e-9) continue;
+    const double lam = -h1 / denom;  // g1 + lam * te lies on the line
+    const double along = t.dot(g1 + lam * te - fa);
+    if (along >= o.beyond_end_margin && along <= L - o.beyond_end_margin) return true;
+  }
+  return false;
+}
+
+// Bilinear grey value of a mono8 image at (x, y); false outside (1 px margin).
+bool grey(const cv::Mat& im, double x, double y, double* g) {
+  if (!(x >= 1 && y >= 1 && x < im.cols - 2 && y < im.rows - 2)) return false;
+  const int x0 = int(x), y0 = int(y);
+  const double fx = x - x0, fy = y - y0;
+  const uint8_t* r0 = im.ptr<uint8_t>(y0);
+  const uint8_t* r1 = im.ptr<uint8_t>(y0 + 1);
+  *g =
+      (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
+  return true;
+}
+
+// The band rule: is the image band just beyond the candidate's line (band_near_px to
+// band_far_px from it, towards the horizon) a vertical surface standing on the line, or the
+// floor receding behind it? Both hypotheses give each band pixel a disparity (its ray meets the
+// vertical plane through the floor line, or the floor); the band is matched into the right image
+// at each (sum of absolute differences, bilinear). -1: the floor fits better by band_margin and
+// explains the band (SAD within band_max_fit x 2 x the mean horizontal gradient, what noise alone
+// gives); +1: otherwise; 0: cannot tell (too little texture along the rows, the hypotheses less
+// than band_min_separation_px apart, too few pixels in both images, neither explains the band).
+int bandVerdict(const Candidate& c, const StereoModel& m, const Eigen::Isometry3d& T,
+                const WallImages& im, const WallSegmentOptions& o) {
+  const Eigen::Isometry3d Ti = T.inverse();
+  const Intrinsics K{m.fx, m.fy, m.cx, m.cy};
+  auto pixel = [&](const Eigen::Vector2d& f) {
+    const Eigen::Vector3d q = Ti * Eigen::Vector3d(f.x(), f.y(), 0.0);
+    return Eigen::Vector2d(m.cx + m.fx * q.x() / q.z(), m.cy + m.fy * q.y() / q.z());
+  };
+  const Eigen::Vector2d pa = pixel(c.a), pb = pixel(c.b);
+  const double len = (pb - pa).norm();
+  if (!(len > 2)) return 0;
+  const Eigen::Vector2d dir = (pb - pa) / len;
+  Eigen::Vector2d pn(-dir.y(), dir.x());
+  {  // towards the far side: the side whose floor points lie behind the line
+    Eigen::Vector2d f;
+    const Eigen::Vector2d mid = 0.5 * (pa + pb) + 2.0 * pn;
+    if (!floorPointOfPixel(K, T, mid.x(), mid.y(), 1e-6, &f) || c.n.dot(f - c.a) < 0) pn = -pn;
+  }
+  const Eigen::Vector3d c3 = T.translation();
+  const double fb = m.fx * m.baseline;
+  double cost_w = 0, cost_f = 0, texture = 0, sep = 0;
+  int n = 0;
+  for (double s = 0; s <= len; s += o.band_step_px)
+    for (double k = o.band_near_px; k <= o.band_far_px; k += 1.0) {
+      const Eigen::Vector2d q = pa + s * dir + k * pn;
+      double gl, gm, gp;
+      if (!grey(im.left, q.x(), q.y(), &gl) || !grey(im.left, q.x() - 1, q.y(), &gm) ||
+          !grey(im.left, q.x() + 1, q.y(), &gp))
+        continue;
+      const Eigen::Vector3d r = T.linear() * K.ray(q.x(), q.y());
+      // Wall: the vertical plane through the floor line.
+      const double den = c.n.dot(r.head<2>());
+      if (!(den > 1e-9)) continue;
+      const double tw = c.n.dot(c.a - c3.head<2>()) / den;
+      const double zw = (Ti * (c3 + tw * r)).z();
+      // Floor: z = 0 (at infinity when the ray does not point down).
+      double zf = std::numeric_limits<double>::infinity();
+      if (r.z() < -1e-9) zf = (Ti * (c3 - c3.z() / r.z() * r)).z();
+      if (!(zw > 0) || !(zf > 0)) continue;
+      const double dw = fb / zw, df = fb / zf;
+      double gw, gf;
+      if (!grey(im.right, q.x() - dw, q.y(), &gw) || !grey(im.right, q.x() - df, q.y(), &gf))
+        continue;
+      cost_w += std::abs(gl - gw);
+      cost_f += std::abs(gl - gf);
+      texture += 0.5 * std::abs(gp - gm);
+      sep += std::abs(dw - df);
+      ++n;
+    }
+  if (n < o.band_min_pixels) return 0;
+  texture /= n;
+  sep /= n;
+  if (texture < o.band_min_texture || sep < o.band_min_separation_px) return 0;
+  if (cost_f / n > o.band_max_fit * 2.0 * texture) return 0;  // the floor does not explain it
+  return cost_f * (1.0 + o.band_margin) < cost_w ? -1 : 1;
+}
+
 }  // namespace
 
 std::vector<WallSegment> extractWallSegments(const GroupedSegments& groups,
                                              const std::vector<Segment>& right,
                                              const StereoModel& m, const Eigen::Isometry3d& T,
-                                             const WallSegmentOptions& o, WallSegmentStats* stats) {
+                                             const WallSegmentOptions& o, WallSegmentStats* stats,
+                                             const WallImages* images) {
   WallSegmentStats st;
   std::vector<WallSegment> out;
   if (!o.enabled) return out;
   const Intrinsics K{m.fx, m.fy, m.cx, m.cy};
   const Eigen::Vector2d c2 = T.translation().head<2>();
+  const bool use_band = o.band_check && images && images->left.type() == CV_8UC1 &&
+                        images->right.type() == CV_8UC1 && !images->left.empty() &&
+                        images->left.size() == images->right.size();
   std::vector<Candidate> cands;
   for (int g = 1; g <= 2; ++g) {
     for (const Segment& s : g == 1 ? groups.along : groups.across) {
@@ -187,6 +319,19 @@ std::vector<WallSegment> extractWallSegments(const GroupedSegments& groups,
       } else if (o.require_stereo) {
         ++st.unchecked;
         continue;
+      }
+      if (o.beyond_min > 0 &&
+          floorGoesOnBehind(a, b, c.n, g == 1 ? groups.across : groups.along, K, T, o)) {
+        ++st.beyond;
+        continue;
+      }
+      if (use_band) {
+        const int v = bandVerdict(c, m, T, *images, o);
+        if (v < 0) {
+          ++st.band;
+          continue;
+        }
+        if (v == 0) ++st.band_unsure;
       }
       cands.push_back(c);
     }

@@ -99,6 +99,9 @@ const char* const kUsage =
     "  --every N         every N-th stereo pair [1]; --max-frames N  at most N pairs\n"
     "  --wall-gate M     correct within M of a face along its normal [0.05]\n"
     "  --wall-min-length M, --wall-max-range M, --wall-behind-max M (0: rule off),\n"
+    "  --wall-beyond-min M (0: rule off), --wall-beyond-max-start M,\n"
+    "  --wall-no-band (band rule off),\n"
+    "  --wall-band-margin F, --wall-band-min-texture G, --wall-band-max-fit F,\n"
     "  --wall-stereo-tolerance PX, --wall-no-stereo (no line is checked),\n"
     "  --wall-require-stereo, --wall-min-contrast G   the WallSegmentOptions\n";
 
@@ -108,7 +111,7 @@ using tools::JointTrack;
 struct BagArgs {
   std::string bag, world, calib, params;
   int every = 1, max_frames = 1000000;
-  bool json = false, wall_no_stereo = false;
+  bool json = false, wall_no_stereo = false, wall_no_band = false;
   WallEvalOptions eval;
 };
 
@@ -130,6 +133,12 @@ int runBag(const char* argv0, BagArgs a, EdgeStereoOptions overrides,
   if (given.given("--wall-min-length")) opt.walls.min_length = w.min_length;
   if (given.given("--wall-max-range")) opt.walls.max_range = w.max_range;
   if (given.given("--wall-behind-max")) opt.walls.behind_max = w.behind_max;
+  if (given.given("--wall-beyond-min")) opt.walls.beyond_min = w.beyond_min;
+  if (given.given("--wall-beyond-max-start")) opt.walls.beyond_max_start = w.beyond_max_start;
+  if (given.given("--wall-band-margin")) opt.walls.band_margin = w.band_margin;
+  if (given.given("--wall-band-max-fit")) opt.walls.band_max_fit = w.band_max_fit;
+  if (given.given("--wall-band-min-texture")) opt.walls.band_min_texture = w.band_min_texture;
+  if (a.wall_no_band) opt.walls.band_check = false;
   if (given.given("--wall-stereo-tolerance")) opt.walls.stereo_tolerance_px = w.stereo_tolerance_px;
   if (given.given("--wall-min-contrast")) opt.walls.min_contrast = w.min_contrast;
   if (given.given("--wall-require-stereo")) opt.walls.require_stereo = true;
@@ -291,6 +300,9 @@ int runBag(const char* argv0, BagArgs a, EdgeStereoOptions overrides,
          ", \"wall_refused_length\": " + std::to_string(stats.length) +
          ", \"wall_refused_stereo\": " + std::to_string(stats.stereo) +
          ", \"wall_refused_unchecked\": " + std::to_string(stats.unchecked) +
+         ", \"wall_refused_beyond\": " + std::to_string(stats.beyond) +
+         ", \"wall_refused_band\": " + std::to_string(stats.band) +
+         ", \"wall_band_unsure\": " + std::to_string(stats.band_unsure) +
          ", \"wall_refused_behind\": " + std::to_string(stats.behind) +
          ", \"wall_accepted\": " + std::to_string(stats.accepted) +
          ", \"wall_accepted_stereo_checked\": " + std::to_string(stats.accepted_checked) +
@@ -302,9 +314,11 @@ int runBag(const char* argv0, BagArgs a, EdgeStereoOptions overrides,
                 a.bag.c_str(), world.name.c_str(), processed, skipped, no_groups);
     std::printf(
         "  candidates %d: refused weak %d, horizon %d, range %d, length %d, stereo %d, "
-        "unchecked %d, behind %d; accepted %d (%d stereo-checked)\n",
+        "unchecked %d, beyond %d, band %d (no verdict %d), behind %d; accepted %d "
+        "(%d stereo-checked)\n",
         stats.candidates, stats.weak, stats.horizon, stats.range, stats.length, stats.stereo,
-        stats.unchecked, stats.behind, stats.accepted, stats.accepted_checked);
+        stats.unchecked, stats.beyond, stats.band, stats.band_unsure, stats.behind, stats.accepted,
+        stats.accepted_checked);
     std::printf("  %ld segments (%.2f per pair), precision %.1f %% (within %.0f cm of a face)\n",
                 n_all, double(n_all) / processed, 100 * prec, 100 * a.eval.gate);
     for (int b = 0; b < 3; ++b) {
@@ -359,6 +373,12 @@ int main(int argc, char** argv) {
       .number("--wall-min-length", &opt.walls.min_length)
       .number("--wall-max-range", &opt.walls.max_range)
       .number("--wall-behind-max", &opt.walls.behind_max)
+      .number("--wall-beyond-min", &opt.walls.beyond_min)
+      .number("--wall-beyond-max-start", &opt.walls.beyond_max_start)
+      .number("--wall-band-margin", &opt.walls.band_margin)
+      .number("--wall-band-max-fit", &opt.walls.band_max_fit)
+      .number("--wall-band-min-texture", &opt.walls.band_min_texture)
+      .flag("--wall-no-band", &bag.wall_no_band)
       .number("--wall-stereo-tolerance", &opt.walls.stereo_tolerance_px)
       .number("--wall-min-contrast", &opt.walls.min_contrast)
       .flag("--wall-require-stereo", &opt.walls.require_stereo)

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -184,6 +185,118 @@ TEST(WallSegments, AnUncheckedLineJustBehindAnotherIsRefused) {
   EXPECT_EQ(extractWallSegments(g, {}, sc.m, sc.L, o).size(), 2u);
 }
 
+TEST(WallSegments, ALineTheFloorGoesOnBehindIsRefused) {
+  // An across floor-tile edge 3 m ahead with the checkerboard's along edge of the next tile row
+  // starting on it and running 0.5 m further (the floor goes on behind it): refused. The same
+  // line as an end wall's foot, the along tile edge ending on it: kept. An along line starting
+  // at the candidate's end (the other wall of a corner, a door's floor) does not count.
+  const Scene sc(0.0, 0.1);
+  GroupedSegments g;
+  g.across.push_back(
+      segmentOf(sc.m, sc.L, Eigen::Vector3d(3.0, -0.6, 0.0), Eigen::Vector3d(3.0, 0.7, 0.0)));
+  GroupedSegments tile = g, wall = g, corner = g, crossing = g;
+  tile.along.push_back(
+      segmentOf(sc.m, sc.L, Eigen::Vector3d(3.0, 0.2, 0.0), Eigen::Vector3d(3.5, 0.2, 0.0)));
+  crossing.along.push_back(
+      segmentOf(sc.m, sc.L, Eigen::Vector3d(2.6, 0.2, 0.0), Eigen::Vector3d(3.4, 0.2, 0.0)));
+  wall.along.push_back(
+      segmentOf(sc.m, sc.L, Eigen::Vector3d(2.5, 0.2, 0.0), Eigen::Vector3d(3.0, 0.2, 0.0)));
+  corner.along.push_back(
+      segmentOf(sc.m, sc.L, Eigen::Vector3d(3.0, 0.7, 0.0), Eigen::Vector3d(3.6, 0.7, 0.0)));
+  WallSegmentOptions o;
+  for (const GroupedSegments* floor : {&tile, &crossing}) {
+    WallSegmentStats st;
+    EXPECT_TRUE(extractWallSegments(*floor, {}, sc.m, sc.L, o, &st).empty());
+    EXPECT_EQ(st.beyond, 1);
+  }
+  for (const GroupedSegments* junction : {&wall, &corner}) {
+    WallSegmentStats st;
+    const auto walls = extractWallSegments(*junction, {}, sc.m, sc.L, o, &st);
+    ASSERT_EQ(walls.size(), 1u);  // the across line; the along one has no right-image partner
+    EXPECT_NEAR(walls[0].midpoint().x(), 3.0, 1e-6);
+    EXPECT_EQ(st.beyond, 0);
+    EXPECT_EQ(st.stereo, 1);
+  }
+  // A line only 5 cm behind is not enough (a baseboard top's shadow, a detector's overshoot).
+  GroupedSegments shortpiece = g;
+  shortpiece.along.push_back(
+      segmentOf(sc.m, sc.L, Eigen::Vector3d(3.0, 0.2, 0.0), Eigen::Vector3d(3.05, 0.2, 0.0)));
+  EXPECT_EQ(extractWallSegments(shortpiece, {}, sc.m, sc.L, o).size(), 1u);
+  // A floor line starting 0.15 m behind (the detector loses the tile corner): refused. One
+  // starting 0.6 m behind is taken for the floor image of a line high on a wall: kept.
+  GroupedSegments gap = g, high = g;
+  gap.along.push_back(
+      segmentOf(sc.m, sc.L, Eigen::Vector3d(3.15, 0.2, 0.0), Eigen::Vector3d(3.5, 0.2, 0.0)));
+  high.along.push_back(
+      segmentOf(sc.m, sc.L, Eigen::Vector3d(3.6, 0.2, 0.0), Eigen::Vector3d(4.2, 0.2, 0.0)));
+  EXPECT_TRUE(extractWallSegments(gap, {}, sc.m, sc.L, o).empty());
+  EXPECT_EQ(extractWallSegments(high, {}, sc.m, sc.L, o).size(), 1u);
+  o.beyond_min = 0;  // rule off
+  EXPECT_EQ(extractWallSegments(tile, {}, sc.m, sc.L, o).size(), 1u);
+}
+
+namespace {
+
+// A textured grey level of a surface point (u, w) [m]: a few sinusoids, wavelengths 2-7 cm.
+double texture(double u, double w) {
+  return 128 + 30 * std::sin(171 * u + 37 * w) + 25 * std::sin(97 * u - 121 * w + 1.3) +
+         20 * std::sin(263 * u + 190 * w + 0.4);
+}
+
+// Ray-cast image of the camera T (optical -> base_link) in a scene of a textured floor z = 0
+// and, when wall_x > 0, a textured end wall x = wall_x; plain: both uniform grey 120.
+cv::Mat render(const StereoModel& m, const Eigen::Isometry3d& T, double wall_x, bool plain) {
+  const Intrinsics K{m.fx, m.fy, m.cx, m.cy};
+  cv::Mat im(m.height, m.width, CV_8UC1, cv::Scalar(200));
+  const Eigen::Vector3d c = T.translation();
+  for (int v = 0; v < m.height; ++v)
+    for (int u = 0; u < m.width; ++u) {
+      const Eigen::Vector3d r = T.linear() * K.ray(u, v);
+      double g = 200;
+      const double tf = r.z() < 0 ? -c.z() / r.z() : INFINITY;
+      const double tw = wall_x > 0 && r.x() > 0 ? (wall_x - c.x()) / r.x() : INFINITY;
+      if (tw < tf) {
+        const Eigen::Vector3d p = c + tw * r;
+        g = plain ? 120 : texture(p.y(), p.z());
+      } else if (std::isfinite(tf)) {
+        const Eigen::Vector3d p = c + tf * r;
+        g = plain ? 120 : texture(p.x(), p.y());
+      }
+      im.at<uint8_t>(v, u) = cv::saturate_cast<uint8_t>(g);
+    }
+  return im;
+}
+
+}  // namespace
+
+TEST(WallSegments, TheBandAboveALineTellsAWallFromTheFloor) {
+  // The same across line 3 m ahead (from y = -0.6 to 0.7) in three scenes: an end wall stands
+  // on it (kept), the floor goes on behind it (a tile edge: refused), everything plain (no
+  // verdict: kept).
+  const Scene sc(0.0, 0.1);
+  GroupedSegments g;
+  g.across.push_back(
+      segmentOf(sc.m, sc.L, Eigen::Vector3d(3.0, -0.6, 0.0), Eigen::Vector3d(3.0, 0.7, 0.0)));
+  WallSegmentOptions o;
+  const WallImages wall{render(sc.m, sc.L, 3.0, false), render(sc.m, sc.R, 3.0, false)};
+  const WallImages floor{render(sc.m, sc.L, 0.0, false), render(sc.m, sc.R, 0.0, false)};
+  const WallImages plain{render(sc.m, sc.L, 3.0, true), render(sc.m, sc.R, 3.0, true)};
+  WallSegmentStats st;
+  EXPECT_EQ(extractWallSegments(g, {}, sc.m, sc.L, o, &st, &wall).size(), 1u);
+  EXPECT_EQ(st.band, 0);
+  EXPECT_EQ(st.band_unsure, 0);
+  st = {};
+  EXPECT_TRUE(extractWallSegments(g, {}, sc.m, sc.L, o, &st, &floor).empty());
+  EXPECT_EQ(st.band, 1);
+  st = {};
+  EXPECT_EQ(extractWallSegments(g, {}, sc.m, sc.L, o, &st, &plain).size(), 1u);
+  EXPECT_EQ(st.band_unsure, 1);
+  // Without the images, or with the rule off, the floor line passes.
+  EXPECT_EQ(extractWallSegments(g, {}, sc.m, sc.L, o).size(), 1u);
+  o.band_check = false;
+  EXPECT_EQ(extractWallSegments(g, {}, sc.m, sc.L, o, nullptr, &floor).size(), 1u);
+}
+
 TEST(WallSegments, RangeClipsAndRefuses) {
   const Scene sc(0.0, 0.0);
   // Along the right wall from 2.5 m to 8 m: clipped at 4 m from the camera.
@@ -259,6 +372,27 @@ TEST(WallSegments, OptionsAreValidated) {
   o = {};
   o.behind_max = INFINITY;
   expectBad(o, "behind_max");
+  o = {};
+  o.beyond_min = -0.1;
+  expectBad(o, "beyond_min");
+  o = {};
+  o.beyond_max_start = NAN;
+  expectBad(o, "beyond_max_start");
+  o = {};
+  o.beyond_end_margin = -1;
+  expectBad(o, "beyond_end_margin");
+  o = {};
+  o.band_far_px = o.band_near_px;
+  expectBad(o, "band_far_px");
+  o = {};
+  o.band_step_px = 0;
+  expectBad(o, "band_step_px");
+  o = {};
+  o.band_min_pixels = 0;
+  expectBad(o, "band_min_pixels");
+  o = {};
+  o.band_margin = -0.1;
+  expectBad(o, "band_margin");
   // The EdgeStereo step validates them too.
   EdgeStereoOptions eo;
   eo.walls.max_range = -1;

@@ -17,6 +17,24 @@
 //             above the floor and nearer than the floor puts it. A line closer to horizontal
 //             cannot be checked this way (a row shift does not move it); it passes unchecked
 //             unless require_stereo.
+//  - beyond:  the floor is seen going on behind the line: a segment of the other horizontal
+//             group, on the floor, starts at most beyond_max_start behind the candidate's line
+//             (or crosses it), runs on at least beyond_min behind it along its normal, and
+//             meets the line inside the candidate's extent (at least beyond_end_margin from its
+//             ends). A wall hides the floor behind its foot, and a line on a plane wall that is
+//             parallel to the floor runs along the wall, not away from it; behind a tile edge, a
+//             mat's edge or a painted line the floor's other lines go on (the checkerboard's
+//             other edge group). Segments of the other group with an end above the horizon are
+//             not used (not on the floor).
+//  - band:    (with the images) the band of the left image just beyond the line (band_near_px
+//             to band_far_px from it, towards the horizon) is matched into the right image under
+//             two hypotheses: a vertical surface standing on the line (the wall: its disparity
+//             stays near the line's going up) and the floor receding behind it (for a level
+//             camera its disparity falls by baseline / camera height px per row); refused when
+//             the floor fits better by band_margin and explains the band (its SAD within
+//             band_max_fit x 2 x the band's mean horizontal gradient, what image noise alone
+//             gives: a person or an object in front fits neither). No verdict (kept) when the band
+//             has too little texture along the rows or the hypotheses are too close.
 //  - behind:  a candidate not confirmed by stereo whose floor line lies behind another candidate
 //             (one that passed the rules above) of the same direction by at most behind_max along
 //             that one's normal, overlapping it along the line, is taken for the upper edge of a
@@ -25,6 +43,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <opencv2/core.hpp>
 #include <vector>
 
 #include "edgeloc/core/camera.h"
@@ -52,6 +71,31 @@ struct WallSegmentOptions {
   /// Refuse unchecked lines lying behind another candidate of the same direction by at most this
   /// along its normal [m], >= 0 (0: no such rule).
   double behind_max = 0.3;
+  /// beyond rule: refuse a candidate behind which a floor line of the other horizontal group
+  /// runs on by at least this along its normal [m], >= 0 (0: no such rule).
+  double beyond_min = 0.1;
+  /// beyond rule: that line's near end lies at most this behind the candidate's line (or in
+  /// front of it: it crosses) [m], >= 0. A wall hides everything behind its foot up to the
+  /// horizon, so a floor line there at any distance contradicts it; the bound keeps out the
+  /// floor projections of lines high on the wall (shelves, boards: h / (h - z) of their range).
+  double beyond_max_start = 0.25;
+  /// beyond rule: where it meets the candidate is at least this inside the candidate's floor
+  /// extent [m], >= 0 (a corner's other wall, a door jamb's floor line start at the ends).
+  double beyond_end_margin = 0.05;
+  /// band rule: on (when the images are given) / off.
+  bool band_check = true;
+  double band_near_px = 3.0;  ///< band from this far beyond the line [px], >= 0
+  double band_far_px = 20.0;  ///< to this far [px], > band_near_px
+  double band_step_px = 2.0;  ///< sampling step along the line [px], > 0
+  int band_min_pixels = 60;   ///< fewer band pixels in both images: no verdict, >= 1
+  /// Mean |horizontal grey gradient| in the band below this: no verdict [grey levels / px], >= 0.
+  double band_min_texture = 0.5;
+  /// Mean disparity difference of the hypotheses below this: no verdict [px], >= 0.
+  double band_min_separation_px = 0.8;
+  /// Refuse when SAD(floor) * (1 + band_margin) < SAD(wall), >= 0.
+  double band_margin = 0.1;
+  /// Refuse only when SAD(floor) <= band_max_fit * 2 * mean |horizontal gradient|, > 0.
+  double band_max_fit = 2.0;
   double pixel_noise_px = 0.5;  ///< std of a fitted line across itself [px], > 0
   double tilt_sigma = 0.003;    ///< std of the camera's tilt (tf, pan-tilt unit) [rad], >= 0
   double height_sigma = 0.003;  ///< std of the camera's height above the floor [m], >= 0
@@ -64,14 +108,17 @@ struct WallSegmentOptions {
 
 /// What each rule did to one image's candidates (the along and across segments).
 struct WallSegmentStats {
-  int candidates = 0;  ///< along + across segments looked at
-  int weak = 0;        ///< refused: shorter than min_length_px or weaker than min_contrast
-  int horizon = 0;     ///< refused: an end point not below the horizon
-  int range = 0;       ///< refused: nothing within [min_range, max_range]
-  int length = 0;      ///< refused: clipped floor segment shorter than min_length
-  int stereo = 0;      ///< refused: right image disagrees with the floor depth
-  int unchecked = 0;   ///< refused by require_stereo (too close to horizontal to check)
-  int behind = 0;      ///< refused: behind another candidate (baseboard top)
+  int candidates = 0;   ///< along + across segments looked at
+  int weak = 0;         ///< refused: shorter than min_length_px or weaker than min_contrast
+  int horizon = 0;      ///< refused: an end point not below the horizon
+  int range = 0;        ///< refused: nothing within [min_range, max_range]
+  int length = 0;       ///< refused: clipped floor segment shorter than min_length
+  int stereo = 0;       ///< refused: right image disagrees with the floor depth
+  int unchecked = 0;    ///< refused by require_stereo (too close to horizontal to check)
+  int beyond = 0;       ///< refused: a floor line of the other group runs on behind it
+  int band = 0;         ///< refused: the band beyond the line matches as floor, not as a wall
+  int band_unsure = 0;  ///< band rule gave no verdict (kept): no texture, hypotheses too close
+  int behind = 0;       ///< refused: behind another candidate (baseboard top)
   int accepted = 0;
   int accepted_checked = 0;  ///< of the accepted, confirmed by the right image
   WallSegmentStats& operator+=(const WallSegmentStats& o);
@@ -84,15 +131,22 @@ struct WallSegmentStats {
 bool floorPointOfPixel(const Intrinsics& K, const Eigen::Isometry3d& base_to_left_optical, double u,
                        double v, double min_depression, Eigen::Vector2d* p);
 
+/// The rectified mono8 images of the pair (for the band rule). Shallow cv::Mat headers.
+struct WallImages {
+  cv::Mat left, right;
+};
+
 /// The wall segments of one stereo pair. left_groups: the left image's Manhattan groups (along and
 /// across are used); right_segments: every segment detected in the right image; model: the
 /// rectified pair; base_to_left_optical as for floorPointOfPixel. `stats` (optional) gets the
-/// counts of this call added.
+/// counts of this call added. `images` (optional, mono8, the same size as the
+/// model's): without them the band rule is not applied.
 std::vector<WallSegment> extractWallSegments(const GroupedSegments& left_groups,
                                              const std::vector<Segment>& right_segments,
                                              const StereoModel& model,
                                              const Eigen::Isometry3d& base_to_left_optical,
                                              const WallSegmentOptions& options,
-                                             WallSegmentStats* stats = nullptr);
+                                             WallSegmentStats* stats = nullptr,
+                                             const WallImages* images = nullptr);
 
 }  // namespace edgeloc
