@@ -42,6 +42,7 @@ wall_min_length_px: 25.0     # [px]
 wall_min_contrast: 8.0       # [grey levels]
 wall_require_stereo: false   # true: refuse lines too close to horizontal to check in stereo
 wall_behind_max: 0.3         # [m] unchecked lines this far behind another are baseboard tops
+wall_behind_checked: true    # the behind rule also for stereo-confirmed lines
 wall_beyond_min: 0.1         # [m] refuse a line behind which a floor line runs on this far (0: off)
 wall_band_check: true        # refuse a line whose band above matches the floor better than a wall
 wall_tilt_sigma: 0.003       # [rad] std of the camera's tilt (tf, pan-tilt unit)

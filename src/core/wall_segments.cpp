@@ -337,11 +337,11 @@ std::vector<WallSegment> extractWallSegments(const GroupedSegments& groups,
     }
   }
 
-  // Baseboard tops: an unchecked line just behind another one of the same direction.
+  // Baseboard tops: a line just behind another one of the same direction.
   std::vector<char> refused(cands.size(), 0);
   if (o.behind_max > 0)
     for (size_t i = 0; i < cands.size(); ++i) {
-      if (cands[i].checked) continue;
+      if (cands[i].checked && !o.behind_checked) continue;
       const Eigen::Vector2d mi = 0.5 * (cands[i].a + cands[i].b);
       for (size_t j = 0; j < cands.size() && !refused[i]; ++j) {
         if (j == i) continue;

@@ -39,6 +39,7 @@ EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p, const EdgeStereoOptions&
   p.get("wall_min_contrast", o.walls.min_contrast);
   p.get("wall_require_stereo", o.walls.require_stereo);
   p.get("wall_behind_max", o.walls.behind_max);
+  p.get("wall_behind_checked", o.walls.behind_checked);
   p.get("wall_beyond_min", o.walls.beyond_min);
   p.get("wall_band_check", o.walls.band_check);
   p.get("wall_tilt_sigma", o.walls.tilt_sigma);

@@ -100,7 +100,7 @@ const char* const kUsage =
     "  --wall-gate M     correct within M of a face along its normal [0.05]\n"
     "  --wall-min-length M, --wall-max-range M, --wall-behind-max M (0: rule off),\n"
     "  --wall-beyond-min M (0: rule off), --wall-beyond-max-start M,\n"
-    "  --wall-no-band (band rule off),\n"
+    "  --wall-no-band (band rule off), --wall-behind-unchecked-only (behind rule as before),\n"
     "  --wall-band-margin F, --wall-band-min-texture G, --wall-band-max-fit F,\n"
     "  --wall-stereo-tolerance PX, --wall-no-stereo (no line is checked),\n"
     "  --wall-require-stereo, --wall-min-contrast G   the WallSegmentOptions\n";
@@ -112,6 +112,7 @@ struct BagArgs {
   std::string bag, world, calib, params;
   int every = 1, max_frames = 1000000;
   bool json = false, wall_no_stereo = false, wall_no_band = false;
+  bool wall_behind_unchecked_only = false;
   WallEvalOptions eval;
 };
 
@@ -139,6 +140,7 @@ int runBag(const char* argv0, BagArgs a, EdgeStereoOptions overrides,
   if (given.given("--wall-band-max-fit")) opt.walls.band_max_fit = w.band_max_fit;
   if (given.given("--wall-band-min-texture")) opt.walls.band_min_texture = w.band_min_texture;
   if (a.wall_no_band) opt.walls.band_check = false;
+  if (a.wall_behind_unchecked_only) opt.walls.behind_checked = false;
   if (given.given("--wall-stereo-tolerance")) opt.walls.stereo_tolerance_px = w.stereo_tolerance_px;
   if (given.given("--wall-min-contrast")) opt.walls.min_contrast = w.min_contrast;
   if (given.given("--wall-require-stereo")) opt.walls.require_stereo = true;
@@ -379,6 +381,7 @@ int main(int argc, char** argv) {
       .number("--wall-band-max-fit", &opt.walls.band_max_fit)
       .number("--wall-band-min-texture", &opt.walls.band_min_texture)
       .flag("--wall-no-band", &bag.wall_no_band)
+      .flag("--wall-behind-unchecked-only", &bag.wall_behind_unchecked_only)
       .number("--wall-stereo-tolerance", &opt.walls.stereo_tolerance_px)
       .number("--wall-min-contrast", &opt.walls.min_contrast)
       .flag("--wall-require-stereo", &opt.walls.require_stereo)

@@ -185,6 +185,29 @@ TEST(WallSegments, AnUncheckedLineJustBehindAnotherIsRefused) {
   EXPECT_EQ(extractWallSegments(g, {}, sc.m, sc.L, o).size(), 2u);
 }
 
+TEST(WallSegments, ACheckedLineJustBehindAnotherIsRefused) {
+  // A side wall's junction and a line 3 cm up on its baseboard, both oblique with their
+  // right-image partners: the stereo check passes both (the upper one is 0.5-0.8 px nearer than
+  // the floor puts it), the upper one lands 2.5 cm behind on the floor.
+  const Scene sc(-0.15, 0.1);
+  GroupedSegments g;
+  std::vector<Segment> right;
+  for (double z : {0.03, 0.0}) {
+    const Eigen::Vector3d p(2.5, -0.9, z), q(3.6, -0.9, z);
+    g.along.push_back(segmentOf(sc.m, sc.L, p, q));
+    right.push_back(segmentOf(sc.m, sc.R, p, q));
+  }
+  WallSegmentOptions o;
+  WallSegmentStats st;
+  const auto walls = extractWallSegments(g, right, sc.m, sc.L, o, &st);
+  ASSERT_EQ(walls.size(), 1u);
+  EXPECT_NEAR(walls[0].midpoint().y(), -0.9, 1e-6);
+  EXPECT_TRUE(walls[0].stereo_checked);
+  EXPECT_EQ(st.behind, 1);
+  o.behind_checked = false;  // only unchecked lines: both come back
+  EXPECT_EQ(extractWallSegments(g, right, sc.m, sc.L, o).size(), 2u);
+}
+
 TEST(WallSegments, ALineTheFloorGoesOnBehindIsRefused) {
   // An across floor-tile edge 3 m ahead with the checkerboard's along edge of the next tile row
   // starting on it and running 0.5 m further (the floor goes on behind it): refused. The same

@@ -35,11 +35,13 @@
 //             band_max_fit x 2 x the band's mean horizontal gradient, what image noise alone
 //             gives: a person or an object in front fits neither). No verdict (kept) when the band
 //             has too little texture along the rows or the hypotheses are too close.
-//  - behind:  a candidate not confirmed by stereo whose floor line lies behind another candidate
-//             (one that passed the rules above) of the same direction by at most behind_max along
-//             that one's normal, overlapping it along the line, is taken for the upper edge of a
-//             baseboard (seen from above, a line at height z lands z / (camera height - z) of its
-//             range behind the wall) and refused.
+//  - behind:  a candidate not confirmed by stereo (any candidate with behind_checked) whose floor
+//             line lies behind another candidate (one that passed the rules above) of the same
+//             direction by at most behind_max along that one's normal, overlapping it along the
+//             line, is taken for the upper edge of a baseboard (seen from above, a line at height
+//             z lands z / (camera height - z) of its range behind the wall) and refused. The
+//             stereo check does not clear a baseboard top at range: 8 cm behind the wall at 2.5 m
+//             is 1 px of disparity, under stereo_tolerance_px.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -71,6 +73,8 @@ struct WallSegmentOptions {
   /// Refuse unchecked lines lying behind another candidate of the same direction by at most this
   /// along its normal [m], >= 0 (0: no such rule).
   double behind_max = 0.3;
+  /// behind rule: also for lines the stereo check confirmed.
+  bool behind_checked = true;
   /// beyond rule: refuse a candidate behind which a floor line of the other horizontal group
   /// runs on by at least this along its normal [m], >= 0 (0: no such rule).
   double beyond_min = 0.1;
