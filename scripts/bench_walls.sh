@@ -51,7 +51,7 @@ for r in "${RUNS[@]}"; do
       [[ $walls == off ]] && params="$BAGS/params_nowalls"
       out="$BAGS/runs/${site}_${scen}_${map}_$walls.bag"
       "$T/localize_bag" --bag "$bag" --out "$out" --map "$m" --calib calib/b21 \
-        --params "$params" --initial "$init" --quiet >/dev/null
+        --params "$params" --initial "$init" --quiet >/dev/null 2>"${out%.bag}.log"
       reg=()
       [[ $region != - ]] && reg=(--region "$region")
       js=$("$T/evaluate" --bag "$out" --json "${reg[@]}")
