@@ -48,6 +48,16 @@ ViewCone cone() {
   return v;
 }
 const std::vector<ViewCone> kViews = {cone(), cone()};
+// The model refuses options `o`, naming `field`.
+void expectRefused(const std::shared_ptr<const GlobalMap>& map, const ObservationModelOptions& o,
+                   const char* field) {
+  try {
+    ObservationModel m(map, o);
+    FAIL() << field;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
 }  // namespace
 
 TEST(ObservationModel, MatchedEdgesBeatClutterAndAShiftedPose) {
@@ -164,13 +174,8 @@ TEST(ObservationModel, VanishingPointHeadingWeighsTheHeading) {
 
 TEST(ObservationModel, OptionsValidated) {
   const auto map = makeMap({{4, 3.0}}, room());
-  auto expectBad = [&](ObservationModelOptions o, const char* field) {
-    try {
-      ObservationModel m(map, o);
-      FAIL() << field;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-    }
+  auto expectBad = [&](const ObservationModelOptions& o, const char* field) {
+    expectRefused(map, o, field);
   };
   ObservationModelOptions o;
   o.detection_probability = 0.0;
@@ -342,35 +347,26 @@ TEST(ObservationModel, AJunctionBehindAWallIsPenalisedOneInFreeSpaceIsClutter) {
 }
 
 TEST(ObservationModel, WallOptionsValidated) {
-  auto expectBadField = [](const ObservationModelOptions& o, const std::string& field) {
-    try {
-      o.validate();
-      FAIL() << "accepted " << field;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
-    }
+  const auto map = makeMap({{15, 0}}, corridor());
+  struct Bad {
+    const char* field;
+    void (*set)(ObservationModelOptions&);
   };
-  ObservationModelOptions o;
-  o.wall_detection_probability = 0.0;
-  expectBadField(o, "wall_detection_probability");
-  o = ObservationModelOptions();
-  o.wall_clutter_density = -1.0;
-  expectBadField(o, "wall_clutter_density");
-  o = ObservationModelOptions();
-  o.wall_position_sigma = 0.0;
-  expectBadField(o, "wall_position_sigma");
-  o = ObservationModelOptions();
-  o.wall_max_angle = 1.0;
-  expectBadField(o, "wall_max_angle");
-  o = ObservationModelOptions();
-  o.wall_max_distance = std::nan("");
-  expectBadField(o, "wall_max_distance");
-  o = ObservationModelOptions();
-  o.wall_min_overlap = -0.1;
-  expectBadField(o, "wall_min_overlap");
-  o = ObservationModelOptions();
-  o.wall_max_gain = 0.0;
-  expectBadField(o, "wall_max_gain");
+  const Bad bad[] = {
+      {"wall_detection_probability",
+       [](ObservationModelOptions& o) { o.wall_detection_probability = 0.0; }},
+      {"wall_clutter_density", [](ObservationModelOptions& o) { o.wall_clutter_density = -1.0; }},
+      {"wall_position_sigma", [](ObservationModelOptions& o) { o.wall_position_sigma = 0.0; }},
+      {"wall_max_angle", [](ObservationModelOptions& o) { o.wall_max_angle = 1.0; }},
+      {"wall_max_distance", [](ObservationModelOptions& o) { o.wall_max_distance = std::nan(""); }},
+      {"wall_min_overlap", [](ObservationModelOptions& o) { o.wall_min_overlap = -0.1; }},
+      {"wall_max_gain", [](ObservationModelOptions& o) { o.wall_max_gain = 0.0; }},
+  };
+  for (const Bad& b : bad) {
+    ObservationModelOptions o;
+    b.set(o);
+    expectRefused(map, o, b.field);
+  }
 }
 
 TEST(ObservationModel, ALineInFrontOfAFaceIsNotAveragedIntoIt) {
