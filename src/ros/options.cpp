@@ -67,6 +67,42 @@ MapFuserOptions loadMapFuserOptions(ParamReader& p, const MapFuserOptions& start
   return o;
 }
 
+MapperOptions loadMapperOptions(ParamReader& p, const MapperOptions& start) {
+  MapperOptions o = start;
+  p.get("keyframe_distance", o.keyframe_distance);
+  p.get("keyframe_angle", o.keyframe_angle);
+  p.get("odom_xy_random_walk", o.odom_xy_random_walk);
+  p.get("odom_xy_per_m", o.odom_xy_per_m);
+  p.get("odom_yaw_random_walk", o.odom_yaw_random_walk);
+  p.get("odom_yaw_per_m", o.odom_yaw_per_m);
+  p.get("odom_yaw_per_rad", o.odom_yaw_per_rad);
+  p.get("odom_xy_min", o.odom_xy_min);
+  p.get("odom_yaw_min", o.odom_yaw_min);
+  p.get("odom_scale_sigma", o.odom_scale_sigma);
+  p.get("use_heading", o.use_heading);
+  p.get("heading_sigma_min", o.heading_sigma_min);
+  p.get("heading_gate", o.heading_gate);
+  p.get("map_axis_offset", o.map_axis_offset);
+  p.get("use_walls", o.use_walls);
+  p.get("wall_sigma_min", o.wall_sigma_min);
+  p.get("min_range", o.min_range);
+  p.get("max_range", o.max_range);
+  p.get("point_sigma_min", o.point_sigma_min);
+  p.get("association_gate", o.association_gate);
+  p.get("association_sigma", o.association_sigma);
+  p.get("outlier_chi2", o.outlier_chi2);
+  p.get("huber_sigma", o.huber_sigma);
+  p.get("iterations", o.iterations);
+  p.get("optimise_every", o.optimise_every);
+  p.get("min_sightings", o.min_sightings);
+  p.get("min_baseline", o.min_baseline);
+  p.get("max_sigma", o.max_sigma);
+  p.get("min_detection_ratio", o.min_detection_ratio);
+  p.get("merge_distance", o.merge_distance);
+  p.validate(o);
+  return o;
+}
+
 LocalizerOptions loadLocalizerOptions(ParamReader& p, const LocalizerOptions& start) {
   LocalizerOptions o = start;
   p.get("sigma_global", o.score.sigma_global);

@@ -60,7 +60,7 @@ struct Args {
   std::string bag, out, map, calib, params, tum_out;
   std::string left = "/stereo/left", right = "/stereo/right", odom_frame = "odom",
               base_frame = "base_link";
-  bool initial = false, json = false, quiet = false;
+  bool initial = false, json = false, quiet = false, perception_only = false;
   Pose2 initial_pose;
   long max_frames = -1;
 };
@@ -79,6 +79,9 @@ const char* const kUsage =
     "  --initial X,Y,YAW initial pose at the bag's start [m, m, rad]; without it the localizer\n"
     "                    searches globally\n"
     "  --max-frames N    stop after N stereo pairs\n"
+    "  --perception-only EdgeStereo and MapFusion only (the local and mature maps, the\n"
+    "                    headings and the input's tf in the output; no localization): the\n"
+    "                    input of build_map (docs/mapping.md)\n"
     "  --tum-out PREFIX  also write PREFIX_estimate.tum (every published pose) and\n"
     "                    PREFIX_truth.tum (the bag's /ground_truth/pose) for evo\n"
     "                    (docs/trajectories.md)\n"
@@ -103,6 +106,7 @@ bool parse(edgeloc::cli::Parser& p, int argc, char** argv, Args* a) {
       .value("--tum-out", &a->tum_out)
       .json(&a->json)
       .flag("--quiet", &a->quiet)
+      .flag("--perception-only", &a->perception_only)
       .value("--initial", [a](const std::string& s) {
         const auto v = parseNumbers("--initial", s, 3, "X,Y,YAW");
         if (std::abs(v[0]) > 1e5 || std::abs(v[1]) > 1e5)
@@ -492,6 +496,7 @@ int main(int argc, char** argv) {
       if (fuser.mapsHeld() < min_maps) return;
       const MatureMap mature = fuser.mature();
       out.write("/edgeloc/mature_map", stamp, ros_conv::toMsg(mature, a.base_frame));
+      if (a.perception_only) return;
       const auto c2 = std::chrono::steady_clock::now();
       t_fuse.push_back(ms(c1, c2));
       const LocalizationResult res = localizer.update(mature, odom_T_base);
@@ -704,7 +709,7 @@ int main(int argc, char** argv) {
     for (const auto& pr : problems)
       std::fprintf(stderr, "localize_bag: %ld x %s\n", pr.second, pr.first.c_str());
     std::string error;
-    if (poses == 0) {
+    if (poses == 0 && !(a.perception_only && frames > 0)) {
       std::string top;
       long n = 0;
       for (const auto& pr : problems)
@@ -751,7 +756,7 @@ int main(int argc, char** argv) {
                   toString(localizer.state()), static_cast<unsigned long long>(d.lost_events),
                   static_cast<unsigned long long>(d.global_searches), time_jumps);
     }
-    return poses > 0 ? 0 : 1;
+    return error.empty() ? 0 : 1;
   } catch (const std::exception& e) {
     return fail(1, e.what());
   }

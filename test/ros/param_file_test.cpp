@@ -31,8 +31,16 @@ TEST(ParamFile, ShippedFilesLoadWithKnownKeys) {
   ParamReader pl(params("localization.yaml"), "localization");
   loadEdgeStereoOptions(pe);
   loadMapFuserOptions(pf);
+  ParamReader pm(params("mapping.yaml"), "mapping");
   const LocalizerOptions lo = loadLocalizerOptions(pl);
   EXPECT_GT(lo.score.max_building_size, 100.0);
+  // mapping.yaml states the defaults.
+  const MapperOptions mo = loadMapperOptions(pm);
+  const MapperOptions md;
+  EXPECT_EQ(mo.keyframe_distance, md.keyframe_distance);
+  EXPECT_EQ(mo.min_sightings, md.min_sightings);
+  EXPECT_EQ(mo.max_sigma, md.max_sigma);
+  EXPECT_TRUE(pm.finish().empty()) << pm.where();
   for (ParamReader* p : {&pe, &pf, &pl}) {
     allowRosKeys(*p);
     EXPECT_TRUE(p->finish().empty()) << p->where();
@@ -40,7 +48,8 @@ TEST(ParamFile, ShippedFilesLoadWithKnownKeys) {
 }
 
 TEST(ParamFile, DuplicateKeyIsRefused) {
-  for (const char* name : {"edge_stereo.yaml", "map_fusion.yaml", "localization.yaml"}) {
+  for (const char* name :
+       {"edge_stereo.yaml", "map_fusion.yaml", "localization.yaml", "mapping.yaml"}) {
     const std::string text = readFile(params(name));
     // The first key line repeated at the end.
     std::istringstream in(text);

@@ -6,6 +6,7 @@
 #include "edgeloc/core/edge_stereo.h"
 #include "edgeloc/core/fusion.h"
 #include "edgeloc/core/localizer.h"
+#include "edgeloc/core/mapper.h"
 #include "edgeloc/ros/param_reader.h"
 
 namespace edgeloc {
@@ -15,6 +16,8 @@ namespace edgeloc {
 EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p, const EdgeStereoOptions& start = {});
 MapFuserOptions loadMapFuserOptions(ParamReader& p, const MapFuserOptions& start = {});
 LocalizerOptions loadLocalizerOptions(ParamReader& p, const LocalizerOptions& start = {});
+/// launch/params/mapping.yaml (build_map; issue 16).
+MapperOptions loadMapperOptions(ParamReader& p, const MapperOptions& start = {});
 
 /// Keys in the same files that only the ROS shells read (frames, queues, tf timing): the
 /// offline runner marks them as known.
