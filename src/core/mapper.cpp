@@ -307,7 +307,8 @@ void Mapper::alignKeyframe(Keyframe& kf, const std::vector<FloorPoint>& points,
     const Eigen::Vector3d dx = -H.ldlt().solve(g);
     if (!dx.allFinite()) break;
     x = posePlus(x, dx);
-    if (dx.head<2>().norm() < 1e-5 && std::abs(dx[2]) < 1e-6) break;
+    // Converged, once the walls have had their say.
+    if (it > 0 && dx.head<2>().norm() < 1e-5 && std::abs(dx[2]) < 1e-6) break;
   }
   kf.pose = x;
 }
