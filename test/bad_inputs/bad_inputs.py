@@ -806,6 +806,52 @@ def main():
     cases.append(Case("mtp_out_not_yaml", mtp("--map", mp, "--out", J("plans", "plan.png")),
                       ["plan.png", "must end in .yaml"], json_mode=True))
 
+    # --- map quality (issue 16 item 3): map_quality --------------------------------------------
+    mq = lambda *x: [tool("map_quality")] + list(x) + ["--json"]  # noqa: E731
+    cases.append(Case("mq_bundled_map_against_its_world", mq("--map", mp, "--truth", world), [],
+                      rc="ok", json_mode=True,
+                      check=json_key("precision", lambda v: v == 1.0, "1.0")))
+    cases.append(Case("mq_missing_map", mq("--map", J("no_such_learned.yaml"), "--truth", world),
+                      ["--map", "no_such_learned.yaml", "no such file"], json_mode=True))
+    cases.append(Case("mq_missing_truth", mq("--map", mp, "--truth", J("no_such_world.yaml")),
+                      ["--truth", "no_such_world.yaml", "no such file"], json_mode=True))
+    os.makedirs(J("mq"), exist_ok=True)
+    with open(J("mq", "broken.yaml"), "w") as f:
+        f.write("name: learned\nedges:\n  - {p: [1, 2], source: learned\n")
+    cases.append(Case("mq_malformed_map", mq("--map", J("mq", "broken.yaml"), "--truth", world),
+                      ["--map", "broken.yaml", "not valid YAML"], json_mode=True))
+    with open(J("mq", "short_point.yaml"), "w") as f:
+        f.write("name: learned\nedges:\n  - {p: [1], source: learned}\nwalls: []\n")
+    cases.append(Case("mq_map_edge_one_coordinate",
+                      mq("--map", J("mq", "short_point.yaml"), "--truth", world),
+                      ["--map", "short_point.yaml", "edges[0]"], json_mode=True))
+    cases.append(Case("mq_gate_negative", mq("--map", mp, "--truth", world, "--gate", "-0.1"),
+                      ["--gate must be > 0"], rc=2, json_mode=True))
+    cases.append(Case("mq_gate_nan", mq("--map", mp, "--truth", world, "--gate", "nan"),
+                      ["--gate expects a finite number"], rc=2, json_mode=True))
+    cases.append(Case("mq_range_without_bag",
+                      mq("--map", mp, "--truth", world, "--max-range", "5"),
+                      ["--max-range is for --bag"], rc=2, json_mode=True))
+    cases.append(Case("mq_max_range_below_min_range",
+                      mq("--map", mp, "--truth", world, "--bag", base_bag, "--max-range", "0.5"),
+                      ["--max-range", "must be greater than --min-range"], rc=2, json_mode=True))
+    # The input bag has /ground_truth/pose but no /edgeloc/local_map (not a result bag).
+    cases.append(Case("mq_bag_without_local_map",
+                      mq("--map", mp, "--truth", world, "--bag", base_bag),
+                      ["base.bag", "missing topic /edgeloc/local_map", "localize_bag --out"],
+                      json_mode=True))
+    cases.append(Case("mq_bag_missing", mq("--map", mp, "--truth", world, "--bag",
+                                           J("no_such_result.bag")),
+                      ["no_such_result.bag"], json_mode=True))
+    # A result bag of the 30 frames: views in the map frame, the bundled map scores 100 %.
+    mq_result = J("mq", "result.bag")
+    cases.append(Case("mq_result_bag", ["/bin/sh", "-c", " ".join(
+        [tool("localize_bag"), "--bag", base_bag, "--out", mq_result] + common +
+        ["--initial", "1.0,1.0,0", ">/dev/null", "2>&1", "&&"] +
+        mq("--map", mp, "--truth", world, "--bag", mq_result))], [], rc="ok", json_mode=True,
+        check=lambda o, e, r: None if json.loads(o).get("views", 0) > 0 and json.loads(o).get(
+            "recall") == 1.0 else f"expected views > 0 and recall 1.0: {o[:300]!r}"))
+
     # --- one CLI style (issue 18): every tool of src/tools ------------------------------------
     def help_on_stdout(o, e, r):
         return None if "usage" in o.lower() else f"--help: no usage text on stdout: {o[:200]!r}"
@@ -847,6 +893,8 @@ def main():
         "evaluate": (["--bag", J("no_such.bag")], "no_such.bag"),
         "localize_bag": (["--bag", J("no_such.bag"), "--out", J("no_such_out.bag")] + common,
                          "no_such.bag"),
+        "map_quality": (["--map", J("no_such_map.yaml"), "--truth", world],
+                        "no_such_map.yaml"),
         "map_to_plan": (["--map", J("no_such_map.yaml"), "--out", J("plans", "x.yaml")],
                         "no_such_map.yaml"),
         "plan_to_map": (["--plan", J("no_such_plan.yaml"), "--out", J("plans", "x_map.yaml")],
