@@ -38,3 +38,5 @@ min_baseline: 0.4            # spread of the camera positions that saw it [m]
 max_sigma: 0.05              # largest marginal std of its position [m]
 min_detection_ratio: 0.4     # seen in at least this share of the keyframes whose view held it
 merge_distance: 0.05         # two edges this close never seen in one keyframe are one [m]
+min_separation: 0.03         # of two accepted edges this close, the one seen more often stays [m]
+min_height_span: 0.55        # an edge shorter than this in all its sightings is clutter [m]

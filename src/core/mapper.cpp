@@ -112,6 +112,8 @@ void MapperOptions::validate() const {
   require(nonneg(merge_distance), "merge_distance", "must be >= 0 [m]");
   require(nonneg(min_detection_ratio) && min_detection_ratio <= 1.0, "min_detection_ratio",
           "must be in [0, 1]");
+  require(nonneg(min_separation), "min_separation", "must be >= 0 [m]");
+  require(nonneg(min_height_span), "min_height_span", "must be >= 0 [m]");
 }
 
 Mapper::Mapper(const GlobalMap& plan, const MapperOptions& opt,
@@ -343,6 +345,7 @@ void Mapper::associate(int kf_index, const std::vector<FloorPoint>& points) {
     s.keyframe = kf_index;
     s.z = points[i].p;
     s.cov = points[i].cov;
+    s.height_span = points[i].height_span;
     int e = point_edge[i];
     if (e < 0) {
       Edge ed;
@@ -602,12 +605,13 @@ void Mapper::finish() {
     const Edge& ed = edges_[e];
     if (ed.merged_into >= 0) continue;
     std::vector<Eigen::Vector2d> cams;
-    double d2sum = 0.0;
+    double d2sum = 0.0, hspan = 0.0;
     for (int si : ed.sightings) {
       const Sighting& s = sightings_[si];
       if (!s.inlier) continue;
       const Pose2& x = keyframes_[s.keyframe].pose;
       cams.push_back(x * keyframes_[s.keyframe].cam);
+      hspan = std::max(hspan, static_cast<double>(s.height_span));
       const Eigen::Vector2d r = x.rotation().transpose() * (ed.p - x.translation()) - s.z;
       d2sum += r.dot(s.cov.inverse() * r);
     }
@@ -620,6 +624,7 @@ void Mapper::finish() {
       for (std::size_t j = i + 1; j < cams.size(); ++j)
         le.baseline = std::max(le.baseline, (cams[i] - cams[j]).norm());
     le.rms_sigma = std::sqrt(d2sum / cams.size());
+    le.height_span = hspan;
     // Views that held it: inside the stereo cone, in range, not behind a plan wall.
     for (const Keyframe& k : keyframes_) {
       const Eigen::Vector2d pb = k.pose.inverse() * ed.p;
@@ -635,13 +640,31 @@ void Mapper::finish() {
     const double ratio = le.expected > 0 ? static_cast<double>(le.sightings) / le.expected : 1.0;
     const double max_std = std::sqrt(std::max(
         0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(le.cov).eigenvalues().maxCoeff()));
-    le.accepted = le.sightings >= opt_.min_sightings && le.baseline >= opt_.min_baseline &&
-                  std::isfinite(max_std) && max_std <= opt_.max_sigma &&
-                  ratio >= opt_.min_detection_ratio;
-    ++stats_.candidates;
-    if (le.accepted) ++stats_.accepted;
+    auto rule = [&](bool ok, const char* name) {
+      if (ok) return;
+      le.rejected_by += (le.rejected_by.empty() ? "" : ",") + std::string(name);
+    };
+    rule(le.sightings >= opt_.min_sightings, "sightings");
+    rule(le.baseline >= opt_.min_baseline, "baseline");
+    rule(std::isfinite(max_std) && max_std <= opt_.max_sigma, "sigma");
+    rule(ratio >= opt_.min_detection_ratio, "detection_ratio");
+    rule(hspan >= opt_.min_height_span, "height");
+    le.accepted = le.rejected_by.empty();
     learned_.push_back(le);
   }
+  // Unresolvable pairs: the edge seen more often stays.
+  for (LearnedEdge& a : learned_) {
+    if (!a.accepted) continue;
+    for (const LearnedEdge& b : learned_)
+      if (&a != &b && b.accepted && (a.p - b.p).norm() < opt_.min_separation &&
+          (b.sightings > a.sightings || (b.sightings == a.sightings && &b < &a))) {
+        a.accepted = false;
+        a.rejected_by = "separation";
+        break;
+      }
+  }
+  stats_.candidates = learned_.size();
+  for (const LearnedEdge& e : learned_) stats_.accepted += e.accepted ? 1 : 0;
 }
 
 GlobalMap Mapper::map() const {

@@ -99,6 +99,8 @@ MapperOptions loadMapperOptions(ParamReader& p, const MapperOptions& start) {
   p.get("max_sigma", o.max_sigma);
   p.get("min_detection_ratio", o.min_detection_ratio);
   p.get("merge_distance", o.merge_distance);
+  p.get("min_separation", o.min_separation);
+  p.get("min_height_span", o.min_height_span);
   p.validate(o);
   return o;
 }

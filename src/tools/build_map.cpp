@@ -2,7 +2,7 @@
 // recorded drive from a known start, the robot's path and the building's vertical edges are
 // estimated together (edgeloc/core/mapper.h) and written as a map.yaml the localizer can use.
 // Thin shell: the bag is read here, the estimation is the core's. docs/mapping.md.
-//   rosrun edgeloc build_map --bag run.bag --walls maps/mysite/plan_map.yaml --initial 1,1,0 \
+//   rosrun edgeloc build_map --bag run.bag --walls maps/mysite/plan_map.yaml --initial 1,1,0
 //       --out maps/mysite/map.yaml
 // A raw recording (stereo images, camera_info, tf, pan-tilt joint states, as teleop_record.launch
 // writes it) first goes through `localize_bag --perception-only` (EdgeStereo and MapFusion with
@@ -68,6 +68,8 @@ const char* const kUsage =
     "  --path-out FILE    the keyframe path as TUM (map -> base_link)\n"
     "  --all-candidates   also write the edges that failed the acceptance (source\n"
     "                     \"candidate\"), to look at\n"
+    "  --list             print every candidate edge (seen twice or more) on stderr: position,\n"
+    "                     sightings, baseline, std, detection ratio, height, the rules it failed\n"
     "  --json             one JSON summary object on stdout\n"
     "  --quiet            no progress line\n"
     "With /ground_truth/pose in the bag (simulated runs) the path error is printed too.\n"
@@ -77,7 +79,7 @@ struct Args {
   std::string bag, walls, out, calib, params, keep, png, path_out;
   std::string left = "/stereo/left", right = "/stereo/right", odom_frame = "odom",
               base_frame = "base_link";
-  bool initial = false, json = false, quiet = false, all = false;
+  bool initial = false, json = false, quiet = false, all = false, list = false;
   Pose2 initial_pose;
 };
 
@@ -162,6 +164,7 @@ int main(int argc, char** argv) {
         .value("--png", &a.png)
         .value("--path-out", &a.path_out)
         .flag("--all-candidates", &a.all)
+        .flag("--list", &a.list)
         .json(&a.json)
         .flag("--quiet", &a.quiet)
         .value("--initial", [&a](const std::string& s) {
@@ -330,6 +333,19 @@ int main(int argc, char** argv) {
     if (a.all)
       for (const LearnedEdge& e : mapper.edges())
         if (!e.accepted) out.edges.push_back({e.p, "candidate"});
+    if (a.list) {
+      std::fprintf(
+          stderr,
+          "build_map: candidates:    x [m]    y [m]  seen  expected  baseline [m]  std [m]  "
+          "height [m]  rejected by\n");
+      for (const LearnedEdge& e : mapper.edges()) {
+        const double sd = std::sqrt(std::max(e.cov(0, 0), e.cov(1, 1)));
+        std::fprintf(stderr,
+                     "build_map:            %8.3f %8.3f  %4u  %8u  %12.2f  %7.3f  %10.2f  %s\n",
+                     e.p.x(), e.p.y(), e.sightings, e.expected, e.baseline, sd, e.height_span,
+                     e.accepted ? "-" : e.rejected_by.c_str());
+      }
+    }
     const auto& st = mapper.stats();
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -374,11 +390,13 @@ int main(int argc, char** argv) {
           "{\"local_maps\": %ld, \"skipped\": %ld, \"keyframes\": %zu, \"sightings\": %zu, "
           "\"outliers\": %zu, \"headings_used\": %zu, \"wall_factors\": %zu, "
           "\"candidates\": %zu, \"edges\": %zu, \"solves\": %zu, \"wall_s\": %.3f, "
-          "\"drive_s\": %.3f, \"path_error_mean_m\": %.4f, \"path_error_max_m\": %.4f, "
-          "\"out\": %s}",
+          "\"drive_s\": %.3f, \"realtime_factor\": %.1f, \"odom_scale\": %.5f, "
+          "\"path_error_mean_m\": %s, \"path_error_max_m\": %s, \"out\": %s}",
           used, skipped, st.keyframes, st.sightings, st.outliers, st.headings_used, st.wall_factors,
-          st.candidates, st.accepted, st.solves, wall_s, duration, perr_mean, perr_max,
-          jsonString(a.out).c_str());
+          st.candidates, st.accepted, st.solves, wall_s, duration,
+          duration / std::max(wall_s, 1e-9), st.odom_scale,
+          perr_mean >= 0 ? std::to_string(perr_mean).c_str() : "null",
+          perr_max >= 0 ? std::to_string(perr_max).c_str() : "null", jsonString(a.out).c_str());
       jout.print(buf);
     } else {
       std::printf("build_map: %zu edges learned (%zu candidates seen twice or more) -> %s\n",
@@ -387,6 +405,7 @@ int main(int argc, char** argv) {
                   used, st.keyframes, st.sightings, st.outliers);
       std::printf("  headings used %zu, wall measurements %zu, %zu solves, %.1f s wall\n",
                   st.headings_used, st.wall_factors, st.solves, wall_s);
+      std::printf("  odometry distance scale estimated %.4f\n", st.odom_scale);
       if (perr_mean >= 0)
         std::printf("  path error against the bag's ground truth: mean %.3f m, max %.3f m\n",
                     perr_mean, perr_max);

@@ -80,7 +80,7 @@ SimRun simulate(const Drive& d) {
     v.min_depth = 0.5;
     v.max_depth = 4.5;
     lm.views.push_back(v);
-    auto observe = [&](const Eigen::Vector2d& w) {
+    auto observe = [&](const Eigen::Vector2d& w, float span) {
       const Eigen::Vector2d b = truth.inverse() * w;
       if (!v.contains(b)) return;
       const Eigen::Vector2d rel = b - v.origin;
@@ -90,17 +90,19 @@ SimRun simulate(const Drive& d) {
       FloorPoint p;
       p.p = b + ur * sr * n01(rng) + ut * r * sb * n01(rng);
       p.cov = sr * sr * ur * ur.transpose() + (r * sb) * (r * sb) * ut * ut.transpose();
+      p.height_span = span;  // [m] as seen
       lm.points.push_back(p);
     };
     for (const auto& e : edges)
-      if (u01(rng) < 0.8) observe(e);
+      if (u01(rng) < 0.8) observe(e, 2.0f);
     if (d.person) {
       // Walks towards the robot at 0.8 m/s along y = 1.5, from x = 14.
       const Eigen::Vector2d pp(14.0 - 0.8 * (lm.stamp - 1.0), 1.5);
       run.person_track.push_back(pp);
-      observe(pp);
+      observe(pp, 1.7f);  // as tall as a door frame: only its motion gives it away
     }
-    if (d.clutter) observe(truth * Eigen::Vector2d(1.0 + 3.0 * u01(rng), -0.8 + 1.6 * u01(rng)));
+    if (d.clutter)
+      observe(truth * Eigen::Vector2d(1.0 + 3.0 * u01(rng), -0.8 + 1.6 * u01(rng)), 2.0f);
     HeadingObs h;
     h.stamp = lm.stamp;
     h.heading = 0.003 * n01(rng);

@@ -175,6 +175,14 @@ if(TARGET simulate)
     --map ${EDGELOC_TEST_MAPS}/mmw4f_surveyed_s1.yaml -- --max-position-error 0.15 --min-poses 20)
   edgeloc_offline_test(hallway_surveyed_s2 mmw4f_hallway_people --initial 1.0,1.0,0
     --map ${EDGELOC_TEST_MAPS}/mmw4f_surveyed_s2.yaml -- --max-position-error 0.15 --min-poses 20)
+
+  # The mapping run (issue 16, scripts/mapping_check.sh): the plan's walls through map_to_plan and
+  # plan_to_map, build_map on the hallway with people, map_quality against the world, then the
+  # short run (another seed, person and head motion) localized on the learned map.
+  catkin_run_tests_target(offline mapping mapping.xml
+    COMMAND "${src}/scripts/mapping_check.sh ${EDGELOC_BIN} ${src} ${CMAKE_BINARY_DIR}/mapping_check ${EDGELOC_TEST_BAGS}/mmw4f_hallway_people.bag ${EDGELOC_TEST_BAGS}/mmw4f_short.bag ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/mapping.xml"
+    DEPENDENCIES build_map map_quality map_to_plan plan_to_map localize_bag check_poses
+      edgeloc_bag_mmw4f_hallway_people edgeloc_bag_mmw4f_short)
 endif()
 
 # roslaunch's check of every shipped launch file (and the parameter files they load).

@@ -86,6 +86,12 @@ struct MapperOptions {
   double min_detection_ratio = 0.4;
   /// Two edges nearer than this that were never seen in one keyframe are one edge [m].
   double merge_distance = 0.05;
+  /// Of two accepted edges nearer than this, only the one seen more often is kept: the stereo
+  /// cannot resolve them (one edge detected twice, a texture line beside a frame) [m].
+  double min_separation = 0.03;
+  /// An edge whose tallest sighting spans less than this is clutter (chairs, tables, boxes):
+  /// the building's door frames, corners and pillars are taller [m]; 0 keeps everything.
+  double min_height_span = 0.55;
   /// Throws std::invalid_argument naming the offending field.
   void validate() const;
 };
@@ -95,10 +101,14 @@ struct LearnedEdge {
   Eigen::Vector2d p = Eigen::Vector2d::Zero();               ///< [m]
   Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-4;  ///< marginal covariance [m^2]
   unsigned sightings = 0;                                    ///< keyframes that saw it
-  double baseline = 0.0;   ///< spread of the camera positions that saw it [m]
-  double rms_sigma = 0.0;  ///< rms Mahalanobis distance of its sightings [-]
-  unsigned expected = 0;   ///< keyframes whose view held it (min_detection_ratio)
-  bool accepted = false;   ///< passed the acceptance rules
+  double baseline = 0.0;     ///< spread of the camera positions that saw it [m]
+  double rms_sigma = 0.0;    ///< rms Mahalanobis distance of its sightings [-]
+  unsigned expected = 0;     ///< keyframes whose view held it (min_detection_ratio)
+  double height_span = 0.0;  ///< the tallest vertical extent of its sightings [m]
+  bool accepted = false;     ///< passed the acceptance rules
+  /// The rules it failed ("sightings", "baseline", "sigma", "detection_ratio", "height",
+  /// "separation"), comma-separated; empty when accepted.
+  std::string rejected_by;
 };
 
 struct MapperStats {
@@ -168,6 +178,7 @@ class Mapper {
     int edge = -1;
     Eigen::Vector2d z = Eigen::Vector2d::Zero();  ///< base_link [m]
     Eigen::Matrix2d cov = Eigen::Matrix2d::Identity();
+    float height_span = 0.0f;  ///< FloorPoint::height_span [m]
     bool inlier = true;
   };
   struct Edge {
