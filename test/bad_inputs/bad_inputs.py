@@ -852,6 +852,43 @@ def main():
         check=lambda o, e, r: None if json.loads(o).get("views", 0) > 0 and json.loads(o).get(
             "recall") == 1.0 else f"expected views > 0 and recall 1.0: {o[:300]!r}"))
 
+    # --- mapping run (issue 16 item 2): build_map, localize_bag --perception-only --------------
+    os.makedirs(J("bm"), exist_ok=True)
+    bm_out = J("bm", "learned.yaml")
+    bm = lambda *x: [tool("build_map")] + list(x) + ["--calib", calib, "--params", params,  # noqa
+                                                     "--quiet", "--json"]
+    cases.append(Case("bm_no_initial", bm("--bag", base_bag, "--walls", mp, "--out", bm_out),
+                      ["--initial X,Y,YAW is required"], rc=2, json_mode=True))
+    cases.append(Case("bm_missing_bag", bm("--bag", J("no_such_drive.bag"), "--walls", mp,
+                                           "--initial", "1,1,0", "--out", bm_out),
+                      ["no_such_drive.bag"], json_mode=True))
+    cases.append(Case("bm_missing_walls", bm("--bag", base_bag, "--walls", J("no_plan.yaml"),
+                                             "--initial", "1,1,0", "--out", bm_out),
+                      ["no_plan.yaml"], json_mode=True))
+    cases.append(Case("bm_plan_without_walls", bm("--bag", base_bag, "--walls",
+                                                  J("plans", "no_walls.yaml"), "--initial",
+                                                  "1,1,0", "--out", bm_out),
+                      ["no_walls.yaml", "no walls", "plan_to_map"], json_mode=True))
+    cases.append(Case("bm_initial_outside_plan", bm("--bag", base_bag, "--walls", mp, "--initial",
+                                                    "500,1,0", "--out", bm_out),
+                      ["--initial", "outside the plan"], rc=2, json_mode=True))
+    cases.append(Case("bm_initial_degrees", bm("--bag", base_bag, "--walls", mp, "--initial",
+                                               "1,1,90", "--out", bm_out),
+                      ["--initial yaw", "radians, not degrees"], rc=2, json_mode=True))
+    # 3 s of the short run: the robot has not moved yet, nothing can be learned.
+    cases.append(Case("bm_drive_too_short", bm("--bag", base_bag, "--walls", mp, "--initial",
+                                               "1,1,0", "--out", bm_out),
+                      ["base.bag", "no edge learned", "did the robot move?"], json_mode=True,
+                      timeout=180))
+    no_cam = J("bm", "no_cameras.bag")
+    with rosbag.Bag(no_cam, "w") as b:
+        b.write("/chatter", String(data="hello"), __import__("rospy").Time(1.0))
+    cases.append(Case("bm_bag_without_cameras", bm("--bag", no_cam, "--walls", mp, "--initial",
+                                                   "1,1,0", "--out", bm_out),
+                      ["no_cameras.bag", "perception step", "failed"], json_mode=True))
+    cases.append(lb("lb_perception_only", base_bag, [], extra=["--perception-only"], rc="ok",
+                    check=json_key("frames", lambda v: v and v > 10, "> 10")))
+
     # --- one CLI style (issue 18): every tool of src/tools ------------------------------------
     def help_on_stdout(o, e, r):
         return None if "usage" in o.lower() else f"--help: no usage text on stdout: {o[:200]!r}"
@@ -893,6 +930,8 @@ def main():
         "evaluate": (["--bag", J("no_such.bag")], "no_such.bag"),
         "localize_bag": (["--bag", J("no_such.bag"), "--out", J("no_such_out.bag")] + common,
                          "no_such.bag"),
+        "build_map": (["--bag", J("no_such.bag"), "--walls", mp, "--initial", "1,1,0", "--out",
+                       J("bm", "x.yaml")], "no_such.bag"),
         "map_quality": (["--map", J("no_such_map.yaml"), "--truth", world],
                         "no_such_map.yaml"),
         "map_to_plan": (["--map", J("no_such_map.yaml"), "--out", J("plans", "x.yaml")],
