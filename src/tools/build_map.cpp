@@ -337,13 +337,14 @@ int main(int argc, char** argv) {
       std::fprintf(
           stderr,
           "build_map: candidates:    x [m]    y [m]  seen  expected  baseline [m]  std [m]  "
-          "height [m]  rejected by\n");
+          "height [m]  rms [sigma]  rejected by\n");
       for (const LearnedEdge& e : mapper.edges()) {
         const double sd = std::sqrt(std::max(e.cov(0, 0), e.cov(1, 1)));
-        std::fprintf(stderr,
-                     "build_map:            %8.3f %8.3f  %4u  %8u  %12.2f  %7.3f  %10.2f  %s\n",
-                     e.p.x(), e.p.y(), e.sightings, e.expected, e.baseline, sd, e.height_span,
-                     e.accepted ? "-" : e.rejected_by.c_str());
+        std::fprintf(
+            stderr,
+            "build_map:            %8.3f %8.3f  %4u  %8u  %12.2f  %7.3f  %10.2f  %11.2f  %s\n",
+            e.p.x(), e.p.y(), e.sightings, e.expected, e.baseline, sd, e.height_span, e.rms_sigma,
+            e.accepted ? "-" : e.rejected_by.c_str());
       }
     }
     const auto& st = mapper.stats();
