@@ -252,6 +252,35 @@ TEST(Mapper, WallsHoldTheLateralPositionWithoutEdges) {
   EXPECT_LT(max_lat, 0.03);
 }
 
+TEST(Mapper, FinishDuringTheRunKeepsTheResult) {
+  // The Mapping nodelet solves every few keyframes for rviz (finish() during the run): the map
+  // at the end is as good as from one finish() at the end.
+  const SimRun run = simulate(Drive());
+  const Mapper once = runMapper(run);
+  Mapper m(corridorPlan());
+  m.setStart(Pose2(0.5, 1.0, 0.0), Eigen::Vector3d(1e-4, 1e-4, 1e-5).asDiagonal(), run.odom[0]);
+  std::size_t accepted_mid = 0;
+  for (std::size_t k = 0; k < run.locals.size(); ++k)
+    if (m.addLocalMap(run.locals[k], run.odom[k], run.headings[k]) &&
+        m.stats().keyframes % 10 == 0) {
+      m.finish();
+      accepted_mid = std::max(accepted_mid, m.stats().accepted);
+    }
+  EXPECT_GT(accepted_mid, 0u);
+  m.finish();
+  const auto edges = trueEdges();
+  std::size_t accepted = 0;
+  for (const LearnedEdge& e : m.edges()) {
+    if (!e.accepted) continue;
+    ++accepted;
+    const double sigma = std::sqrt(e.cov.eigenvalues().real().maxCoeff());
+    EXPECT_LT(nearest(e.p, edges), std::max(0.02, 3.0 * sigma)) << e.p.transpose();
+  }
+  EXPECT_GE(accepted + 2, once.stats().accepted);
+  EXPECT_LE(accepted, once.stats().accepted + 2);
+  EXPECT_EQ(m.path().size(), once.path().size());
+}
+
 TEST(Mapper, RefusesWhatItCannotUse) {
   EXPECT_THROW(Mapper bad(GlobalMap{}, MapperOptions{}), std::invalid_argument);  // no walls
   Mapper m(corridorPlan());
