@@ -10,4 +10,9 @@
     <description>Registers mature local maps on the global map, global localization, and the
       retroactive map -> odom correction on tf.</description>
   </class>
+  <class name="edgeloc/Mapping" type="edgeloc::MappingNodelet" base_class_type="nodelet::Nodelet">
+    <description>Mapping run (issue 16): learns the building's vertical edges and the robot's path
+      from the local edge maps, headings and odometry, given the plan's walls and a known start;
+      publishes the keyframe path, the learned edges and map -> odom; ~save_map writes map.yaml.</description>
+  </class>
 </library>
