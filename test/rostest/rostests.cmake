@@ -73,6 +73,12 @@ if(TARGET simulate)
     label:=hallway_people max_position_error:=0.08 check_perception:=false
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_hallway_people)
 
+  # The mapping run in the nodelet stack (issue 16, launch/mapping.launch): the short run through
+  # EdgeStereo and the Mapping nodelet, ~save_map before and after it.
+  add_rostest(test/rostest/mapping.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
+    map_out:=${EDGELOC_TEST_BAGS}/mmw4f_short_learned.yaml
+    DEPENDENCIES edgeloc_nodelets mapping_checker_node edgeloc_bag_mmw4f_short)
+
   # Live tuning (issue 18): max_depth changed with dynamic_reconfigure during the short run.
   add_rostest(test/rostest/live_tuning.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
     DEPENDENCIES edgeloc_nodelets live_tuning_node edgeloc_bag_mmw4f_short)
