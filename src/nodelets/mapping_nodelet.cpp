@@ -206,8 +206,8 @@ class MappingNodelet : public nodelet::Nodelet {
         // The start pose holds at the first local map: tied to the odometry of its stamp.
         mapper_->setStart(start_pose_, start_cov_, odom);
         started_ = true;
-        NODELET_INFO_STREAM("mapping: started at t = " << t << " s, odometry (" << odom.x << ", "
-                                                       << odom.y << ", " << odom.theta << ")");
+        NODELET_INFO("mapping: started at t = %.3f s, odometry (%.3f, %.3f, %.3f)", t, odom.x,
+                     odom.y, odom.theta);
       }
       keyframe = mapper_->addLocalMap(local, odom, h);
     } catch (const std::invalid_argument& e) {
