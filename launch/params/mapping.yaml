@@ -35,7 +35,7 @@ optimise_every: 10           # keyframes between solves of the whole problem
 # Acceptance into the map.
 min_sightings: 3             # keyframes that saw the edge
 min_baseline: 0.4            # spread of the camera positions that saw it [m]
-max_sigma: 0.05              # largest marginal std of its position [m]
+max_sigma: 0.05              # largest std of its position given the path [m]
 min_detection_ratio: 0.4     # seen in at least this share of the keyframes whose view held it
 merge_distance: 0.05         # two edges this close never seen in one keyframe are one [m]
 min_separation: 0.03         # of two accepted edges this close, the one seen more often stays [m]

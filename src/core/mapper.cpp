@@ -606,10 +606,12 @@ void Mapper::finish() {
     if (ed.merged_into >= 0) continue;
     std::vector<Eigen::Vector2d> cams;
     double d2sum = 0.0, hspan = 0.0;
+    Eigen::Matrix2d local_info = Eigen::Matrix2d::Zero();
     for (int si : ed.sightings) {
       const Sighting& s = sightings_[si];
       if (!s.inlier) continue;
       const Pose2& x = keyframes_[s.keyframe].pose;
+      local_info += worldCov(s, x).inverse();
       cams.push_back(x * keyframes_[s.keyframe].cam);
       hspan = std::max(hspan, static_cast<double>(s.height_span));
       const Eigen::Vector2d r = x.rotation().transpose() * (ed.p - x.translation()) - s.z;
@@ -638,8 +640,15 @@ void Mapper::finish() {
       ++le.expected;
     }
     const double ratio = le.expected > 0 ? static_cast<double>(le.sightings) / le.expected : 1.0;
+    // The acceptance looks at the position given the path (what the sightings themselves
+    // say): the marginal in `cov` also holds the path's drift since the start, which grows
+    // along a long corridor without saying anything about the edge.
+    const Eigen::Matrix2d local_cov = local_info.determinant() > 0.0
+                                          ? Eigen::Matrix2d(local_info.inverse())
+                                          : Eigen::Matrix2d::Constant(1e9);
     const double max_std = std::sqrt(std::max(
-        0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(le.cov).eigenvalues().maxCoeff()));
+        0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(local_cov).eigenvalues().maxCoeff()));
+    le.local_sigma = max_std;
     auto rule = [&](bool ok, const char* name) {
       if (ok) return;
       le.rejected_by += (le.rejected_by.empty() ? "" : ",") + std::string(name);

@@ -16,19 +16,19 @@ using namespace edgeloc;
 
 namespace {
 
-// A closed 16 m x 2 m corridor.
-GlobalMap corridorPlan() {
+// A closed corridor, 2 m wide, from x = -1 to `end`.
+GlobalMap corridorPlan(double end = 15.0) {
   GlobalMap m;
   m.name = "synthetic_corridor";
-  const Eigen::Vector2d a(-1, 0), b(15, 0), c(15, 2), d(-1, 2);
+  const Eigen::Vector2d a(-1, 0), b(end, 0), c(end, 2), d(-1, 2);
   m.walls = {{a, b}, {b, c}, {c, d}, {d, a}};
   return m;
 }
 
 // Door-frame-like edges along both walls (a pair 8 cm apart every 1.4 m).
-std::vector<Eigen::Vector2d> trueEdges() {
+std::vector<Eigen::Vector2d> trueEdges(int doors = 10) {
   std::vector<Eigen::Vector2d> e;
-  for (int i = 0; i < 10; ++i) {
+  for (int i = 0; i < doors; ++i) {
     const double x = 0.4 + 1.4 * i;
     e.emplace_back(x, 0.0);
     e.emplace_back(x + 0.08, 0.0);
@@ -44,6 +44,7 @@ struct Drive {
   bool person = true;
   bool clutter = true;
   unsigned seed = 7;
+  int doors = 10;  // trueEdges(doors)
 };
 
 struct SimRun {
@@ -61,7 +62,7 @@ SimRun simulate(const Drive& d) {
   std::mt19937 rng(d.seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  const auto edges = trueEdges();
+  const auto edges = trueEdges(d.doors);
   Pose2 odom(0, 0, 0);
   const double step = 0.05;
   const int frames = static_cast<int>(d.length / step);
@@ -122,8 +123,9 @@ double nearest(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& set
   return best;
 }
 
-Mapper runMapper(const SimRun& run, const MapperOptions& o = MapperOptions()) {
-  Mapper m(corridorPlan(), o);
+Mapper runMapper(const SimRun& run, const MapperOptions& o = MapperOptions(),
+                 double plan_end = 15.0) {
+  Mapper m(corridorPlan(plan_end), o);
   m.setStart(Pose2(0.5, 1.0, 0.0), Eigen::Vector3d(1e-4, 1e-4, 1e-5).asDiagonal(), run.odom[0]);
   for (std::size_t k = 0; k < run.locals.size(); ++k)
     m.addLocalMap(run.locals[k], run.odom[k], run.headings[k]);
@@ -279,6 +281,41 @@ TEST(Mapper, FinishDuringTheRunKeepsTheResult) {
   EXPECT_GE(accepted + 2, once.stats().accepted);
   EXPECT_LE(accepted, once.stats().accepted + 2);
   EXPECT_EQ(m.path().size(), once.path().size());
+}
+
+TEST(Mapper, ALongCorridorKeepsItsEdges) {
+  // 70 m without an end wall in view, a loop or an edge seen from both ends: the path's drift
+  // since the start grows (the marginals say so), the edges' own precision does not, and the far
+  // half of the corridor is learned as well as the near one.
+  Drive d;
+  d.length = 70.0;
+  d.doors = 52;
+  const SimRun run = simulate(d);
+  const Mapper m = runMapper(run, MapperOptions(), 75.0);
+  const auto edges = trueEdges(d.doors);
+  int near_found = 0, near_seen = 0, far_found = 0, far_seen = 0;
+  for (const auto& t : edges) {
+    if (t.x() < 1.1 || t.x() > 0.5 + d.length + 4.0) continue;
+    const bool far = t.x() > 35.0;
+    ++(far ? far_seen : near_seen);
+    for (const LearnedEdge& e : m.edges())
+      if (e.accepted && (e.p - t).norm() < 0.08) {
+        ++(far ? far_found : near_found);
+        break;
+      }
+  }
+  EXPECT_GE(near_found, 0.8 * near_seen) << near_found << " of " << near_seen;
+  EXPECT_GE(far_found, 0.8 * far_seen) << far_found << " of " << far_seen;
+  double far_marginal = 0.0;
+  for (const LearnedEdge& e : m.edges()) {
+    if (!e.accepted) continue;
+    EXPECT_LE(e.local_sigma, m.options().max_sigma);
+    if (e.p.x() > 60.0)
+      far_marginal = std::max(far_marginal, std::sqrt(e.cov.eigenvalues().real().maxCoeff()));
+  }
+  // The marginal of the far edges holds the along-track drift; it is reported, not a reason to
+  // drop them.
+  EXPECT_GT(far_marginal, 0.0);
 }
 
 TEST(Mapper, RefusesWhatItCannotUse) {

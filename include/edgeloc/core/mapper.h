@@ -24,9 +24,11 @@
 // about 300 keyframes and 150 edges) and Eigen's sparse Cholesky solves it in milliseconds.
 //
 // An edge enters the map (finish()) after min_sightings consistent sightings from camera
-// positions at least min_baseline apart, with a marginal position std (from the solved
-// information matrix) below max_sigma. A person walking is seen at a new place at each keyframe
-// and so never collects the sightings; clutter seen once stays out.
+// positions at least min_baseline apart, with a position std given the path below max_sigma
+// (its marginal, from the solved information matrix, is reported too), seen in enough of the
+// views that held it, tall enough, and not within min_separation of a stronger one. A person
+// walking is seen at a new place at each keyframe and so never collects the sightings; clutter
+// seen once stays out.
 #pragma once
 
 #include <Eigen/Core>
@@ -78,7 +80,9 @@ struct MapperOptions {
   // Acceptance of an edge into the map.
   unsigned min_sightings = 3;  ///< distinct keyframes, >= 2
   double min_baseline = 0.4;   ///< spread of the camera positions of the sightings [m]
-  double max_sigma = 0.05;     ///< largest marginal std of the position [m]
+  /// Largest std of the position given the path (the sightings' own precision) [m]. The
+  /// marginal (LearnedEdge::cov) also holds the path's drift since the start.
+  double max_sigma = 0.05;
   /// Sightings over the keyframes whose view had the edge in it (inside the stereo view cone,
   /// within min_range..max_range, not behind a plan wall), at least [-]: a static edge is seen
   /// in most views that hold it; a person who comes back to the same spot, or a reflection, in
@@ -98,9 +102,11 @@ struct MapperOptions {
 
 /// A vertical edge learned by the mapping run, in the map frame.
 struct LearnedEdge {
-  Eigen::Vector2d p = Eigen::Vector2d::Zero();               ///< [m]
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-4;  ///< marginal covariance [m^2]
-  unsigned sightings = 0;                                    ///< keyframes that saw it
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();  ///< [m]
+  /// Marginal covariance [m^2]: the sightings and the path's uncertainty since the start.
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Identity() * 1e-4;
+  double local_sigma = 0.0;  ///< largest std given the path (the max_sigma rule) [m]
+  unsigned sightings = 0;    ///< keyframes that saw it
   double baseline = 0.0;     ///< spread of the camera positions that saw it [m]
   double rms_sigma = 0.0;    ///< rms Mahalanobis distance of its sightings [-]
   unsigned expected = 0;     ///< keyframes whose view held it (min_detection_ratio)
