@@ -28,6 +28,8 @@ RUNS = [
     ("mmw4f", "rectangle_person", "11.1,0.65,0", "hallway_people", "1.0,1.0,0"),
     ("office_l", "l_corridor_people", "1.0,0.9,0", "short", "1.0,0.9,0"),
     ("twin_wings", "loop_people", "1.0,1.0,0", "known_fast", "1.0,1.0,0"),
+    # Built after the mapping run's constants were set (other materials, dimmer light).
+    ("t_hall", "map_drive", "1.0,1.1,0", "second_run", "14.5,1.1,3.14159265"),
 ]
 
 
@@ -49,6 +51,7 @@ def main():
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--bags", default=None, help="bag cache [BUILD/bench_mapping]")
     ap.add_argument("--build", default="build")
+    ap.add_argument("--site", action="append", help="only these sites (repeatable)")
     a = ap.parse_args()
     build = a.build if os.path.isabs(a.build) else os.path.join(ROOT, a.build)
     tools = os.path.join(build, "devel", "lib", "edgeloc")
@@ -76,6 +79,8 @@ def main():
             "mapped drive", "edges", "prec%", "rec%", "medcm", "pathcm", "rt_x",
             "second run", "learned mean/max", "exact mean/max", "surveyed mean/max"))
     for site, scen, start, test, tstart in RUNS:
+        if a.site and site not in a.site:
+            continue
         tag = "%s_%s" % (site, scen)
         d = os.path.join(work, tag)
         os.makedirs(d, exist_ok=True)
