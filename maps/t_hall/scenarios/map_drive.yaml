@@ -13,7 +13,7 @@ segments:
   - {straight: 6.5}
   - {turn_deg: 180}
   - {straight: 6.5}
-  - {turn_deg: -90}
+  - {turn_deg: 90}
   - {straight: 6.5}
   - {wait: 1.0}
 people:
