@@ -6,6 +6,7 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <set>
 #include <stdexcept>
@@ -130,11 +131,34 @@ Mapper::Mapper(const GlobalMap& plan, const MapperOptions& opt,
   model_.reset(new ObservationModel(std::make_shared<const GlobalMap>(plan_), model_opt_));
 }
 
+std::string Mapper::startProblem(const GlobalMap& plan, const Pose2& start) {
+  if (!(std::isfinite(start.x) && std::isfinite(start.y) && std::isfinite(start.theta)))
+    return "pose is not finite";
+  if (std::abs(start.theta) > 2 * kPi)
+    return "yaw " + std::to_string(start.theta) + " is outside [-2 pi, 2 pi]: radians, not degrees";
+  const Eigen::Vector4d b = plan.bounds();
+  const double margin = 5.0;
+  if (start.x < b[0] - margin || start.x > b[2] + margin || start.y < b[1] - margin ||
+      start.y > b[3] + margin) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "(%.3f, %.3f) is more than %.0f m outside the plan %s (x %.2f .. %.2f, y %.2f "
+                  ".. %.2f m)",
+                  start.x, start.y, margin,
+                  (plan.source_path.empty() ? plan.name : plan.source_path).c_str(), b[0], b[2],
+                  b[1], b[3]);
+    return buf;
+  }
+  return "";
+}
+
 void Mapper::setStart(const Pose2& start, const Eigen::Matrix3d& cov, const Pose2& odom_T_base) {
-  if (!(std::isfinite(start.x) && std::isfinite(start.y) && std::isfinite(start.theta)) ||
-      !cov.allFinite() || !(cov.diagonal().array() > 0).all() ||
-      !odom_T_base.translation().allFinite())
-    throw std::invalid_argument("Mapper::setStart: non-finite start pose, odometry or covariance");
+  const std::string problem = startProblem(plan_, start);
+  if (!problem.empty()) throw std::invalid_argument("Mapper::setStart: the start " + problem);
+  if (!cov.allFinite() || !(cov.diagonal().array() > 0).all() ||
+      !(std::isfinite(odom_T_base.x) && std::isfinite(odom_T_base.y) &&
+        std::isfinite(odom_T_base.theta)))
+    throw std::invalid_argument("Mapper::setStart: non-finite odometry or covariance");
   if (!keyframes_.empty()) throw std::logic_error("Mapper::setStart: the run has already started");
   start_pose_ = start;
   start_cov_ = cov;

@@ -18,12 +18,10 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/message_filter.h>
-#include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -37,6 +35,7 @@
 #include "edgeloc/ros/conversions.h"
 #include "edgeloc/ros/grid_conversions.h"
 #include "edgeloc/ros/live_tuning.h"
+#include "edgeloc/ros/map_odom_broadcaster.h"
 #include "edgeloc/ros/msg_conversions.h"
 #include "edgeloc/ros/options.h"
 #include "edgeloc/ros/param_reader.h"
@@ -265,24 +264,9 @@ class LocalizationNodelet : public nodelet::Nodelet {
   }
 
   static constexpr std::size_t kMaxPathPoses = 10000;
-  std::array<ros::Time, 8> sent_stamps_{};  ///< the last map -> odom stamps broadcast
-  std::size_t sent_next_ = 0;
-
   void publishTf(const ros::Time& stamp) {
-    if (!std::isfinite(map_to_odom_.x) || !std::isfinite(map_to_odom_.y) ||
-        !std::isfinite(map_to_odom_.theta))
-      return;  // never: the Localizer returns no non-finite correction; defence in depth
-    // Never the same stamp twice: under sim time the tf timer fires more than once at one
-    // ros::Time::now() when /clock advances by more than its period in one step (a loaded
-    // machine, a fast replay), and every tf listener then prints TF_REPEATED_DATA for odom.
-    if (std::find(sent_stamps_.begin(), sent_stamps_.end(), stamp) != sent_stamps_.end()) return;
-    sent_stamps_[sent_next_++ % sent_stamps_.size()] = stamp;
-    geometry_msgs::TransformStamped t;
-    t.header.stamp = stamp;
-    t.header.frame_id = map_frame_;
-    t.child_frame_id = odom_frame_;
-    t.transform = ros_conv::toTransform(map_to_odom_);
-    broadcaster_.sendTransform(t);
+    // A non-finite correction never comes from the Localizer; the broadcaster refuses it too.
+    broadcaster_.send(map_to_odom_, stamp, map_frame_, odom_frame_);
   }
 
   // The clock went back (a looped bag, a restarted simulation): odometry, tf and the old
@@ -512,7 +496,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
   std::unique_ptr<LiveOptions<LocalizationConfig, LocalizerOptions>> live_;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;
-  tf2_ros::TransformBroadcaster broadcaster_;
+  MapOdomBroadcaster broadcaster_;
   message_filters::Subscriber<edgeloc::MatureLocalMap> mature_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<edgeloc::MatureLocalMap>> filter_;
   ros::Subscriber initial_sub_;

@@ -16,13 +16,11 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/message_filter.h>
-#include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -35,6 +33,7 @@
 #include "edgeloc/core/map_source.h"
 #include "edgeloc/core/mapper.h"
 #include "edgeloc/ros/conversions.h"
+#include "edgeloc/ros/map_odom_broadcaster.h"
 #include "edgeloc/ros/msg_conversions.h"
 #include "edgeloc/ros/options.h"
 #include "edgeloc/ros/param_reader.h"
@@ -87,11 +86,6 @@ class MappingNodelet : public nodelet::Nodelet {
       throw std::invalid_argument(
           "~walls_file is required: the building's walls, a map.yaml (plan_to_map's output; its "
           "edges are ignored) or a world.yaml");
-    if (!(std::isfinite(ix) && std::isfinite(iy) && std::isfinite(iyaw)))
-      throw std::invalid_argument("~initial_x, ~initial_y and ~initial_yaw must be finite");
-    if (std::abs(iyaw) > 2 * kPi)
-      throw std::invalid_argument("~initial_yaw " + std::to_string(iyaw) +
-                                  " is outside [-2 pi, 2 pi]: radians, not degrees");
     if (!(istd_xy > 0 && std::isfinite(istd_xy)) || !(istd_yaw > 0 && std::isfinite(istd_yaw)))
       throw std::invalid_argument("~initial_std_xy and ~initial_std_yaw must be > 0 [m, rad]");
     if (!(tf_rate_ > 0)) throw std::invalid_argument("~tf_publish_rate must be > 0 [Hz]");
@@ -119,11 +113,10 @@ class MappingNodelet : public nodelet::Nodelet {
       throw std::invalid_argument(walls_file_ +
                                   ": no walls (the mapping run needs the building's walls: make "
                                   "them with plan_to_map from a floor plan)");
-    const Eigen::Vector4d b = plan_.bounds();
-    if (ix < b[0] - 5 || ix > b[2] + 5 || iy < b[1] - 5 || iy > b[3] + 5)
-      throw std::invalid_argument("the start (~initial_x " + std::to_string(ix) + ", ~initial_y " +
-                                  std::to_string(iy) + ") is more than 5 m outside the plan " +
-                                  walls_file_);
+    const std::string start_problem = Mapper::startProblem(plan_, Pose2(ix, iy, iyaw));
+    if (!start_problem.empty())
+      throw std::invalid_argument("the start (~initial_x, ~initial_y, ~initial_yaw) " +
+                                  start_problem);
     start_pose_ = Pose2(ix, iy, iyaw);
     start_cov_ =
         Eigen::Vector3d(istd_xy * istd_xy, istd_xy * istd_xy, istd_yaw * istd_yaw).asDiagonal();
@@ -347,26 +340,11 @@ class MappingNodelet : public nodelet::Nodelet {
     markers_pub_.publish(a);
   }
 
-  std::array<ros::Time, 8> sent_stamps_{};  ///< the last map -> odom stamps broadcast
-  std::size_t sent_next_ = 0;
-
   // map -> odom = newest keyframe pose * (its odometry)^-1: map -> base_link follows odometry
   // between keyframes, as the Localization nodelet's correction does.
   void publishTf(const ros::Time& stamp) {
     if (!have_keyframe_) return;
-    const Pose2 map_T_odom = mapper_->pose() * keyframe_odom_.inverse();
-    if (!std::isfinite(map_T_odom.x) || !std::isfinite(map_T_odom.y) ||
-        !std::isfinite(map_T_odom.theta))
-      return;
-    // Never the same stamp twice (TF_REPEATED_DATA under sim time; localization_nodelet.cpp).
-    if (std::find(sent_stamps_.begin(), sent_stamps_.end(), stamp) != sent_stamps_.end()) return;
-    sent_stamps_[sent_next_++ % sent_stamps_.size()] = stamp;
-    geometry_msgs::TransformStamped t;
-    t.header.stamp = stamp;
-    t.header.frame_id = map_frame_;
-    t.child_frame_id = odom_frame_;
-    t.transform = ros_conv::toTransform(map_T_odom);
-    broadcaster_.sendTransform(t);
+    broadcaster_.send(mapper_->pose() * keyframe_odom_.inverse(), stamp, map_frame_, odom_frame_);
   }
 
   void onTfTimer(const ros::TimerEvent&) {
@@ -455,7 +433,7 @@ class MappingNodelet : public nodelet::Nodelet {
   unsigned long local_received_ = 0, last_local_received_ = 0;
   std::unique_ptr<tf2_ros::Buffer> tf_;
   std::unique_ptr<tf2_ros::TransformListener> listener_;
-  tf2_ros::TransformBroadcaster broadcaster_;
+  MapOdomBroadcaster broadcaster_;
   message_filters::Subscriber<edgeloc::LocalEdgeMap> local_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<edgeloc::LocalEdgeMap>> filter_;
   ros::Subscriber heading_sub_;

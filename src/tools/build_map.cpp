@@ -169,9 +169,6 @@ int main(int argc, char** argv) {
         .flag("--quiet", &a.quiet)
         .value("--initial", [&a](const std::string& s) {
           const auto v = parseNumbers("--initial", s, 3, "X,Y,YAW");
-          if (std::abs(v[2]) > 2 * kPi)
-            throw std::invalid_argument("--initial yaw " + std::to_string(v[2]) +
-                                        " is outside [-2 pi, 2 pi]: radians, not degrees");
           a.initial = true;
           a.initial_pose = Pose2(v[0], v[1], v[2]);
         });
@@ -212,14 +209,8 @@ int main(int argc, char** argv) {
       return fail(1, a.walls +
                          ": no walls (the mapping run needs the building's walls: make them with "
                          "plan_to_map from a floor plan)");
-    {
-      const Eigen::Vector4d b = plan.bounds();
-      if (a.initial_pose.x < b[0] - 5 || a.initial_pose.x > b[2] + 5 ||
-          a.initial_pose.y < b[1] - 5 || a.initial_pose.y > b[3] + 5)
-        return fail(2, "--initial " + std::to_string(a.initial_pose.x) + "," +
-                           std::to_string(a.initial_pose.y) +
-                           " is more than 5 m outside the plan " + a.walls);
-    }
+    const std::string start_problem = Mapper::startProblem(plan, a.initial_pose);
+    if (!start_problem.empty()) return fail(2, "--initial " + start_problem);
     Mapper mapper(plan, mo, lo.model);
 
     // The perception bag: the input itself, or localize_bag --perception-only on it.

@@ -327,6 +327,12 @@ TEST(Mapper, RefusesWhatItCannotUse) {
   m.setStart(Pose2(0.5, 1, 0), Eigen::Matrix3d::Identity() * 1e-4, Pose2());
   EXPECT_THROW(m.setStart(Pose2(std::nan(""), 1, 0), Eigen::Matrix3d::Identity(), Pose2()),
                std::invalid_argument);
+  // The start check the shells (build_map, the Mapping nodelet) run before reading the drive.
+  EXPECT_EQ(Mapper::startProblem(corridorPlan(), Pose2(0.5, 1, 0)), "");
+  EXPECT_NE(Mapper::startProblem(corridorPlan(), Pose2(500, 1, 0)).find("outside the plan"),
+            std::string::npos);
+  EXPECT_NE(Mapper::startProblem(corridorPlan(), Pose2(0.5, 1, 90)).find("radians, not degrees"),
+            std::string::npos);
   EXPECT_TRUE(m.addLocalMap(lm, Pose2()));
   lm.stamp = 0.5;
   EXPECT_THROW(m.addLocalMap(lm, Pose2(1, 0, 0)), std::invalid_argument);  // older stamp

@@ -139,8 +139,14 @@ class Mapper {
   Mapper(const GlobalMap& plan, const MapperOptions& opt = MapperOptions(),
          const ObservationModelOptions& model = ObservationModelOptions());
 
+  /// Empty when `start` [m, m, rad] can begin a run in `plan`; otherwise why not, beginning
+  /// with what is wrong ("yaw 90 is outside [-2 pi, 2 pi]: radians, not degrees", "(500, 1) is
+  /// more than 5 m outside the plan ..."; non-finite). The shells check it before the drive is
+  /// read; setStart refuses the same.
+  static std::string startProblem(const GlobalMap& plan, const Pose2& start);
   /// The known start: map -> base_link pose `start` with covariance `cov` (x, y, theta) at the
-  /// time the odometry read `odom_T_base`. Must be called before the first addLocalMap.
+  /// time the odometry read `odom_T_base`. Must be called before the first addLocalMap. Throws
+  /// std::invalid_argument with startProblem(), or on a non-finite covariance or odometry.
   void setStart(const Pose2& start, const Eigen::Matrix3d& cov, const Pose2& odom_T_base);
   /// One stereo pair: its local map (base_link), the odom -> base_link pose at its stamp and the
   /// vanishing-point heading of the pair (valid = false when none). True when it became a
