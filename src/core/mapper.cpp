@@ -48,8 +48,10 @@ Eigen::Vector3d odomResidual(const Pose2& a, const Pose2& b, const Pose2& u, dou
   return poseMinus(a.inverse() * b, Pose2(s * u.x, s * u.y, u.theta));
 }
 
+}  // namespace
+
 /// A spatial hash of edge positions (cell = the association gate) for nearest-edge queries.
-class EdgeHash {
+class Mapper::EdgeHash {
  public:
   explicit EdgeHash(double cell) : cell_(cell) {}
   void insert(int id, const Eigen::Vector2d& p) { cells_[key(p)].push_back(id); }
@@ -76,8 +78,6 @@ class EdgeHash {
   double cell_;
   std::unordered_map<long long, std::vector<int>> cells_;
 };
-
-}  // namespace
 
 void MapperOptions::validate() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
@@ -260,9 +260,14 @@ bool Mapper::addLocalMap(const LocalMap& local, const Pose2& odom_T_base,
       if (w.valid()) walls.push_back(w);
   keyframes_.push_back(kf);
   Keyframe& k = keyframes_.back();
-  alignKeyframe(k, pts, walls, prior);
+  // The learned edges by position, for the alignment and the association alike (the edges as
+  // they were before this keyframe).
+  EdgeHash hash(std::max(opt_.association_gate, 0.05));
+  for (int e = 0; e < static_cast<int>(edges_.size()); ++e)
+    if (edges_[e].merged_into < 0 && !edges_[e].sightings.empty()) hash.insert(e, edges_[e].p);
+  alignKeyframe(k, pts, walls, prior, hash);
   stats_.wall_factors += k.walls.size();
-  associate(static_cast<int>(keyframes_.size()) - 1, pts);
+  associate(static_cast<int>(keyframes_.size()) - 1, pts, hash);
   ++stats_.keyframes;
   if (keyframes_.size() % opt_.optimise_every == 0) {
     solve(opt_.iterations, false);
@@ -272,15 +277,12 @@ bool Mapper::addLocalMap(const LocalMap& local, const Pose2& odom_T_base,
 }
 
 void Mapper::alignKeyframe(Keyframe& kf, const std::vector<FloorPoint>& points,
-                           const std::vector<WallSegment>& walls,
-                           const Eigen::Matrix3d& prior_cov) {
+                           const std::vector<WallSegment>& walls, const Eigen::Matrix3d& prior_cov,
+                           const EdgeHash& hash) {
   // Gauss-Newton on this keyframe's pose alone: the odometry prediction, the heading, the walls
   // and the points against the edges learned so far (held fixed).
   const Pose2 pred = kf.pose;
   const Eigen::Matrix3d prior_info = prior_cov.inverse();
-  EdgeHash hash(std::max(opt_.association_gate, 0.05));
-  for (int e = 0; e < static_cast<int>(edges_.size()); ++e)
-    if (edges_[e].merged_into < 0 && !edges_[e].sightings.empty()) hash.insert(e, edges_[e].p);
   Pose2 x = pred;
   for (int it = 0; it < 4; ++it) {
     Eigen::Matrix3d H = prior_info;
@@ -339,11 +341,8 @@ void Mapper::alignKeyframe(Keyframe& kf, const std::vector<FloorPoint>& points,
   kf.pose = x;
 }
 
-void Mapper::associate(int kf_index, const std::vector<FloorPoint>& points) {
+void Mapper::associate(int kf_index, const std::vector<FloorPoint>& points, const EdgeHash& hash) {
   Keyframe& kf = keyframes_[kf_index];
-  EdgeHash hash(std::max(opt_.association_gate, 0.05));
-  for (int e = 0; e < static_cast<int>(edges_.size()); ++e)
-    if (edges_[e].merged_into < 0 && !edges_[e].sightings.empty()) hash.insert(e, edges_[e].p);
   const Eigen::Matrix2d R = kf.pose.rotation();
   std::vector<std::tuple<double, int, int>> pairs;  // (d^2, point, edge)
   for (int i = 0; i < static_cast<int>(points.size()); ++i) {

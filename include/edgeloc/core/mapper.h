@@ -200,9 +200,11 @@ class Mapper {
     int merged_into = -1;
   };
 
+  class EdgeHash;  ///< learned edges by position (mapper.cpp)
   void alignKeyframe(Keyframe& kf, const std::vector<FloorPoint>& points,
-                     const std::vector<WallSegment>& walls, const Eigen::Matrix3d& prior_cov);
-  void associate(int kf_index, const std::vector<FloorPoint>& points);
+                     const std::vector<WallSegment>& walls, const Eigen::Matrix3d& prior_cov,
+                     const EdgeHash& hash);
+  void associate(int kf_index, const std::vector<FloorPoint>& points, const EdgeHash& hash);
   void refreshEdge(int e);
   int inlierCount(int e) const;
   void solve(unsigned iterations, bool marginals);
