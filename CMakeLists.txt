@@ -213,7 +213,7 @@ if(EDGELOC_FUZZ)
   list(FILTER EDGELOC_FUZZ_SRCS EXCLUDE REGEX
     "/(evaluation|perception_eval|perception_output|pose_check|map_source|synthetic_corridor|wall_grid|benchmark|cli)\\.cpp$")
   add_library(edgeloc_fuzz_lib STATIC EXCLUDE_FROM_ALL ${EDGELOC_FUZZ_SRCS} src/sim/scenario.cpp
-    src/sim/motion.cpp src/sim/odometry.cpp src/sim/people.cpp src/sim/renderer.cpp)
+    src/sim/motion.cpp src/sim/odometry.cpp src/sim/people.cpp src/sim/renderer.cpp src/sim/sensor.cpp)
   target_include_directories(edgeloc_fuzz_lib PUBLIC include ${OpenCV_INCLUDE_DIRS}
     ${VISP_INCLUDE_DIRS})
   target_link_libraries(edgeloc_fuzz_lib PUBLIC ${OpenCV_LIBS} Eigen3::Eigen yaml-cpp mrpt::maps

@@ -12,7 +12,6 @@
 #include <mrpt/opengl/CTexturedPlane.h>
 #include <mrpt/poses/CPose3D.h>
 
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
@@ -58,17 +57,6 @@ void RenderOptions::validate() const {
     throw std::invalid_argument("render: supersample must be in [1, 4] samples per pixel axis");
   if (width * supersample > 8192 || height * supersample > 8192)
     throw std::invalid_argument("render: width and height times supersample must be <= 8192");
-}
-
-void SensorOptions::validate() const {
-  if (noise_sigma < 0.0 || noise_sigma > 50.0)
-    throw std::invalid_argument("sensor: noise_sigma must be in [0, 50] grey levels");
-  if (blur_sigma < 0.0 || blur_sigma > 5.0)
-    throw std::invalid_argument("sensor: blur_sigma must be in [0, 5] px");
-  if (exposure_jitter < 0.0 || exposure_jitter > 0.5)
-    throw std::invalid_argument("sensor: exposure_jitter must be in [0, 0.5]");
-  if (!(exposure_min > 0.0) || !(exposure_min <= gain) || !(gain <= exposure_max))
-    throw std::invalid_argument("sensor: need 0 < exposure_min <= gain <= exposure_max");
 }
 
 CameraInfo scaleCameraInfo(const CameraInfo& in, int width, int height) {
@@ -250,76 +238,6 @@ cv::Mat Renderer::render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth)
       for (int c = 0; c < depth->cols; ++c) depth->at<float>(r, c) = I.depth(r * s + o, c * s + o);
   }
   return gray;
-}
-
-SensorModel::SensorModel(const SensorOptions& opt, uint64_t seed)
-    : opt_(opt), rng_(seed), cvrng_(seed ? seed : 1), gain_(opt.gain) {
-  opt_.validate();
-}
-
-void SensorModel::nextFrame() {
-  std::normal_distribution<double> n01(0.0, 1.0);
-  // Mean-reverting random walk of the auto-exposure gain.
-  gain_ += opt_.exposure_jitter * n01(rng_) - 0.1 * (gain_ - opt_.gain);
-  gain_ = std::max(opt_.exposure_min, std::min(opt_.exposure_max, gain_));
-}
-
-cv::Mat SensorModel::apply(const cv::Mat& clean, const CameraInfo& info) {
-  cv::Mat img = clean;
-  if (opt_.apply_distortion && info.hasDistortion()) {
-    DistortionMap* dm = nullptr;
-    for (DistortionMap& m : maps_)
-      if (m.info == &info && m.map1.size() == clean.size()) dm = &m;
-    if (!dm) {
-      maps_.push_back(DistortionMap{&info, cv::Mat(), cv::Mat()});
-      dm = &maps_.back();
-      // For each raw pixel, where it lies in the rectified (rendered) image.
-      std::vector<cv::Point2f> raw;
-      raw.reserve(static_cast<size_t>(clean.total()));
-      for (int r = 0; r < clean.rows; ++r)
-        for (int c = 0; c < clean.cols; ++c)
-          raw.emplace_back(static_cast<float>(c), static_cast<float>(r));
-      cv::Mat K(3, 3, CV_64F), R(3, 3, CV_64F), P(3, 4, CV_64F),
-          D(1, static_cast<int>(info.D.size()), CV_64F);
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) {
-          K.at<double>(r, c) = info.K(r, c);
-          R.at<double>(r, c) = info.R(r, c);
-        }
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) P.at<double>(r, c) = info.P(r, c);
-      for (size_t i = 0; i < info.D.size(); ++i) D.at<double>(0, static_cast<int>(i)) = info.D[i];
-      std::vector<cv::Point2f> rect;
-      cv::undistortPoints(raw, rect, K, D, R, P.colRange(0, 3));
-      dm->map1.create(clean.size(), CV_32F);
-      dm->map2.create(clean.size(), CV_32F);
-      for (int r = 0, i = 0; r < clean.rows; ++r)
-        for (int c = 0; c < clean.cols; ++c, ++i) {
-          dm->map1.at<float>(r, c) = rect[static_cast<size_t>(i)].x;
-          dm->map2.at<float>(r, c) = rect[static_cast<size_t>(i)].y;
-        }
-    }
-    cv::Mat d;
-    cv::remap(clean, d, dm->map1, dm->map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
-    img = d;
-  }
-  cv::Mat f;
-  img.convertTo(f, CV_16S, gain_);
-  if (opt_.blur_sigma > 0.0) cv::GaussianBlur(f, f, cv::Size(0, 0), opt_.blur_sigma);
-  if (opt_.noise_sigma > 0.0) {
-    // A noise field twice the image size, regenerated rarely; each frame uses a random window of
-    // it (per-pixel noise at a fraction of the cost of drawing it anew).
-    const int W = 2 * f.cols, H = 2 * f.rows;
-    if (noise_.cols != W || noise_.rows != H || cvrng_.uniform(0, 50) == 0) {
-      noise_.create(H, W, CV_16S);
-      cvrng_.fill(noise_, cv::RNG::NORMAL, 0.0, opt_.noise_sigma);
-    }
-    const int x = cvrng_.uniform(0, W - f.cols), y = cvrng_.uniform(0, H - f.rows);
-    f += noise_(cv::Rect(x, y, f.cols, f.rows));
-  }
-  cv::Mat out;
-  f.convertTo(out, CV_8U);
-  return out;
 }
 
 }  // namespace sim

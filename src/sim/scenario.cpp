@@ -21,6 +21,7 @@ void Scenario::validate() const {
   motion.validate();
   odometry.validate();
   sensor.validate();
+  calibration_error.validate();
   for (size_t i = 0; i < people.size(); ++i)
     people[i].validate("people[" + std::to_string(i) + "]");
   for (size_t i = 0; i < segments.size(); ++i) {
@@ -34,6 +35,73 @@ void Scenario::validate() const {
   if (segments.empty())
     throw std::invalid_argument("segments: a scenario needs at least one segment");
   if (kidnap.enabled && kidnap.time < 0.0) throw std::invalid_argument("kidnap.time must be >= 0");
+}
+
+bool CalibrationError::any() const {
+  return baseline_rel != 0.0 || focal_rel != 0.0 || cx_px != 0.0 || cy_px != 0.0 ||
+         head_roll != 0.0 || head_pitch != 0.0 || head_yaw != 0.0 || !head_offset.isZero();
+}
+
+void CalibrationError::validate() const {
+  auto check = [](double v, double lim, const char* name) {
+    if (!std::isfinite(v) || std::abs(v) > lim)
+      throw std::invalid_argument(std::string("calibration_error.") + name + " must be within +-" +
+                                  std::to_string(lim));
+  };
+  check(baseline_rel, 0.5, "baseline_rel");
+  check(focal_rel, 0.5, "focal_rel");
+  check(cx_px, 200.0, "cx_px");
+  check(cy_px, 200.0, "cy_px");
+  check(head_roll * 180.0 / kPi, 30.0, "head_roll_deg");
+  check(head_pitch * 180.0 / kPi, 30.0, "head_pitch_deg");
+  check(head_yaw * 180.0 / kPi, 30.0, "head_yaw_deg");
+  check(head_offset.x(), 0.5, "head_x");
+  check(head_offset.y(), 0.5, "head_y");
+  check(head_offset.z(), 0.5, "head_z");
+}
+
+HeadGeometry CalibrationError::perturbHead(const HeadGeometry& head) const {
+  HeadGeometry h = head;
+  h.baseline *= 1.0 + baseline_rel;
+  // Rotated about the left camera's own centre, angles about the tilt link's axes (x forward,
+  // y left, z up): roll about the viewing direction, pitch up/down, yaw left/right.
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(head_yaw, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(head_pitch, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(head_roll, Eigen::Vector3d::UnitX()))
+                                .toRotationMatrix();
+  h.tilt_to_left_optical.linear() = R * head.tilt_to_left_optical.linear();
+  h.tilt_to_left_optical.translation() += head_offset;
+  return h;
+}
+
+CameraInfo CalibrationError::perturbCamera(const CameraInfo& info) const {
+  CameraInfo c = info;
+  for (auto* M : {&c.K}) {
+    (*M)(0, 0) *= 1.0 + focal_rel;
+    (*M)(1, 1) *= 1.0 + focal_rel;
+    (*M)(0, 2) += cx_px;
+    (*M)(1, 2) += cy_px;
+  }
+  c.P(0, 0) *= 1.0 + focal_rel;
+  c.P(1, 1) *= 1.0 + focal_rel;
+  c.P(0, 3) *= 1.0 + focal_rel;
+  c.P(0, 2) += cx_px;
+  c.P(1, 2) += cy_px;
+  return c;
+}
+
+void applyRealisticProfile(Scenario* sc) {
+  const std::vector<LightEvent> lights = sc->sensor.light_events;
+  sc->sensor = SensorOptions::realistic();
+  sc->sensor.light_events = lights;
+  if (!sc->calibration_error.any()) {
+    sc->calibration_error.baseline_rel = 0.005;
+    sc->calibration_error.head_yaw = 0.3 * kPi / 180;
+  }
+  OdometryErrorOptions& o = sc->odometry;
+  if (o.wheel_radius_error == 0.0) o.wheel_radius_error = 0.001;
+  if (o.bumps.empty())
+    for (double t = 20.0; t < 3600.0; t += 40.0) o.bumps.push_back({t, 0.01, kPi / 180});
 }
 
 namespace {
@@ -113,6 +181,7 @@ Scenario parse(const YAML::Node& root, const Reader& r) {
                "people",
                "odometry",
                "sensor",
+               "calibration_error",
                "kidnap",
                "include_unmapped"});
   if (root["name"]) sc.name = r.str(root["name"], "name");
@@ -245,7 +314,7 @@ Scenario parse(const YAML::Node& root, const Reader& r) {
     r.allowOnly(n, k,
                 {"scale_error", "turn_scale_error", "heading_bias", "trans_noise", "rot_noise",
                  "rot_noise_turn", "slip_rate", "slip_max", "slip_yaw_max_deg", "cov_xy_per_m",
-                 "cov_yaw_per_m", "perfect"});
+                 "cov_yaw_per_m", "perfect", "wheel_radius_error", "track_width", "bumps"});
     if (n["perfect"] && r.boolean(n["perfect"], k + ".perfect"))
       sc.odometry = OdometryErrorOptions::perfect();
     OdometryErrorOptions& o = sc.odometry;
@@ -260,6 +329,23 @@ Scenario parse(const YAML::Node& root, const Reader& r) {
     r.opt(n, k, "slip_yaw_max_deg", &o.slip_yaw_max, kPi / 180);
     r.opt(n, k, "cov_xy_per_m", &o.cov_xy_per_m);
     r.opt(n, k, "cov_yaw_per_m", &o.cov_yaw_per_m);
+    r.opt(n, k, "wheel_radius_error", &o.wheel_radius_error);
+    r.opt(n, k, "track_width", &o.track_width);
+    if (n["bumps"]) {
+      if (!n["bumps"].IsSequence())
+        r.fail(k + ".bumps", "must be a list of {time, forward, yaw_deg}");
+      for (size_t i = 0; i < n["bumps"].size(); ++i) {
+        const YAML::Node b = n["bumps"][i];
+        const std::string bk = k + ".bumps[" + std::to_string(i) + "]";
+        r.allowOnly(b, bk, {"time", "forward", "yaw_deg"});
+        if (!b["time"]) r.fail(bk + ".time", "missing (when the bump happens [s])");
+        OdometryBump bump;
+        bump.time = r.num(b["time"], bk + ".time");
+        r.opt(b, bk, "forward", &bump.forward);
+        r.opt(b, bk, "yaw_deg", &bump.yaw, kPi / 180);
+        o.bumps.push_back(bump);
+      }
+    }
     try {
       o.validate();
     } catch (const std::invalid_argument& e) {
@@ -270,8 +356,39 @@ Scenario parse(const YAML::Node& root, const Reader& r) {
     const YAML::Node n = root["sensor"];
     const std::string k = "sensor";
     r.allowOnly(n, k,
-                {"noise_sigma", "blur_sigma", "exposure_jitter", "exposure_min", "exposure_max",
-                 "gain", "apply_distortion"});
+                {"preset",
+                 "noise_sigma",
+                 "blur_sigma",
+                 "exposure_jitter",
+                 "exposure_min",
+                 "exposure_max",
+                 "gain",
+                 "apply_distortion",
+                 "electrons_per_dn",
+                 "read_noise_e",
+                 "auto_exposure",
+                 "ae_target",
+                 "ae_rate",
+                 "exposure_ref",
+                 "exposure_time",
+                 "exposure_time_min",
+                 "exposure_time_max",
+                 "gain_max",
+                 "motion_blur",
+                 "vignetting",
+                 "right_gain_offset",
+                 "sync_jitter",
+                 "drop_rate",
+                 "light_events"});
+    if (n["preset"]) {
+      const std::string preset = r.str(n["preset"], k + ".preset");
+      if (preset == "realistic")
+        sc.sensor = SensorOptions::realistic();
+      else if (preset == "original")
+        sc.sensor = SensorOptions();
+      else
+        r.fail(k + ".preset", "unknown preset '" + preset + "' (expected realistic or original)");
+    }
     SensorOptions& o = sc.sensor;
     r.opt(n, k, "noise_sigma", &o.noise_sigma);
     r.opt(n, k, "blur_sigma", &o.blur_sigma);
@@ -281,8 +398,59 @@ Scenario parse(const YAML::Node& root, const Reader& r) {
     r.opt(n, k, "gain", &o.gain);
     if (n["apply_distortion"])
       o.apply_distortion = r.boolean(n["apply_distortion"], k + ".apply_distortion");
+    r.opt(n, k, "electrons_per_dn", &o.electrons_per_dn);
+    r.opt(n, k, "read_noise_e", &o.read_noise_e);
+    if (n["auto_exposure"]) o.auto_exposure = r.boolean(n["auto_exposure"], k + ".auto_exposure");
+    r.opt(n, k, "ae_target", &o.ae_target);
+    r.opt(n, k, "ae_rate", &o.ae_rate);
+    r.opt(n, k, "exposure_ref", &o.exposure_ref);
+    r.opt(n, k, "exposure_time", &o.exposure_time);
+    r.opt(n, k, "exposure_time_min", &o.exposure_time_min);
+    r.opt(n, k, "exposure_time_max", &o.exposure_time_max);
+    r.opt(n, k, "gain_max", &o.gain_max);
+    if (n["motion_blur"]) o.motion_blur = r.boolean(n["motion_blur"], k + ".motion_blur");
+    r.opt(n, k, "vignetting", &o.vignetting);
+    r.opt(n, k, "right_gain_offset", &o.right_gain_offset);
+    r.opt(n, k, "sync_jitter", &o.sync_jitter);
+    r.opt(n, k, "drop_rate", &o.drop_rate);
+    if (n["light_events"]) {
+      if (!n["light_events"].IsSequence())
+        r.fail(k + ".light_events", "must be a list of {time, factor}");
+      o.light_events.clear();
+      for (size_t i = 0; i < n["light_events"].size(); ++i) {
+        const YAML::Node e = n["light_events"][i];
+        const std::string ek = k + ".light_events[" + std::to_string(i) + "]";
+        r.allowOnly(e, ek, {"time", "factor"});
+        if (!e["time"] || !e["factor"]) r.fail(ek, "needs time [s] and factor");
+        o.light_events.push_back(
+            LightEvent{r.num(e["time"], ek + ".time"), r.num(e["factor"], ek + ".factor")});
+      }
+    }
     try {
       o.validate();
+    } catch (const std::invalid_argument& e) {
+      r.fail(k, e.what());
+    }
+  }
+  if (root["calibration_error"]) {
+    const YAML::Node n = root["calibration_error"];
+    const std::string k = "calibration_error";
+    r.allowOnly(n, k,
+                {"baseline_rel", "focal_rel", "cx_px", "cy_px", "head_roll_deg", "head_pitch_deg",
+                 "head_yaw_deg", "head_x", "head_y", "head_z"});
+    CalibrationError& c = sc.calibration_error;
+    r.opt(n, k, "baseline_rel", &c.baseline_rel);
+    r.opt(n, k, "focal_rel", &c.focal_rel);
+    r.opt(n, k, "cx_px", &c.cx_px);
+    r.opt(n, k, "cy_px", &c.cy_px);
+    r.opt(n, k, "head_roll_deg", &c.head_roll, kPi / 180);
+    r.opt(n, k, "head_pitch_deg", &c.head_pitch, kPi / 180);
+    r.opt(n, k, "head_yaw_deg", &c.head_yaw, kPi / 180);
+    r.opt(n, k, "head_x", &c.head_offset.x());
+    r.opt(n, k, "head_y", &c.head_offset.y());
+    r.opt(n, k, "head_z", &c.head_offset.z());
+    try {
+      c.validate();
     } catch (const std::invalid_argument& e) {
       r.fail(k, e.what());
     }

@@ -114,7 +114,7 @@ std::string checkPathAgainstWalls(const World& world, const PathFollower& path, 
 Simulator::Simulator(const World& world, const Scenario& scenario, const CameraInfo& left,
                      const CameraInfo& right, const HeadGeometry& head, const SimulatorOptions& opt)
     : sc_(scenario),
-      head_(head),
+      head_(scenario.calibration_error.perturbHead(head)),
       left_(scaleCameraInfo(left, opt.render.width, opt.render.height)),
       right_(scaleCameraInfo(right, opt.render.width, opt.render.height)),
       path_(scenario.start, scenario.start_pan, scenario.start_tilt, scenario.segments,
@@ -133,7 +133,8 @@ Simulator::Simulator(const World& world, const Scenario& scenario, const CameraI
   so.include_unmapped = sc_.include_unmapped;
   so.seed = opt.scene.seed;
   const Scene scene = buildWorldScene(world, so);
-  renderer_ = std::make_unique<Renderer>(scene, left_, opt.render);
+  render_camera_ = sc_.calibration_error.perturbCamera(left_);
+  renderer_ = std::make_unique<Renderer>(scene, render_camera_, opt.render);
   last_path_pose_ = path_.stateAt(0.0).path_pose;
   state_ = advance(0.0);
 }
@@ -151,6 +152,11 @@ SimState Simulator::advance(double t) {
     odom_.step(d.x, d.y, d.theta);
     last_path_pose_ = st.path_pose;
     t_ = tn;
+    const auto& bumps = sc_.odometry.bumps;
+    while (next_bump_ < bumps.size() && bumps[next_bump_].time <= t_ + 1e-12) {
+      odom_.bump(bumps[next_bump_].forward, bumps[next_bump_].yaw);
+      ++next_bump_;
+    }
   }
   SimState s;
   s.t = t;
@@ -158,7 +164,7 @@ SimState Simulator::advance(double t) {
   s.odom = odom_.pose();
   s.odom_v = s.truth.v * (1.0 + sc_.odometry.scale_error);
   s.odom_w = s.truth.w * (1.0 + sc_.odometry.turn_scale_error) +
-             sc_.odometry.heading_bias * std::abs(s.truth.v);
+             odom_.yawDriftPerMetre() * std::abs(s.truth.v);
   s.odom_cov_diag = odom_.covarianceDiagonal();
   state_ = s;
   return s;
@@ -173,18 +179,34 @@ std::vector<Part> Simulator::peopleParts(double t) const {
   return parts;
 }
 
+Eigen::Isometry3d Simulator::cameraPose(double t, int camera) const {
+  const RobotState st = path_.stateAt(std::max(0.0, t));
+  const Eigen::Isometry3d map_T_base = st.pose.toIsometry(0.0);
+  return map_T_base * (camera == 0 ? head_.baseToLeftOptical(st.pan, st.tilt)
+                                   : head_.baseToRightOptical(st.pan, st.tilt));
+}
+
 SimFrame Simulator::frame(double t) {
   SimFrame f;
   f.state = advance(t);
   renderer_->setDynamicParts(peopleParts(t));
-  const Eigen::Isometry3d map_T_base = f.state.truth.pose.toIsometry(0.0);
-  const Eigen::Isometry3d Tl =
-      map_T_base * head_.baseToLeftOptical(f.state.truth.pan, f.state.truth.tilt);
-  const Eigen::Isometry3d Tr =
-      map_T_base * head_.baseToRightOptical(f.state.truth.pan, f.state.truth.tilt);
-  sensor_.nextFrame();
-  f.left = sensor_.apply(renderer_->render(Tl), left_);
-  f.right = sensor_.apply(renderer_->render(Tr), right_);
+  sensor_.nextFrame(t);
+  f.exposure = sensor_.exposureTime();
+  f.gain = sensor_.currentGain();
+  f.right_delay = sensor_.rightDelay();
+  const double fx = render_camera_.P(0, 0), fy = render_camera_.P(1, 1);
+  for (int cam = 0; cam < 2; ++cam) {
+    if (sensor_.dropped(cam)) continue;
+    const double tc = cam == 1 ? t + f.right_delay : t;
+    const Eigen::Isometry3d T = cameraPose(tc, cam);
+    cv::Point2d blur(0, 0);
+    if (sc_.sensor.motion_blur) {
+      const double h = 0.5 * f.exposure;
+      blur = imageMotion(cameraPose(tc - h, cam), cameraPose(tc + h, cam), fx, fy);
+    }
+    (cam == 0 ? f.left : f.right) =
+        sensor_.apply(renderer_->render(T), cam == 0 ? left_ : right_, cam, blur);
+  }
   return f;
 }
 

@@ -49,7 +49,7 @@ constexpr double kExposurePhase = 0.033;  // first exposure after the first odom
 const char* const kUsage =
     "Usage: simulate --world maps/<site>/world.yaml --scenario maps/<site>/scenarios/X.yaml\n"
     "                --out run.bag [--calib DIR] [--width W --height H] [--max-frames N]\n"
-    "                [--seed S] [--quiet]\n"
+    "                [--seed S] [--realistic] [--quiet]\n"
     "Renders the scenario's stereo pairs in the world and writes a rosbag with images,\n"
     "camera_info, odometry, tf, pan-tilt joint states and ground truth (no ROS master).\n"
     "  --calib DIR     left.yaml, right.yaml, head.yaml (default: <repo>/calib/b21, found\n"
@@ -59,7 +59,12 @@ const char* const kUsage =
     "  --max-frames N  stop after N stereo frames (default: the whole scenario)\n"
     "  --seed S        override the scenario's seed\n"
     "  --supersample N samples per pixel axis, box-filtered like a sensor's pixel area\n"
-    "                  (default 2; 1 puts every edge on a pixel boundary)\n";
+    "                  (default 2; 1 puts every edge on a pixel boundary)\n"
+    "  --realistic     the realistic profile (docs/simulator.md): the physical sensor model\n"
+    "                  (shot/read noise, auto-exposure, motion blur, vignetting, L/R offset,\n"
+    "                  sync jitter, dropped images), lens distortion recorded in camera_info\n"
+    "                  when the calibration has none, a calibration error (+0.5 % baseline,\n"
+    "                  0.3 deg head yaw) and odometry faults (wheel radius, bumps)\n";
 
 ros::Time stampOf(double t) { return ros::Time(kEpoch + t); }
 
@@ -182,7 +187,7 @@ int main(int argc, char** argv) {
   int width = 0, height = 0, supersample = sim::RenderOptions().supersample;
   long max_frames = -1;
   long seed = -1;
-  bool quiet = false;
+  bool quiet = false, realistic = false;
   cli::Parser p("simulate", kUsage);
   p.value("--world", &world_path)
       .value("--scenario", &scenario_path)
@@ -193,6 +198,7 @@ int main(int argc, char** argv) {
       .count("--supersample", &supersample, 1, 4)
       .count("--max-frames", &max_frames)
       .count("--seed", &seed, 0, 1e18)
+      .flag("--realistic", &realistic)
       .flag("--quiet", &quiet);
   try {
     if (!p.parse(argc, argv)) return 0;
@@ -209,8 +215,13 @@ int main(int argc, char** argv) {
     const World world = loadWorldYaml(world_path);
     sim::Scenario sc = sim::loadScenarioYaml(scenario_path);
     if (seed >= 0) sc.seed = static_cast<uint64_t>(seed);
-    const CameraInfo left = loadCameraInfoYaml(calib_dir + "/left.yaml");
-    const CameraInfo right = loadCameraInfoYaml(calib_dir + "/right.yaml");
+    CameraInfo left = loadCameraInfoYaml(calib_dir + "/left.yaml");
+    CameraInfo right = loadCameraInfoYaml(calib_dir + "/right.yaml");
+    if (realistic) {
+      sim::applyRealisticProfile(&sc);
+      left = sim::withLensDistortion(left);
+      right = sim::withLensDistortion(right);
+    }
     const HeadGeometry head = loadHeadYaml(calib_dir + "/head.yaml");
     sim::SimulatorOptions so;
     so.render.width = width > 0 ? width : left.width;
@@ -247,7 +258,7 @@ int main(int argc, char** argv) {
     const long n_frames_total = static_cast<long>(std::floor((T - kExposurePhase) / dt_cam)) + 1;
     const long n_frames = max_frames >= 0 ? std::min(max_frames, n_frames_total) : n_frames_total;
     const double t_end = n_frames > 0 ? kExposurePhase + (n_frames - 1) * dt_cam : 0.0;
-    long k_odom = 0, k_cam = 0;
+    long k_odom = 0, k_cam = 0, dropped = 0;
     const auto t_start = std::chrono::steady_clock::now();
     auto writeTruth = [&](const sim::SimState& s, const ros::Time& stamp) {
       geometry_msgs::PoseStamped gt;
@@ -297,14 +308,25 @@ int main(int argc, char** argv) {
       } else {
         const sim::SimFrame f = simr.frame(t);
         const ros::Time wt = stampOf(t + kImageLatency);
-        bag.writeImage("/stereo/left/image_raw", wt,
-                       toImage(f.left, "left_camera_optical_frame", stamp));
-        bag.writeImage("/stereo/right/image_raw", wt,
-                       toImage(f.right, "right_camera_optical_frame", stamp));
-        bag.write("/stereo/left/camera_info", wt,
-                  toMsg(simr.leftInfo(), "left_camera_optical_frame", stamp));
-        bag.write("/stereo/right/camera_info", wt,
-                  toMsg(simr.rightInfo(), "right_camera_optical_frame", stamp));
+        // A dropped image is not written (nor its camera_info), as a lost frame of a driver.
+        if (!f.left.empty()) {
+          bag.writeImage("/stereo/left/image_raw", wt,
+                         toImage(f.left, "left_camera_optical_frame", stamp));
+          bag.write("/stereo/left/camera_info", wt,
+                    toMsg(simr.leftInfo(), "left_camera_optical_frame", stamp));
+        } else {
+          ++dropped;
+        }
+        if (!f.right.empty()) {
+          // Stamped with the pair's trigger time like the left image, as a stereo driver does:
+          // the sync jitter is in the exposure (f.right_delay), not in the stamp.
+          bag.writeImage("/stereo/right/image_raw", wt,
+                         toImage(f.right, "right_camera_optical_frame", stamp));
+          bag.write("/stereo/right/camera_info", wt,
+                    toMsg(simr.rightInfo(), "right_camera_optical_frame", stamp));
+        } else {
+          ++dropped;
+        }
         writeTruth(f.state, stamp);
         ++k_cam;
         if (!quiet && (k_cam % 10 == 0 || k_cam == n_frames)) {
@@ -322,9 +344,13 @@ int main(int argc, char** argv) {
     if (!quiet) std::fprintf(stderr, "\n");
     std::printf(
         "simulate: wrote %s: %ld stereo frames, %ld odometry samples, %.1f s of %s (%s); "
-        "scene %.2f s, frames %.2f s = %.1f stereo frames/s\n",
+        "scene %.2f s, frames %.2f s = %.1f stereo frames/s%s\n",
         out_path.c_str(), k_cam, k_odom, t_end, sc.name.c_str(), world.name.c_str(), build_s, el,
-        k_cam / std::max(1e-9, el));
+        k_cam / std::max(1e-9, el),
+        realistic
+            ? (std::string("; realistic profile, ") + std::to_string(dropped) + " images dropped")
+                  .c_str()
+            : "");
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "simulate: " << e.what() << "\n";

@@ -12,6 +12,7 @@
 
 #include "edgeloc/core/camera.h"
 #include "edgeloc/sim/scene.h"
+#include "edgeloc/sim/sensor.h"
 
 namespace edgeloc {
 namespace sim {
@@ -26,16 +27,6 @@ struct RenderOptions {
   /// 1.95 cm of stereo range std at 2 m on the B21 head). Render time grows with its square.
   int supersample = 2;
   /// Throws std::invalid_argument naming the field.
-  void validate() const;
-};
-
-struct SensorOptions {
-  double noise_sigma = 2.0;       ///< additive Gaussian noise [grey levels]
-  double blur_sigma = 0.6;        ///< Gaussian blur [px]; 0 disables
-  double exposure_jitter = 0.04;  ///< relative frame-to-frame gain change (random walk step)
-  double exposure_min = 0.75, exposure_max = 1.25;  ///< gain limits
-  double gain = 1.0;                                ///< nominal gain
-  bool apply_distortion = true;  ///< distort with camera_info D when it is non-zero
   void validate() const;
 };
 
@@ -65,29 +56,6 @@ class Renderer {
 
 /// Scales a camera_info to another resolution (K, P rows 0 and 1; P(0,3) scales with fx).
 CameraInfo scaleCameraInfo(const CameraInfo& info, int width, int height);
-
-/// Exposure, blur, noise and lens distortion applied to clean renders of a stereo pair.
-class SensorModel {
- public:
-  SensorModel(const SensorOptions& opt, uint64_t seed);
-  /// Advances the automatic exposure (both cameras share it, as synchronised cameras do).
-  void nextFrame();
-  double currentGain() const { return gain_; }
-  /// Applies the model to one clean image; `info` provides the distortion (when enabled).
-  cv::Mat apply(const cv::Mat& clean, const CameraInfo& info);
-
- private:
-  SensorOptions opt_;
-  std::mt19937_64 rng_;
-  cv::RNG cvrng_;
-  double gain_ = 1.0;
-  cv::Mat noise_;
-  struct DistortionMap {
-    const CameraInfo* info;
-    cv::Mat map1, map2;
-  };
-  std::vector<DistortionMap> maps_;  ///< one per camera (left, right)
-};
 
 }  // namespace sim
 }  // namespace edgeloc

@@ -32,7 +32,10 @@ struct SimState {
 
 struct SimFrame {
   SimState state;
-  cv::Mat left, right;  ///< CV_8UC1 raw images (sensor model applied)
+  cv::Mat left, right;       ///< CV_8UC1 raw images (sensor model applied); empty when dropped
+  double exposure = 0.0;     ///< exposure time [s] (sensor model)
+  double gain = 1.0;         ///< gain (sensor model)
+  double right_delay = 0.0;  ///< the right camera's trigger offset [s]
 };
 
 struct SimulatorOptions {
@@ -58,15 +61,20 @@ class Simulator {
   const CameraInfo& rightInfo() const { return right_; }
   /// Advances odometry to t [s] (t must not decrease) and returns the state.
   SimState advance(double t);
-  /// advance(t), then renders the stereo pair at the robot and head pose of time t.
+  /// advance(t), then renders the stereo pair at the robot and head pose of time t (the right
+  /// camera at t + the sensor's trigger jitter), with motion blur over the exposure when on.
   SimFrame frame(double t);
   /// The scene's dynamic parts (people) at time t.
   std::vector<Part> peopleParts(double t) const;
 
  private:
+  /// True pose of camera 0 (left) or 1 (right) at time t.
+  Eigen::Isometry3d cameraPose(double t, int camera) const;
   Scenario sc_;
-  HeadGeometry head_;
-  CameraInfo left_, right_;
+  HeadGeometry head_;         ///< the true head (calibration_error applied)
+  CameraInfo left_, right_;   ///< the nominal calibration (what the bag records)
+  CameraInfo render_camera_;  ///< the true rectified pinhole
+  size_t next_bump_ = 0;
   PathFollower path_;
   OdometryModel odom_;
   SensorModel sensor_;
