@@ -5,6 +5,7 @@
 # style report, the error-vs-distance plot, the top-view paths and a headless rviz screenshot.
 # Usage: scripts/demo.sh [--site mmw4f] [--scenario hallway_people] [--no-rviz] [--rate 2]
 #        [--keep-bag]   (keep demo_output/run.bag, the rendered run: about 1 GB for the hallway)
+#        [--realistic]  (simulate --realistic: real camera, calibration error, odometry faults)
 set -eo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BUILD=${BUILD:-build}
@@ -14,6 +15,7 @@ SCENARIO=hallway_people
 RVIZ=1
 RATE=2.0
 KEEP_BAG=0
+SIM_ARGS=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --site) SITE=$2; shift 2 ;;
@@ -21,7 +23,8 @@ while [ $# -gt 0 ]; do
     --no-rviz) RVIZ=0; shift ;;
     --rate) RATE=$2; shift 2 ;;
     --keep-bag) KEEP_BAG=1; shift ;;
-    -h|--help) sed -n 2,7p "$0" | sed "s/^# \{0,1\}//"; exit 0 ;;
+    --realistic) SIM_ARGS+=(--realistic); shift ;;
+    -h|--help) sed -n 2,8p "$0" | sed "s/^# \{0,1\}//"; exit 0 ;;
     *) echo "demo: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -43,7 +46,8 @@ export ROS_MASTER_URI=http://localhost:$PORT
 export ROS_LOG_DIR="$OUT/ros_log"
 
 echo "== [1/4] simulating $SCENARIO in maps/$SITE (stereo rendering, odometry drift, people)"
-"$TOOLS/simulate" --world "$WORLD" --scenario "$SCEN" --calib "$ROOT/calib/b21" --out "$OUT/run.bag"
+"$TOOLS/simulate" --world "$WORLD" --scenario "$SCEN" --calib "$ROOT/calib/b21" --out "$OUT/run.bag" \
+  "${SIM_ARGS[@]}"
 
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; }

@@ -68,6 +68,7 @@ struct Args {
   long max_frames = -1;
   bool json = false, keep = false, list = false, per_run = false;
   std::string json_out;  ///< also write the JSON object here
+  std::string score;     ///< score this one result bag and exit
 };
 
 const char* const kUsage =
@@ -95,7 +96,8 @@ const char* const kUsage =
     "  --keep             keep the result bags (cache/runs/...) after scoring\n"
     "  --list             print the runs that would be made and exit\n"
     "  --json             print one JSON object (runs, scenario cells, cells)\n"
-    "  --json-out FILE    write that JSON object to FILE as well (with the tables printed)";
+    "  --json-out FILE    write that JSON object to FILE as well (with the tables printed)\n"
+    "  --score BAG        only score one localize_bag result bag (its metrics as JSON), exit\n";
 
 std::vector<std::string> splitList(const std::string& v) {
   std::vector<std::string> out;
@@ -128,7 +130,8 @@ bool parse(edgeloc::cli::Parser& p, int argc, char** argv, Args* a) {
       .value("--json-out", &a->json_out)
       .flag("--keep", &a->keep)
       .flag("--list", &a->list)
-      .flag("--per-run", &a->per_run);
+      .flag("--per-run", &a->per_run)
+      .value("--score", &a->score);
   if (!p.parse(argc, argv)) return false;
   for (const auto& c : a->cells) {
     const auto& all = allCells();
@@ -325,6 +328,17 @@ int main(int argc, char** argv) {
   edgeloc::cli::JsonStdout jout(p.jsonRequested());
   p.setJsonStdout(&jout);
   try {
+    if (!a.score.empty()) {
+      // One result bag (localize_bag --out, or a recording of the nodelets' topics) scored.
+      if (!fs::exists(a.score)) throw std::runtime_error(a.score + ": no such file");
+      const IntegrityResult r = scoreResultBag(a.score, IntegrityOptions());
+      if (a.json) {
+        jout.print(integrityJson(r));
+      } else {
+        std::printf("%s\n", integrityJson(r).c_str());
+      }
+      return 0;
+    }
     if (a.bin.empty()) a.bin = fs::canonical("/proc/self/exe").parent_path().string();
     for (const char* tool : {"simulate", "make_map", "localize_bag"})
       if (!fs::exists(fs::path(a.bin) / tool))
