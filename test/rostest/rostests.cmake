@@ -26,6 +26,10 @@ if(TARGET simulate)
   edgeloc_test_bag(mmw4f_unknown_start_sweep mmw4f unknown_start_sweep)
   edgeloc_test_bag(office_l_short office_l short)
   edgeloc_test_bag(mmw4f_hallway_people mmw4f hallway_people)
+  # The short run as a real B21 sees it (simulate --realistic, docs/simulator.md): shot and read
+  # noise, auto-exposure, motion blur, vignetting, lens distortion recorded in camera_info,
+  # left/right offset, trigger jitter, dropped images, a calibration error and odometry faults.
+  edgeloc_test_bag(mmw4f_short_realistic mmw4f short --realistic)
 
   # Surveyed maps: the map as a real building plan gives it (1 cm survey noise, 5 % of the edges
   # missing, 5 % spurious ones), made from the world at test-build time by make_map.
@@ -72,6 +76,13 @@ if(TARGET simulate)
   add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_hallway_people.bag
     label:=hallway_people max_position_error:=0.08 check_perception:=false
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_hallway_people)
+
+  # The realistic short run through the nodelets: image_proc rectifies the distorted raw images
+  # as on the robot; every pose within 5 cm and its covariance (the heading carries the 0.3 deg
+  # head yaw error of the calibration).
+  add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short_realistic.bag
+    label:=short_realistic max_position_error:=0.05 check_perception:=false
+    DEPENDENCIES ${deps} edgeloc_bag_mmw4f_short_realistic)
 
   # The mapping run in the nodelet stack (issue 16, launch/mapping.launch): the short run through
   # EdgeStereo and the Mapping nodelet, ~save_map before and after it.
@@ -170,6 +181,9 @@ if(TARGET simulate)
     --tum-out ${EDGELOC_TEST_BAGS}/mmw4f_short_offline -- --min-poses 20)
   edgeloc_offline_test(hallway_people mmw4f_hallway_people --initial 1.0,1.0,0 --
     --max-position-error 0.08 --min-poses 20)
+  # The realistic short run (localize_bag rectifies the distorted raw images itself).
+  edgeloc_offline_test(short_realistic mmw4f_short_realistic --initial 1.0,1.0,0 --
+    --max-position-error 0.05 --min-poses 20)
   # The second site (L-shaped office corridor with a person), known start.
   edgeloc_offline_test(office_short office_l_short --map ${src}/maps/office_l/map.yaml
     --initial 1.0,0.9,0 -- --min-poses 20)
