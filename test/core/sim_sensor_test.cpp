@@ -5,13 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <opencv2/imgproc.hpp>
 
 #include "edgeloc/core/camera.h"
 #include "edgeloc/core/geometry.h"
+#include "edgeloc/core/head.h"
+#include "edgeloc/core/world.h"
 #include "edgeloc/sim/odometry.h"
 #include "edgeloc/sim/scenario.h"
 #include "edgeloc/sim/sensor.h"
+#include "edgeloc/sim/simulator.h"
 
 using namespace edgeloc;
 using namespace edgeloc::sim;
@@ -280,4 +284,72 @@ TEST(SimSensor, WheelRadiusErrorAndBumpsInTheOdometry) {
   EXPECT_NEAR(m.pose().theta, -0.05 + deg2rad(2), 1e-9);
   o.bumps = {{5.0, 0.0, 0.0}, {1.0, 0.0, 0.0}};
   EXPECT_THROW(o.validate(), std::invalid_argument);
+}
+
+// Through the Simulator on the bundled corridor (320x240, one sample per pixel): the calibration
+// error moves what is rendered but not what is recorded, drops leave empty images, bumps jump
+// the odometry at their time.
+namespace {
+
+struct Corridor {
+  World world = loadWorldYaml(
+      (std::filesystem::path(EDGELOC_SOURCE_DIR) / "maps" / "mmw4f" / "world.yaml").string());
+  CameraInfo left = loadCameraInfoYaml(
+      (std::filesystem::path(EDGELOC_SOURCE_DIR) / "calib" / "b21" / "left.yaml").string());
+  CameraInfo right = loadCameraInfoYaml(
+      (std::filesystem::path(EDGELOC_SOURCE_DIR) / "calib" / "b21" / "right.yaml").string());
+  HeadGeometry head = loadHeadYaml(
+      (std::filesystem::path(EDGELOC_SOURCE_DIR) / "calib" / "b21" / "head.yaml").string());
+  SimulatorOptions opt() const {
+    SimulatorOptions o;
+    o.render.width = 320;
+    o.render.height = 240;
+    o.render.supersample = 1;
+    return o;
+  }
+  Scenario scenario(const std::string& extra, const std::string& sensor = "",
+                    const std::string& odometry = "") const {
+    return parseScenarioYaml(
+        "site: mmw4f\nstart: {x: 1.0, y: 1.0, theta_deg: 0}\nsegments:\n  - {straight: 1.0}\n"
+        "sensor: {noise_sigma: 0, blur_sigma: 0, exposure_jitter: 0" +
+            sensor + "}\nodometry: {perfect: true" + odometry + "}\n" + extra,
+        "test");
+  }
+};
+
+}  // namespace
+
+TEST(SimSensor, SimulatorRendersTheTrueHeadAndRecordsTheNominal) {
+  const Corridor c;
+  Simulator nominal(c.world, c.scenario(""), c.left, c.right, c.head, c.opt());
+  Simulator yawed(c.world, c.scenario("calibration_error: {head_yaw_deg: 1.0, baseline_rel: 0.05}"),
+                  c.left, c.right, c.head, c.opt());
+  const SimFrame a = nominal.frame(1.0), b = yawed.frame(1.0);
+  // The recorded calibration is the nominal one.
+  EXPECT_DOUBLE_EQ(yawed.rightInfo().P(0, 3), nominal.rightInfo().P(0, 3));
+  // The left image turned by 1 deg about the vertical: the view shifts by fx tan(1 deg) px.
+  cv::Mat fa, fb;
+  a.left.convertTo(fa, CV_32F);
+  b.left.convertTo(fb, CV_32F);
+  const cv::Point2d shift = cv::phaseCorrelate(fa, fb);
+  const double fx = nominal.leftInfo().P(0, 0);
+  EXPECT_NEAR(std::abs(shift.x), fx * std::tan(deg2rad(1.0)), 0.6) << shift;
+  EXPECT_NEAR(shift.y, 0.0, 0.6);
+}
+
+TEST(SimSensor, SimulatorDropsImagesAndAppliesBumps) {
+  const Corridor c;
+  Simulator s(
+      c.world,
+      c.scenario("", ", drop_rate: 0.5", ", bumps: [{time: 0.5, forward: 0.02, yaw_deg: 3}]"),
+      c.left, c.right, c.head, c.opt());
+  int empty = 0, full = 0;
+  for (int k = 0; k < 12; ++k) {
+    const SimFrame f = s.frame(0.1 * k);
+    for (const cv::Mat* m : {&f.left, &f.right}) (m->empty() ? empty : full) += 1;
+    if (k == 4) EXPECT_NEAR(f.state.odom.theta, 0.0, 1e-9);         // t = 0.4 s
+    if (k == 5) EXPECT_NEAR(f.state.odom.theta, deg2rad(3), 1e-9);  // the bump at 0.5 s
+  }
+  EXPECT_GT(empty, 3);
+  EXPECT_GT(full, 3);
 }
