@@ -9,21 +9,12 @@
 #include "edgeloc/sim/renderer.h"
 #include "edgeloc/sim/scene.h"
 
+#include "sim_test_camera.h"
+
 using namespace edgeloc;
 using namespace edgeloc::sim;
 
 namespace {
-
-CameraInfo testCamera(int w = 320, int h = 240, double f = 210.0) {
-  CameraInfo c;
-  c.width = w;
-  c.height = h;
-  c.K << f, 0, (w - 1) / 2.0, 0, f, (h - 1) / 2.0, 0, 0, 1;
-  c.P.setZero();
-  c.P.block<3, 3>(0, 0) = c.K;
-  c.D.assign(5, 0.0);
-  return c;
-}
 
 // Optical frame at (x, y, z) looking along world +x rotated by yaw [rad], REP-103 optical axes.
 Eigen::Isometry3d opticalPose(double x, double y, double z, double yaw) {

@@ -17,21 +17,12 @@
 #include "edgeloc/sim/sensor.h"
 #include "edgeloc/sim/simulator.h"
 
+#include "sim_test_camera.h"
+
 using namespace edgeloc;
 using namespace edgeloc::sim;
 
 namespace {
-
-CameraInfo testCamera(int w = 320, int h = 240, double f = 210.0) {
-  CameraInfo c;
-  c.width = w;
-  c.height = h;
-  c.K << f, 0, (w - 1) / 2.0, 0, f, (h - 1) / 2.0, 0, 0, 1;
-  c.P.setZero();
-  c.P.block<3, 3>(0, 0) = c.K;
-  c.D.assign(5, 0.0);
-  return c;
-}
 
 // Physical model with nothing but what a test turns on.
 SensorOptions bare() {
