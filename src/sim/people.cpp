@@ -8,11 +8,23 @@
 namespace edgeloc {
 namespace sim {
 
+PersonSpec::Mode personModeFromString(const std::string& s) {
+  if (s == "back_and_forth") return PersonSpec::Mode::BackAndForth;
+  if (s == "once") return PersonSpec::Mode::Once;
+  if (s == "stand") return PersonSpec::Mode::Stand;
+  throw std::invalid_argument("must be back_and_forth, once or stand (got '" + s + "')");
+}
+
 void PersonSpec::validate(const std::string& prefix) const {
-  if (path.size() < 2) throw std::invalid_argument(prefix + ".path needs at least two points");
-  double len = 0.0;
-  for (size_t i = 1; i < path.size(); ++i) len += (path[i] - path[i - 1]).norm();
-  if (!(len > 0.0)) throw std::invalid_argument(prefix + ".path has zero length");
+  if (mode == Mode::Stand) {
+    if (path.empty()) throw std::invalid_argument(prefix + ".path needs at least one point");
+  } else {
+    if (path.size() < 2) throw std::invalid_argument(prefix + ".path needs at least two points");
+    double len = 0.0;
+    for (size_t i = 1; i < path.size(); ++i) len += (path[i] - path[i - 1]).norm();
+    if (!(len > 0.0)) throw std::invalid_argument(prefix + ".path has zero length");
+  }
+  if (leave && mode != Mode::Once) throw std::invalid_argument(prefix + ".leave needs mode: once");
   if (!(speed > 0.0) || speed > 5.0)
     throw std::invalid_argument(prefix + ".speed must be in (0, 5] m/s");
   if (!(height > 0.5) || height > 2.5)
@@ -23,6 +35,15 @@ void PersonSpec::validate(const std::string& prefix) const {
 }
 
 PersonState personStateAt(const PersonSpec& spec, double t) {
+  if (spec.mode == PersonSpec::Mode::Stand) {
+    PersonState st;
+    st.p = spec.path.front();
+    if (spec.path.size() > 1) {
+      const Eigen::Vector2d d = spec.path[1] - spec.path[0];
+      if (d.norm() > 1e-12) st.heading = std::atan2(d.y(), d.x());
+    }
+    return st;
+  }
   std::vector<Eigen::Vector2d> pts = spec.path;
   if (spec.loop) pts.push_back(spec.path.front());
   std::vector<double> cum(1, 0.0);
@@ -31,7 +52,11 @@ PersonState personStateAt(const PersonSpec& spec, double t) {
   const double walked = std::max(0.0, t - spec.start_time) * spec.speed;
   double s;
   bool reverse = false;
-  if (spec.loop) {
+  bool finished = false;
+  if (spec.mode == PersonSpec::Mode::Once) {
+    finished = walked >= L;
+    s = std::min(walked, L);
+  } else if (spec.loop) {
     s = std::fmod(walked, L);
   } else {
     const double m = std::fmod(walked, 2.0 * L);
@@ -45,7 +70,8 @@ PersonState personStateAt(const PersonSpec& spec, double t) {
   PersonState st;
   st.p = pts[i - 1] + d * ((s - cum[i - 1]) / seg);
   st.heading = std::atan2(d.y(), d.x()) + (reverse ? kPi : 0.0);
-  st.moving = t > spec.start_time;
+  st.moving = t > spec.start_time && !finished;
+  st.visible = !(finished && spec.leave);
   const double stride = 0.75 * spec.height / 1.7;  // one full gait cycle is two steps
   st.phase = st.moving ? 2.0 * kPi * walked / (2.0 * stride) : 0.0;
   return st;

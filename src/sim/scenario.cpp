@@ -217,7 +217,8 @@ Scenario parse(const YAML::Node& root, const Reader& r) {
       const YAML::Node n = root["people"][i];
       const std::string k = "people[" + std::to_string(i) + "]";
       r.allowOnly(n, k,
-                  {"path", "speed", "start_time", "loop", "height", "shirt", "trousers", "skin"});
+                  {"path", "speed", "start_time", "loop", "mode", "leave", "height", "shirt",
+                   "trousers", "skin"});
       PersonSpec p;
       if (!n["path"] || !n["path"].IsSequence())
         r.fail(k + ".path", "missing or not a list of [x, y]");
@@ -230,6 +231,14 @@ Scenario parse(const YAML::Node& root, const Reader& r) {
       r.opt(n, k, "trousers", &p.trousers);
       r.opt(n, k, "skin", &p.skin);
       if (n["loop"]) p.loop = r.boolean(n["loop"], k + ".loop");
+      if (n["mode"]) {
+        try {
+          p.mode = personModeFromString(r.str(n["mode"], k + ".mode"));
+        } catch (const std::invalid_argument& e) {
+          r.fail(k + ".mode", e.what());
+        }
+      }
+      if (n["leave"]) p.leave = r.boolean(n["leave"], k + ".leave");
       try {
         p.validate(k);
       } catch (const std::invalid_argument& e) {

@@ -167,7 +167,9 @@ SimState Simulator::advance(double t) {
 std::vector<Part> Simulator::peopleParts(double t) const {
   std::vector<Part> parts;
   for (const PersonSpec& p : sc_.people) {
-    const auto pp = personParts(p, personStateAt(p, t));
+    const PersonState st = personStateAt(p, t);
+    if (!st.visible) continue;  // a person who has left
+    const auto pp = personParts(p, st);
     parts.insert(parts.end(), pp.begin(), pp.end());
   }
   return parts;

@@ -1,6 +1,6 @@
-// Walking people for the simulator: each walks a polyline back and forth at a given speed and is
-// drawn as articulated primitives (tapered torso, spherical head, swinging legs and arms), so their
-// edges are short and slanted, unlike the building's. ROS-free, renderer-free.
+// Walking people for the simulator: each walks a polyline back and forth (or once, or stands) at a
+// given speed and is drawn as articulated primitives (tapered torso, spherical head, swinging legs
+// and arms), so their edges are short and slanted, unlike the building's. ROS-free, renderer-free.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -21,11 +21,18 @@ struct Part {
 };
 
 struct PersonSpec {
-  std::vector<Eigen::Vector2d> path;  ///< at least two points, map frame [m]
+  /// BackAndForth: walks the path forth and back for ever (with loop: round the closed loop).
+  /// Once: walks it once (with loop: once round) and then stands at its end facing the way it
+  /// walked, or leaves the scene when `leave`. Stand: stands at path[0] the whole time, facing
+  /// path[1] when given.
+  enum class Mode { BackAndForth, Once, Stand };
+  std::vector<Eigen::Vector2d> path;  ///< at least two points (Stand: one), map frame [m]
   double speed = 1.0;                 ///< walking speed [m/s]
   double start_time = 0.0;            ///< walking starts at this time [s]; stands before
   bool loop = false;                  ///< true: closed loop; false: back and forth
-  double height = 1.70;               ///< [m]
+  Mode mode = Mode::BackAndForth;
+  bool leave = false;    ///< Once: gone (not drawn) after the walk instead of standing at the end
+  double height = 1.70;  ///< [m]
   double shirt = 0.35, trousers = 0.15, skin = 0.7;  ///< albedos 0..1
   /// Throws std::invalid_argument naming the field (prefix gives the scenario key).
   void validate(const std::string& prefix = "person") const;
@@ -36,7 +43,11 @@ struct PersonState {
   double heading = 0.0;                         ///< walking direction [rad]
   double phase = 0.0;                           ///< gait phase [rad]
   bool moving = false;
+  bool visible = true;  ///< false once a `leave` person has finished the walk
 };
+
+/// Parses "back_and_forth" | "once" | "stand"; throws std::invalid_argument otherwise.
+PersonSpec::Mode personModeFromString(const std::string& s);
 
 /// Where the person is at time t [s].
 PersonState personStateAt(const PersonSpec& spec, double t);
