@@ -8,6 +8,9 @@ namespace sim {
 
 namespace {
 
+// The fixtures' downward lobe: a constant part (diffuser, reflections) and a cosine part.
+constexpr double kLobeConstant = 0.3, kLobeCosine = 0.7;
+
 /// Band-limited noise: sum of octaves of smoothed white noise, zero mean, unit-ish std.
 cv::Mat fractalNoise(int w, int h, double base_scale_px, int octaves, cv::RNG& rng) {
   cv::Mat acc = cv::Mat::zeros(h, w, CV_32F);
@@ -114,9 +117,13 @@ void shadeTexture(TexturedQuad& q, const std::vector<SceneLight>& lights, double
         const double d2 = std::max(0.05, d.squaredNorm());
         const double cosn = n.dot(d) / std::sqrt(d2);
         if (cosn <= 0.0) continue;
-        // Ceiling fixtures emit mostly downwards (cosine lobe) — light under them, darker far.
-        const double down = std::max(0.0, -d.z() / std::sqrt(d2));
-        e += l.intensity * cosn * (0.3 + 0.7 * down) / d2;
+        // Ceiling fixtures emit mostly downwards: radiant intensity I (a + b cos t) / (a + b / 2),
+        // t the angle between the fixture's downward axis and the direction to the point
+        // (-d / |d|, so cos t = d.z / |d|), normalised to the flux of an isotropic lamp of
+        // intensity I into the lower half-space (the mean of cos t over it is 1/2).
+        const double down = std::max(0.0, d.z() / std::sqrt(d2));
+        e += l.intensity * cosn * (kLobeConstant + kLobeCosine * down) /
+             (kLobeConstant + 0.5 * kLobeCosine) / d2;
       }
       g.at<float>(r, c) = static_cast<float>(std::min(1.6, e * exposure));
     }

@@ -52,9 +52,13 @@ enum class Pattern { Plaster, Concrete, Wood, Tiles, Carpet, Ceiling };
 /// feature scale given in texels per metre `ppm`.
 cv::Mat makeTexture(Pattern pattern, int px_w, int px_h, double ppm, double albedo, uint64_t seed);
 
-/// Multiplies each texel of quad.texture by the irradiance from `lights` (point lights with
-/// inverse-square falloff and Lambert's cosine on the quad's normal u x v) plus `ambient`, scaled
-/// so that a texel 1 m under a light of intensity 1 gets about `exposure`.
+/// Multiplies each texel of quad.texture by the irradiance from `lights` plus `ambient`, times
+/// `exposure` (at most 1.6). Each light is a ceiling fixture whose radiant intensity towards a
+/// direction at angle t from straight down is intensity (0.3 + 0.7 cos t) / 0.65 (below its
+/// plane; the constant part only above it): the flux of an isotropic lamp of that intensity into
+/// the lower half-space, concentrated under the fixture. Inverse-square falloff and Lambert's
+/// cosine on the quad's normal u x v. A texel 1 m straight under a light of intensity 1, facing
+/// it, gets 1 / 0.65 + ambient.
 void shadeTexture(TexturedQuad& quad, const std::vector<SceneLight>& lights, double ambient,
                   double exposure = 1.0);
 

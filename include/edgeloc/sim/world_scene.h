@@ -17,7 +17,7 @@ struct WorldSceneOptions {
   double texels_per_metre = 64.0;  ///< texture resolution [1/m]
   double max_quad_length = 3.0;    ///< long faces are split into pieces of at most this [m]
   double ambient = 0.35;           ///< light that reaches every surface (relative)
-  double light_gain = 0.9;         ///< point-light intensity per metre of light strip
+  double light_gain = 0.27;        ///< point-light intensity per metre of light strip
   double light_spacing = 0.6;    ///< light strips are sampled into point lights this far apart [m]
   double exposure = 1.0;         ///< overall brightness of the baked shading
   uint64_t seed = 1;             ///< texture seed

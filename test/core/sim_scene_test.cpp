@@ -1,0 +1,125 @@
+// Renderer fixes (issue 14): the ceiling lights' downward lobe shows in the pixels.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "edgeloc/core/camera.h"
+#include "edgeloc/core/geometry.h"
+#include "edgeloc/sim/renderer.h"
+#include "edgeloc/sim/scene.h"
+
+using namespace edgeloc;
+using namespace edgeloc::sim;
+
+namespace {
+
+CameraInfo testCamera(int w, int h, double f) {
+  CameraInfo c;
+  c.width = w;
+  c.height = h;
+  c.K << f, 0, (w - 1) / 2.0, 0, f, (h - 1) / 2.0, 0, 0, 1;
+  c.P.setZero();
+  c.P.block<3, 3>(0, 0) = c.K;
+  c.D.assign(5, 0.0);
+  return c;
+}
+
+// Optical frame at (x, y, z) looking along world +x rotated by yaw [rad], REP-103 optical axes.
+Eigen::Isometry3d opticalPose(double x, double y, double z, double yaw) {
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d(std::sin(yaw), -std::cos(yaw), 0);  // x right
+  R.col(1) = Eigen::Vector3d(0, 0, -1);                          // y down
+  R.col(2) = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0);   // z forward
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = Eigen::Vector3d(x, y, z);
+  return T;
+}
+
+// Pixel of a world point seen from an optical pose with the test camera.
+Eigen::Vector2d project(const CameraInfo& c, const Eigen::Isometry3d& map_T_opt,
+                        const Eigen::Vector3d& p) {
+  const Eigen::Vector3d q = map_T_opt.inverse() * p;
+  return Eigen::Vector2d(c.K(0, 0) * q.x() / q.z() + c.K(0, 2),
+                         c.K(1, 1) * q.y() / q.z() + c.K(1, 2));
+}
+
+RenderOptions optionsFor(const CameraInfo& c) {
+  RenderOptions ro;
+  ro.width = c.width;
+  ro.height = c.height;
+  return ro;
+}
+
+double patchMean(const cv::Mat& img, const Eigen::Vector2d& px, int half = 3) {
+  const int c = static_cast<int>(std::round(px.x())), r = static_cast<int>(std::round(px.y()));
+  return cv::mean(img(cv::Rect(c - half, r - half, 2 * half + 1, 2 * half + 1)))[0];
+}
+
+// A plain wall x = wall_x, y in [-4, 4], z in [0, 3], facing -x (towards the cameras below).
+TexturedQuad plainWall(double wall_x, int grey) {
+  TexturedQuad q = wallQuad(Eigen::Vector2d(wall_x, -4), Eigen::Vector2d(wall_x, 4), 0.0, 3.0);
+  q.texture = cv::Mat(3 * 64, 8 * 64, CV_8U, cv::Scalar(grey));
+  return q;
+}
+
+// The light model as documented in docs/simulator.md: a point fixture whose radiant intensity is
+// I (a + b cos(theta)) / (a + b / 2), theta from its downward axis, with a = 0.3, b = 0.7 (the
+// same flux into the lower half-space as an isotropic lamp of intensity I), inverse square and
+// Lambert at the surface, plus the ambient term.
+double expectedIrradiance(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const SceneLight& l,
+                          double ambient) {
+  const Eigen::Vector3d d = l.p - p;
+  const double r = d.norm();
+  const double cos_surface = std::max(0.0, n.dot(d) / r);
+  const double cos_down = std::max(0.0, d.z() / r);
+  return ambient + l.intensity * cos_surface * (0.3 + 0.7 * cos_down) / (0.3 + 0.35) / (r * r);
+}
+
+}  // namespace
+
+TEST(SimScene, CeilingLightLobeShowsInThePixels) {
+  const CameraInfo cam = testCamera(320, 240, 210.0);
+  const Eigen::Isometry3d T = opticalPose(-1.0, 0.0, 1.25, 0.0);  // 5 m from the wall
+  const double ambient = 0.05;
+  const Eigen::Vector3d under(4.0, 0.0, 1.25), away(4.0, 3.0, 1.25), n(-1, 0, 0);
+  auto renderWith = [&](double intensity, SceneLight* light_out) {
+    Scene s;
+    SceneLight l;
+    l.p = Eigen::Vector3d(3.0, 0.0, 2.7);  // a fixture 1 m from the wall, at the ceiling
+    l.intensity = intensity;
+    s.lights.push_back(l);
+    TexturedQuad w = plainWall(4.0, 150);
+    shadeTexture(w, s.lights, ambient);
+    s.quads.push_back(w);
+    if (light_out) *light_out = l;
+    Renderer r(s, cam, optionsFor(cam));
+    return r.render(T);
+  };
+  SceneLight l;
+  const cv::Mat img = renderWith(4.0, &l);
+  const double e_under = expectedIrradiance(under, n, l, ambient),
+               e_away = expectedIrradiance(away, n, l, ambient);
+  const double g_under = patchMean(img, project(cam, T, under)),
+               g_away = patchMean(img, project(cam, T, away));
+  RecordProperty("grey_under", std::to_string(g_under));
+  RecordProperty("grey_3m_away", std::to_string(g_away));
+  // The texture is 150 grey: the pixels are 150 x irradiance (about 156 and 20 here), within the
+  // baked shading's sampling (every 12.5 cm, linear in between; the irradiance changes by 20 %
+  // over 12 cm of height here) and a grey level.
+  EXPECT_NEAR(g_under, 150.0 * e_under, 0.05 * 150.0 * e_under);
+  EXPECT_NEAR(g_away, 150.0 * e_away, 0.05 * 150.0 * e_away + 1.0);
+  EXPECT_NEAR(g_under / g_away, e_under / e_away, 0.08 * e_under / e_away);
+  // With the lobe's sign inverted (session 3) only the lobe's constant part was left: the light
+  // term was 0.3 I cos / r^2, and this patch about 150 x 0.27.
+  const Eigen::Vector3d d = l.p - under;
+  const double e_under_bug = ambient + l.intensity * 0.3 * (n.dot(d) / d.norm()) / d.squaredNorm();
+  EXPECT_GT(g_under, 2.0 * 150.0 * e_under_bug);
+  // Halving the light darkens the patch under it as the model says (here by about 48 %; 15 % on the
+  // sites with the inverted lobe).
+  const cv::Mat half = renderWith(2.0, nullptr);
+  const double g_half = patchMean(half, project(cam, T, under));
+  const double expected_ratio = (ambient + 0.5 * (e_under - ambient)) / e_under;
+  EXPECT_NEAR(g_half / g_under, expected_ratio, 0.03);
+  EXPECT_LT(g_half / g_under, 0.6);
+}
