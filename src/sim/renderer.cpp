@@ -146,9 +146,19 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
     plane->setPose(toMrpt(T));
     impl_->scene.insert(plane);
   }
-  // All boxes in one triangle set: one draw call instead of one per box.
+  // All boxes in one triangle set: one draw call instead of one per box. Their shading by the
+  // directional light above is computed here per face (Lambert, the same formula as MRPT's
+  // triangles-light shader) and drawn unlit: MRPT's lit-triangle vertex shader is GLSL ES with
+  // mediump matrices, which Mesa's software renderer evaluates in 16-bit floats, so the depth of
+  // lit triangles was quantised (2 cm at 2 m, 4 cm at 3 m, 10 cm at 5 m, 25 cm at 10 m): a box
+  // 5 cm behind a wall face showed through it and a casing 2 cm proud of it vanished. The unlit
+  // and textured shaders take the projection x model-view product from the CPU (float) and are
+  // exact to the depth buffer.
   if (!scene.boxes.empty()) {
     auto tris = mrpt::opengl::CSetOfTriangles::Create();
+    tris->enableLight(false);
+    const Eigen::Vector3d to_light =
+        -Eigen::Vector3d(lp.direction.x, lp.direction.y, lp.direction.z).normalized();
     tris->reserve(scene.boxes.size() * 12);
     static const int kFaces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
                                      {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
@@ -159,9 +169,13 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
         c[i] = b.pose * Eigen::Vector3d((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
                                         (i & 4) ? h.z() : -h.z());
       const Eigen::Vector3d centre = b.pose.translation();
-      const uint8_t g =
-          static_cast<uint8_t>(std::round(255.0 * std::max(0.0, std::min(1.0, b.gray))));
+      const double albedo = std::max(0.0, std::min(1.0, b.gray));
       for (const auto& f : kFaces) {
+        // Outward normal of this face: from the box centre towards the face centre.
+        const Eigen::Vector3d fn =
+            ((c[f[0]] + c[f[1]] + c[f[2]] + c[f[3]]) / 4.0 - centre).normalized();
+        const double shade = lp.ambient.R + lp.diffuse.R * std::max(0.0, fn.dot(to_light));
+        const uint8_t g = static_cast<uint8_t>(std::round(255.0 * std::min(1.0, albedo * shade)));
         for (int k = 0; k < 2; ++k) {
           Eigen::Vector3d p0 = c[f[0]], p1 = c[f[k + 1]], p2 = c[f[k + 2]];
           const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);

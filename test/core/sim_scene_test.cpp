@@ -1,4 +1,6 @@
-// Renderer fixes (issue 14): the ceiling lights' downward lobe shows in the pixels.
+// Renderer fixes (issue 14): the ceiling lights' downward lobe shows in the pixels, depth order of
+// faces a few centimetres apart (a box behind a wall face, a door casing proud of it), and large
+// sites stay within the software renderer's texture units.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -122,4 +124,79 @@ TEST(SimScene, CeilingLightLobeShowsInThePixels) {
   const double expected_ratio = (ambient + 0.5 * (e_under - ambient)) / e_under;
   EXPECT_NEAR(g_half / g_under, expected_ratio, 0.03);
   EXPECT_LT(g_half / g_under, 0.6);
+}
+
+namespace {
+
+// A wall face (uniform grey 120, facing -x at x = 4) and optionally a box whose front (-x) face is
+// at x = 4 + behind (behind < 0: proud of the face), size along x `depth`.
+Scene wallAndBox(bool with_box, double behind, const Eigen::Vector3d& size, double y,
+                 double z_centre, double gray) {
+  Scene s;
+  s.background = 0.0;
+  s.quads.push_back(plainWall(4.0, 120));
+  if (with_box) {
+    SolidBox b;
+    b.size = size;
+    b.pose = Eigen::Translation3d(4.0 + behind + 0.5 * size.x(), y, z_centre) *
+             Eigen::Isometry3d::Identity();
+    b.gray = gray;
+    s.boxes.push_back(b);
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(SimScene, BoxFiveCentimetresBehindAWallFaceIsHidden) {
+  const CameraInfo cam = testCamera(640, 480, 420.0);
+  const Eigen::Vector3d size(0.5, 1.0, 1.5);
+  const Scene wall = wallAndBox(false, 0.05, size, 0.0, 1.0, 1.0);
+  const Scene both = wallAndBox(true, 0.05, size, 0.0, 1.0, 1.0);
+  Renderer rw(wall, cam, optionsFor(cam)), rb(both, cam, optionsFor(cam));
+  // Head-on and obliquely, from 1 m to 8 m.
+  for (const Eigen::Isometry3d& T :
+       {opticalPose(1.0, 0.0, 1.25, 0.0), opticalPose(3.0, 0.3, 1.25, 0.0),
+        opticalPose(-4.0, 0.0, 1.25, 0.0), opticalPose(1.0, -2.5, 1.25, 0.7),
+        opticalPose(0.0, 3.0, 1.8, -0.6)}) {
+    cv::Mat dw, db;
+    const cv::Mat iw = rw.render(T, &dw), ib = rb.render(T, &db);
+    double maxdiff = 0.0;
+    cv::minMaxLoc(cv::abs(iw - ib) + cv::abs(ib - iw), nullptr, &maxdiff);
+    EXPECT_EQ(maxdiff, 0.0) << "from " << T.translation().transpose();
+    cv::minMaxLoc(cv::abs(dw - db), nullptr, &maxdiff);
+    EXPECT_EQ(maxdiff, 0.0) << "depth, from " << T.translation().transpose();
+  }
+}
+
+TEST(SimScene, DoorCasingTwoCentimetresProudShowsHeadOn) {
+  const CameraInfo cam = testCamera(640, 480, 420.0);
+  // A 7 cm wide casing, 2 cm proud of the face, 2.1 m tall; dark against the wall.
+  const Eigen::Vector3d size(0.02, 0.07, 2.1);
+  const Scene s = wallAndBox(true, -0.02, size, 0.0, 1.05, 0.2);
+  Renderer r(s, cam, optionsFor(cam));
+  const Eigen::Isometry3d T = opticalPose(1.0, 0.0, 1.25, 0.0);  // 3 m from the face, head-on
+  cv::Mat depth;
+  const cv::Mat img = r.render(T, &depth);
+  const int row = 240;
+  // The casing's edges at y = +-0.035 m project at u = cx -+ 420 * 0.035 / 2.98.
+  const double half_px = 420.0 * 0.035 / 2.98;
+  const double cx = 319.5;
+  int dark0 = -1, dark1 = -1;
+  for (int c = 0; c < img.cols; ++c)
+    if (img.at<uint8_t>(row, c) < 80) {
+      if (dark0 < 0) dark0 = c;
+      dark1 = c;
+    }
+  ASSERT_GE(dark0, 0) << "the casing is not in the image";
+  EXPECT_NEAR(dark0, cx - half_px, 1.0);
+  EXPECT_NEAR(dark1, cx + half_px, 1.0);
+  EXPECT_NEAR(depth.at<float>(row, 320), 2.98, 0.003);  // the casing's front
+  EXPECT_NEAR(depth.at<float>(row, 200), 3.00, 0.003);  // the wall beside it
+  // Also from 6 m and slightly off-axis.
+  const Eigen::Isometry3d T6 = opticalPose(-2.0, 0.2, 1.25, 0.0);
+  const cv::Mat img6 = r.render(T6, &depth);
+  const Eigen::Vector2d c6 = project(cam, T6, Eigen::Vector3d(3.98, 0.0, 1.25));
+  EXPECT_LT(img6.at<uint8_t>(row, static_cast<int>(std::round(c6.x()))), 80);
+  EXPECT_NEAR(depth.at<float>(row, static_cast<int>(std::round(c6.x()))), 5.98, 0.005);
 }
