@@ -7,11 +7,12 @@
 #include <mrpt/opengl/CCylinder.h>
 #include <mrpt/opengl/CFBORender.h>
 #include <mrpt/opengl/COpenGLScene.h>
+#include <mrpt/opengl/CSetOfTexturedTriangles.h>
 #include <mrpt/opengl/CSetOfTriangles.h>
 #include <mrpt/opengl/CSphere.h>
-#include <mrpt/opengl/CTexturedPlane.h>
 #include <mrpt/poses/CPose3D.h>
 
+#include <algorithm>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -43,6 +44,70 @@ mrpt::opengl::CRenderizable::Ptr makePart(const Part& p) {
   obj->setColor(g, g, g, 1.0f);
   obj->setPose(toMrpt(p.pose));
   return obj;
+}
+
+/// One page of the texture atlas: the textures of several quads side by side, each with a
+/// one-texel border replicated from its edge (linear filtering never mixes in a neighbour).
+struct AtlasPage {
+  struct Tile {
+    const TexturedQuad* quad;
+    int x, y, w, h;  ///< the texture's texels in the page (border excluded)
+  };
+  cv::Mat image;  ///< CV_8UC1
+  std::vector<Tile> tiles;
+};
+
+constexpr int kAtlasPageSize = 2048;  ///< texels; well under GL_MAX_TEXTURE_SIZE of llvmpipe
+
+/// Shelf packing, tallest first, into pages of at most kAtlasPageSize^2 texels; a texture larger
+/// than a page is resized to fit. The last page is cropped to the rows it uses.
+std::vector<AtlasPage> packAtlas(const std::vector<const TexturedQuad*>& quads) {
+  std::vector<size_t> order(quads.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return quads[a]->texture.rows > quads[b]->texture.rows;
+  });
+  std::vector<AtlasPage> pages;
+  int x = 0, y = 0, shelf = 0;
+  const int S = kAtlasPageSize;
+  for (size_t i : order) {
+    cv::Mat tex = quads[i]->texture;
+    if (tex.type() != CV_8UC1) cv::cvtColor(tex, tex, cv::COLOR_BGR2GRAY);
+    if (tex.cols + 2 > S || tex.rows + 2 > S) {
+      const double k =
+          std::min(static_cast<double>(S - 2) / tex.cols, static_cast<double>(S - 2) / tex.rows);
+      cv::Mat small;
+      cv::resize(tex, small,
+                 cv::Size(std::max(1, static_cast<int>(tex.cols * k)),
+                          std::max(1, static_cast<int>(tex.rows * k))),
+                 0, 0, cv::INTER_AREA);
+      tex = small;
+    }
+    const int w = tex.cols + 2, h = tex.rows + 2;
+    if (x + w > S) {  // next shelf
+      x = 0;
+      y += shelf;
+      shelf = 0;
+    }
+    if (pages.empty() || y + h > S) {  // next page
+      pages.emplace_back();
+      pages.back().image = cv::Mat(S, S, CV_8UC1, cv::Scalar(0));
+      x = y = shelf = 0;
+    }
+    AtlasPage& p = pages.back();
+    cv::Mat padded;
+    cv::copyMakeBorder(tex, padded, 1, 1, 1, 1, cv::BORDER_REPLICATE);
+    padded.copyTo(p.image(cv::Rect(x, y, w, h)));
+    p.tiles.push_back(AtlasPage::Tile{quads[i], x + 1, y + 1, tex.cols, tex.rows});
+    x += w;
+    shelf = std::max(shelf, h);
+  }
+  if (!pages.empty()) {
+    AtlasPage& last = pages.back();
+    const int used = std::max(1, y + shelf);
+    last.image = last.image.rowRange(0, used).clone();
+  }
+  return pages;
 }
 
 }  // namespace
@@ -103,7 +168,8 @@ struct Renderer::Impl {
   std::vector<Part> dynamic_spec;
   mrpt::img::CImage rgb;
   mrpt::math::CMatrixFloat depth;
-  cv::Mat gray_hi;  ///< grey render at the supersampled size
+  cv::Mat gray_hi;   ///< grey render at the supersampled size
+  int textures = 0;  ///< texture objects (atlas pages) in the scene
 };
 
 Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOptions& opt)
@@ -124,27 +190,50 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   lp.diffuse = mrpt::img::TColorf(0.6f, 0.6f, 0.6f, 1.0f);
   lp.specular = mrpt::img::TColorf(0.0f, 0.0f, 0.0f, 1.0f);
 
-  for (const TexturedQuad& q : scene.quads) {
-    if (q.texture.empty() || q.width <= 0 || q.height <= 0) continue;
-    auto plane = mrpt::opengl::CTexturedPlane::Create();
-    plane->setPlaneCorners(0.0f, static_cast<float>(q.width), 0.0f, static_cast<float>(q.height));
-    cv::Mat bgr;
-    cv::Mat tex = q.texture;
-    if (tex.type() == CV_8UC1)
-      cv::cvtColor(tex, bgr, cv::COLOR_GRAY2BGR);
-    else
-      bgr = tex;
-    // CTexturedPlane puts image row 0 at local y = 0; our contract is row 0 at the top.
-    cv::flip(bgr, bgr, 0);
-    plane->assignImage(mrpt::img::CImage(bgr, mrpt::img::DEEP_COPY));
-    plane->enableTextureLinearInterpolation(true);
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear().col(0) = q.u.normalized();
-    T.linear().col(1) = q.v.normalized();
-    T.linear().col(2) = q.u.cross(q.v).normalized();
-    T.translation() = q.origin;
-    plane->setPose(toMrpt(T));
-    impl_->scene.insert(plane);
+  // Textured quads: packed into atlas pages (one texture and one draw call per page) instead of one
+  // CTexturedPlane each: MRPT reserves one of the GL implementation's texture units per texture
+  // for its lifetime (192 under Mesa's software renderer), and a large site has more quads.
+  {
+    std::vector<const TexturedQuad*> quads;
+    for (const TexturedQuad& q : scene.quads)
+      if (!q.texture.empty() && q.width > 0 && q.height > 0) quads.push_back(&q);
+    const std::vector<AtlasPage> atlas = packAtlas(quads);
+    impl_->textures = static_cast<int>(atlas.size());
+    for (const AtlasPage& page : atlas) {
+      auto tris = mrpt::opengl::CSetOfTexturedTriangles::Create();
+      tris->enableLight(false);  // lighting is baked into the textures
+      tris->enableTextureLinearInterpolation(true);
+      const double W = page.image.cols, H = page.image.rows;
+      for (const AtlasPage::Tile& t : page.tiles) {
+        const TexturedQuad& q = *t.quad;
+        const Eigen::Vector3d u = q.u.normalized(), v = q.v.normalized();
+        // Corner (a, b) of the quad and its texture coordinate: texture row 0 is b = height.
+        auto vertex = [&](double fa, double fb) {
+          const Eigen::Vector3d p = q.origin + fa * q.width * u + fb * q.height * v;
+          mrpt::opengl::CSetOfTexturedTriangles::TVertex vx;
+          vx.xyzrgba.pt = mrpt::math::TPoint3Df(
+              static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+          vx.xyzrgba.r = vx.xyzrgba.g = vx.xyzrgba.b = vx.xyzrgba.a = 255;
+          vx.uv = mrpt::math::TPoint2Df(static_cast<float>((t.x + fa * t.w) / W),
+                                        static_cast<float>((t.y + (1.0 - fb) * t.h) / H));
+          return vx;
+        };
+        const auto v00 = vertex(0, 0), v10 = vertex(1, 0), v11 = vertex(1, 1), v01 = vertex(0, 1);
+        mrpt::opengl::TTriangle a, b;
+        a.vertices[0] = v00;
+        a.vertices[1] = v10;
+        a.vertices[2] = v11;
+        b.vertices[0] = v00;
+        b.vertices[1] = v11;
+        b.vertices[2] = v01;
+        tris->insertTriangle(a);
+        tris->insertTriangle(b);
+      }
+      cv::Mat bgr;
+      cv::cvtColor(page.image, bgr, cv::COLOR_GRAY2BGR);
+      tris->assignImage(mrpt::img::CImage(bgr, mrpt::img::DEEP_COPY));
+      impl_->scene.insert(tris);
+    }
   }
   // All boxes in one triangle set: one draw call instead of one per box. Their shading by the
   // directional light above is computed here per face (Lambert, the same formula as MRPT's
@@ -206,6 +295,7 @@ Renderer::~Renderer() = default;
 
 int Renderer::width() const { return impl_->opt.width; }
 int Renderer::height() const { return impl_->opt.height; }
+int Renderer::textureCount() const { return impl_->textures; }
 
 void Renderer::setDynamicParts(const std::vector<Part>& parts) {
   Impl& I = *impl_;

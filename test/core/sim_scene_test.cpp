@@ -1,14 +1,16 @@
 // Renderer fixes (issue 14): the ceiling lights' downward lobe shows in the pixels, depth order of
 // faces a few centimetres apart (a box behind a wall face, a door casing proud of it), and large
-// sites stay within the software renderer's texture units.
+// sites stay within the software renderer's texture units (an atlas).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "edgeloc/core/camera.h"
 #include "edgeloc/core/geometry.h"
+#include "edgeloc/core/world.h"
 #include "edgeloc/sim/renderer.h"
 #include "edgeloc/sim/scene.h"
+#include "edgeloc/sim/world_scene.h"
 
 using namespace edgeloc;
 using namespace edgeloc::sim;
@@ -199,4 +201,72 @@ TEST(SimScene, DoorCasingTwoCentimetresProudShowsHeadOn) {
   const Eigen::Vector2d c6 = project(cam, T6, Eigen::Vector3d(3.98, 0.0, 1.25));
   EXPECT_LT(img6.at<uint8_t>(row, static_cast<int>(std::round(c6.x()))), 80);
   EXPECT_NEAR(depth.at<float>(row, static_cast<int>(std::round(c6.x()))), 5.98, 0.005);
+}
+
+TEST(SimScene, LargeSiteStaysWithinTheTextureUnits) {
+  // A 28 m x 18 m hall with three partitions, lights and a tiled floor: over 192 textured quads
+  // (floor and ceiling pieces of 3 m, wall faces), more than Mesa's software renderer has texture
+  // units. Before the atlas each quad was a texture and MRPT warned once per extra texture.
+  const std::string yaml =
+      "name: big\n"
+      "ceiling: {height: 3.0, surface: [0.85, 0.85, 0.85]}\n"
+      "floor: {tile_size: 0.5, origin: [0.0, 0.0], a: tiles, b: [0.3, 0.3, 0.3]}\n"
+      "baseboard: {height: 0.1, depth: 0.015, surface: dark_wood}\n"
+      "walls:\n"
+      "  - {from: [0, 0], to: [28, 0], thickness: 0.2, visible: left, surface: plaster}\n"
+      "  - {from: [28, 0], to: [28, 18], thickness: 0.2, visible: left, surface: plaster}\n"
+      "  - {from: [28, 18], to: [0, 18], thickness: 0.2, visible: left, surface: brick}\n"
+      "  - {from: [0, 18], to: [0, 0], thickness: 0.2, visible: left, surface: plaster}\n"
+      "  - {from: [9, 2], to: [9, 16], thickness: 0.15, surface: concrete}\n"
+      "  - {from: [19, 2], to: [19, 16], thickness: 0.15, surface: concrete}\n"
+      "  - {from: [2, 5], to: [8, 5], thickness: 0.15, surface: wood}\n"
+      "lights:\n"
+      "  - {from: [2, 9], to: [26, 9], width: 0.15, intensity: 0.8}\n";
+  const World w = parseWorldYaml(yaml, "big.yaml");
+  const Scene s = buildWorldScene(w);
+  ASSERT_GT(s.quads.size(), 192u);
+  const CameraInfo cam = testCamera(320, 240, 210.0);
+  testing::internal::CaptureStderr();
+  std::vector<cv::Mat> imgs;
+  {
+    Renderer r(s, cam, optionsFor(cam));
+    EXPECT_LE(r.textureCount(), 8);
+    RecordProperty("quads", static_cast<int>(s.quads.size()));
+    RecordProperty("textures", r.textureCount());
+    for (double x : {2.0, 14.0, 25.0}) imgs.push_back(r.render(opticalPose(x, 9.5, 1.25, 0.3)));
+  }
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err.find("maximum number of allowed"), std::string::npos) << err.substr(0, 400);
+  for (const cv::Mat& img : imgs) EXPECT_GT(cv::mean(img)[0], 20.0);  // walls and floor drawn
+}
+
+TEST(SimScene, AtlasGivesEachQuadItsOwnTexture) {
+  // 300 small quads side by side on a wall, each a uniform grey of its own: each pixel shows its
+  // quad's grey (no tile mixed up or bleeding into a neighbour at the centre).
+  Scene s;
+  std::vector<int> grey;
+  const int nx = 30, ny = 10;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double y0 = 1.5 - 0.1 * i, z0 = 0.5 + 0.1 * j;
+      TexturedQuad q =
+          wallQuad(Eigen::Vector2d(4.0, y0 - 0.1), Eigen::Vector2d(4.0, y0), z0, z0 + 0.1);
+      const int g = 20 + (i * 7 + j * 13) % 220;
+      q.texture = cv::Mat(6 + (i % 3), 6 + (j % 4), CV_8U, cv::Scalar(g));
+      grey.push_back(g);
+      s.quads.push_back(q);
+    }
+  const CameraInfo cam = testCamera(640, 480, 420.0);
+  Renderer r(s, cam, optionsFor(cam));
+  EXPECT_EQ(r.textureCount(), 1);
+  const Eigen::Isometry3d T = opticalPose(0.0, 0.0, 1.0, 0.0);
+  const cv::Mat img = r.render(T);
+  int bad = 0;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double y = 1.5 - 0.1 * i - 0.05, z = 0.5 + 0.1 * j + 0.05;
+      const Eigen::Vector2d px = project(cam, T, Eigen::Vector3d(4.0, y, z));
+      if (std::abs(patchMean(img, px, 2) - grey[static_cast<size_t>(j * nx + i)]) > 1.0) ++bad;
+    }
+  EXPECT_EQ(bad, 0);
 }

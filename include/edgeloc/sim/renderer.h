@@ -57,6 +57,10 @@ class Renderer {
   cv::Mat render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth = nullptr);
   int width() const;
   int height() const;
+  /// Texture objects of the static scene: the quads' textures are packed into atlas pages of at
+  /// most 2048 x 2048 texels, each one texture (one of the GL implementation's texture units, 192
+  /// under Mesa's software renderer) and one draw call.
+  int textureCount() const;
 
  private:
   struct Impl;
