@@ -4,12 +4,10 @@
 #include <mrpt/img/TCamera.h>
 #include <mrpt/math/CMatrixDynamic.h>
 #include <mrpt/opengl/CBox.h>
-#include <mrpt/opengl/CCylinder.h>
 #include <mrpt/opengl/CFBORender.h>
 #include <mrpt/opengl/COpenGLScene.h>
 #include <mrpt/opengl/CSetOfTexturedTriangles.h>
 #include <mrpt/opengl/CSetOfTriangles.h>
-#include <mrpt/opengl/CSphere.h>
 #include <mrpt/poses/CPose3D.h>
 
 #include <algorithm>
@@ -17,6 +15,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
+
+#include "edgeloc/core/geometry.h"
 
 namespace edgeloc {
 namespace sim {
@@ -30,20 +30,87 @@ mrpt::poses::CPose3D toMrpt(const Eigen::Isometry3d& T) {
   return mrpt::poses::CPose3D(M);
 }
 
-mrpt::opengl::CRenderizable::Ptr makePart(const Part& p) {
-  mrpt::opengl::CRenderizable::Ptr obj;
-  if (p.kind == Part::Kind::Sphere) {
-    obj = mrpt::opengl::CSphere::Create(static_cast<float>(p.r0), 16, 12);
-  } else {
-    auto c = mrpt::opengl::CCylinder::Create(static_cast<float>(p.r0), static_cast<float>(p.r1),
-                                             static_cast<float>(p.length), 16);
-    c->setHasBases(true, true);
-    obj = c;
+/// MRPT's directional light, applied on the CPU (see the boxes in the constructor).
+struct Shading {
+  Eigen::Vector3d to_light = Eigen::Vector3d::UnitZ();
+  double ambient = 0.45, diffuse = 0.6;
+  uint8_t grey(double albedo, const Eigen::Vector3d& n) const {
+    const double v =
+        std::max(0.0, std::min(1.0, albedo)) * (ambient + diffuse * std::max(0.0, n.dot(to_light)));
+    return static_cast<uint8_t>(std::round(255.0 * std::min(1.0, v)));
   }
-  const float g = static_cast<float>(p.gray);
-  obj->setColor(g, g, g, 1.0f);
-  obj->setPose(toMrpt(p.pose));
-  return obj;
+};
+
+/// A part's surface in the map frame as triangles, shaded per vertex by the light on the vertex
+/// normal: a cylinder of 16 slices with both bases, a sphere of 16 slices x 12 stacks (the
+/// tessellation of the MRPT primitives used before).
+void appendPart(const Part& p, const Shading& sh, std::vector<mrpt::opengl::TTriangle>& out) {
+  using V = mrpt::opengl::TTriangle::Vertex;
+  const Eigen::Matrix3d R = p.pose.linear();
+  auto vtx = [&](const Eigen::Vector3d& local, const Eigen::Vector3d& n_local) {
+    V v;
+    const Eigen::Vector3d w = p.pose * local, n = (R * n_local).normalized();
+    v.xyzrgba.pt = mrpt::math::TPoint3Df(static_cast<float>(w.x()), static_cast<float>(w.y()),
+                                         static_cast<float>(w.z()));
+    const uint8_t g = sh.grey(p.gray, n);
+    v.xyzrgba.r = v.xyzrgba.g = v.xyzrgba.b = g;
+    v.xyzrgba.a = 255;
+    v.normal = mrpt::math::TVector3Df(static_cast<float>(n.x()), static_cast<float>(n.y()),
+                                      static_cast<float>(n.z()));
+    return v;
+  };
+  auto tri = [&](const V& a, const V& b, const V& c) {
+    mrpt::opengl::TTriangle t;
+    t.vertices[0] = a;
+    t.vertices[1] = b;
+    t.vertices[2] = c;
+    out.push_back(t);
+  };
+  constexpr int kSlices = 16;
+  if (p.kind == Part::Kind::Sphere) {
+    constexpr int kStacks = 12;
+    auto dir = [](double th, double ph) {
+      return Eigen::Vector3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph),
+                             std::cos(th));
+    };
+    for (int i = 0; i < kStacks; ++i)
+      for (int j = 0; j < kSlices; ++j) {
+        const double th0 = kPi * i / kStacks, th1 = kPi * (i + 1) / kStacks;
+        const double ph0 = 2 * kPi * j / kSlices, ph1 = 2 * kPi * (j + 1) / kSlices;
+        const Eigen::Vector3d a = dir(th0, ph0), b = dir(th1, ph0), c = dir(th1, ph1),
+                              d = dir(th0, ph1);
+        const V va = vtx(p.r0 * a, a), vb = vtx(p.r0 * b, b), vc = vtx(p.r0 * c, c),
+                vd = vtx(p.r0 * d, d);
+        if (i + 1 < kStacks) tri(va, vb, vc);
+        if (i > 0) tri(va, vc, vd);
+      }
+    return;
+  }
+  const double L = p.length, slope = L != 0.0 ? (p.r0 - p.r1) / L : 0.0;
+  const Eigen::Vector3d down(0, 0, -1), up(0, 0, 1);
+  const V bottom = vtx(Eigen::Vector3d::Zero(), down), top = vtx(Eigen::Vector3d(0, 0, L), up);
+  for (int j = 0; j < kSlices; ++j) {
+    const double ph0 = 2 * kPi * j / kSlices, ph1 = 2 * kPi * (j + 1) / kSlices;
+    const Eigen::Vector3d e0(std::cos(ph0), std::sin(ph0), 0), e1(std::cos(ph1), std::sin(ph1), 0);
+    const Eigen::Vector3d n0 = e0 + slope * up, n1 = e1 + slope * up;  // normals of the cone
+    const V a = vtx(p.r0 * e0, n0), b = vtx(p.r0 * e1, n1), c = vtx(p.r1 * e1 + L * up, n1),
+            d = vtx(p.r1 * e0 + L * up, n0);
+    tri(a, b, c);
+    tri(a, c, d);
+    tri(bottom, vtx(p.r0 * e1, down), vtx(p.r0 * e0, down));
+    tri(top, vtx(p.r1 * e0 + L * up, up), vtx(p.r1 * e1 + L * up, up));
+  }
+}
+
+/// Replaces the triangles of `set` by the parts' (hidden when there are none).
+void setParts(mrpt::opengl::CSetOfTriangles& set, const std::vector<Part>& parts,
+              const Shading& sh) {
+  std::vector<mrpt::opengl::TTriangle> tris;
+  tris.reserve(parts.size() * 400);
+  for (const Part& p : parts) appendPart(p, sh, tris);
+  set.clearTriangles();
+  set.insertTriangles(tris.begin(), tris.end());
+  set.setVisibility(!tris.empty());
 }
 
 /// One page of the texture atlas: the textures of several quads side by side, each with a
@@ -164,8 +231,8 @@ struct Renderer::Impl {
   mrpt::opengl::COpenGLScene scene;
   std::unique_ptr<mrpt::opengl::CFBORender> fbo;
   mrpt::opengl::CCamera camera;
-  std::vector<mrpt::opengl::CRenderizable::Ptr> dynamic;
-  std::vector<Part> dynamic_spec;
+  Shading shading;
+  mrpt::opengl::CSetOfTriangles::Ptr dynamic;  ///< the people, replaced every frame
   mrpt::img::CImage rgb;
   mrpt::math::CMatrixFloat depth;
   cv::Mat gray_hi;   ///< grey render at the supersampled size
@@ -189,6 +256,10 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   lp.ambient = mrpt::img::TColorf(0.45f, 0.45f, 0.45f, 1.0f);
   lp.diffuse = mrpt::img::TColorf(0.6f, 0.6f, 0.6f, 1.0f);
   lp.specular = mrpt::img::TColorf(0.0f, 0.0f, 0.0f, 1.0f);
+  impl_->shading.to_light =
+      -Eigen::Vector3d(lp.direction.x, lp.direction.y, lp.direction.z).normalized();
+  impl_->shading.ambient = lp.ambient.R;
+  impl_->shading.diffuse = lp.diffuse.R;
 
   // Textured quads: packed into atlas pages (one texture and one draw call per page) instead of one
   // CTexturedPlane each: MRPT reserves one of the GL implementation's texture units per texture
@@ -246,8 +317,7 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   if (!scene.boxes.empty()) {
     auto tris = mrpt::opengl::CSetOfTriangles::Create();
     tris->enableLight(false);
-    const Eigen::Vector3d to_light =
-        -Eigen::Vector3d(lp.direction.x, lp.direction.y, lp.direction.z).normalized();
+    const Shading& sh = impl_->shading;
     tris->reserve(scene.boxes.size() * 12);
     static const int kFaces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
                                      {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
@@ -263,8 +333,7 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
         // Outward normal of this face: from the box centre towards the face centre.
         const Eigen::Vector3d fn =
             ((c[f[0]] + c[f[1]] + c[f[2]] + c[f[3]]) / 4.0 - centre).normalized();
-        const double shade = lp.ambient.R + lp.diffuse.R * std::max(0.0, fn.dot(to_light));
-        const uint8_t g = static_cast<uint8_t>(std::round(255.0 * std::min(1.0, albedo * shade)));
+        const uint8_t g = sh.grey(albedo, fn);
         for (int k = 0; k < 2; ++k) {
           Eigen::Vector3d p0 = c[f[0]], p1 = c[f[k + 1]], p2 = c[f[k + 2]];
           const Eigen::Vector3d n = (p1 - p0).cross(p2 - p0);
@@ -279,7 +348,18 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
     }
     impl_->scene.insert(tris);
   }
-  for (const Part& p : scene.parts) impl_->scene.insert(makePart(p));
+  // Static and dynamic parts (round pillars, people): CPU-shaded unlit triangles too, for their
+  // depth (MRPT's CSphere and CCylinder use the lit shader).
+  if (!scene.parts.empty()) {
+    auto parts = mrpt::opengl::CSetOfTriangles::Create();
+    parts->enableLight(false);
+    setParts(*parts, scene.parts, impl_->shading);
+    impl_->scene.insert(parts);
+  }
+  impl_->dynamic = mrpt::opengl::CSetOfTriangles::Create();
+  impl_->dynamic->enableLight(false);
+  impl_->dynamic->setVisibility(false);
+  impl_->scene.insert(impl_->dynamic);
 
   mrpt::img::TCamera tc;
   tc.ncols = static_cast<uint32_t>(rw);
@@ -298,34 +378,7 @@ int Renderer::height() const { return impl_->opt.height; }
 int Renderer::textureCount() const { return impl_->textures; }
 
 void Renderer::setDynamicParts(const std::vector<Part>& parts) {
-  Impl& I = *impl_;
-  while (I.dynamic.size() > parts.size()) {
-    I.scene.removeObject(I.dynamic.back());
-    I.dynamic.pop_back();
-    I.dynamic_spec.pop_back();
-  }
-  for (size_t i = 0; i < parts.size(); ++i) {
-    const Part& p = parts[i];
-    const bool same_shape = i < I.dynamic.size() && I.dynamic_spec[i].kind == p.kind &&
-                            I.dynamic_spec[i].r0 == p.r0 && I.dynamic_spec[i].r1 == p.r1 &&
-                            I.dynamic_spec[i].length == p.length &&
-                            I.dynamic_spec[i].gray == p.gray;
-    if (same_shape) {
-      I.dynamic[i]->setPose(toMrpt(p.pose));
-      I.dynamic_spec[i] = p;
-      continue;
-    }
-    auto obj = makePart(p);
-    if (i < I.dynamic.size()) {
-      I.scene.removeObject(I.dynamic[i]);
-      I.dynamic[i] = obj;
-      I.dynamic_spec[i] = p;
-    } else {
-      I.dynamic.push_back(obj);
-      I.dynamic_spec.push_back(p);
-    }
-    I.scene.insert(obj);
-  }
+  setParts(*impl_->dynamic, parts, impl_->shading);
 }
 
 cv::Mat Renderer::render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth) {

@@ -270,3 +270,44 @@ TEST(SimScene, AtlasGivesEachQuadItsOwnTexture) {
     }
   EXPECT_EQ(bad, 0);
 }
+
+TEST(SimScene, PeoplePartsKeepTheirDepthOrder) {
+  // Seen from 5 m: a leg-sized cylinder mostly inside the wall, its front 3 cm proud of the face,
+  // and a sphere 2 cm behind the face. The first shows as a sliver with its depth, the second
+  // stays hidden (drawn by MRPT's lit shader their depth was 10 cm off at 5 m).
+  const CameraInfo cam = testCamera(640, 480, 420.0);
+  Renderer r(wallAndBox(false, 0.0, Eigen::Vector3d::Ones(), 0.0, 1.0, 1.0), cam, optionsFor(cam));
+  const Eigen::Isometry3d T = opticalPose(-1.0, 0.0, 1.25, 0.0);
+  const cv::Mat wall_only = r.render(T);
+  Part leg;
+  leg.kind = Part::Kind::Cylinder;
+  leg.r0 = leg.r1 = 0.08;
+  leg.length = 1.7;
+  leg.gray = 0.1;
+  leg.pose = Eigen::Translation3d(4.0 - 0.03 + 0.08, 0.0, 0.0) * Eigen::Isometry3d::Identity();
+  Part head;
+  head.kind = Part::Kind::Sphere;
+  head.r0 = 0.11;
+  head.gray = 1.0;
+  head.pose = Eigen::Translation3d(4.0 + 0.02 + 0.11, 1.0, 1.25) * Eigen::Isometry3d::Identity();
+  r.setDynamicParts({leg, head});
+  cv::Mat depth;
+  const cv::Mat img = r.render(T, &depth);
+  const Eigen::Vector2d c = project(cam, T, Eigen::Vector3d(3.97, 0.0, 1.25));
+  const int u = static_cast<int>(std::round(c.x())), v = static_cast<int>(std::round(c.y()));
+  EXPECT_LT(img.at<uint8_t>(v, u), 60);
+  EXPECT_NEAR(depth.at<float>(v, u), 4.97, 0.005);
+  // The sliver is where the cylinder is in front of the face: +-6.2 cm, 5.3 px at 4.99 m.
+  int dark = 0;
+  for (int col = u - 20; col <= u + 20; ++col) dark += img.at<uint8_t>(v, col) < 60 ? 1 : 0;
+  EXPECT_NEAR(dark, 2 * 420.0 * 0.0624 / 4.99, 2.0);
+  // The sphere behind the face: the image is the wall's wherever the leg is not.
+  const Eigen::Vector2d h = project(cam, T, Eigen::Vector3d(4.0, 1.0, 1.25));
+  const cv::Rect around(static_cast<int>(h.x()) - 20, static_cast<int>(h.y()) - 20, 41, 41);
+  double maxdiff = 0.0;
+  cv::minMaxLoc(cv::abs(img(around) - wall_only(around)) + cv::abs(wall_only(around) - img(around)),
+                nullptr, &maxdiff);
+  EXPECT_EQ(maxdiff, 0.0);
+  r.setDynamicParts({});
+  EXPECT_EQ(cv::norm(r.render(T), wall_only, cv::NORM_INF), 0.0);
+}
