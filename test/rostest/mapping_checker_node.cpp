@@ -19,6 +19,8 @@
 #include <string>
 
 #include "edgeloc/core/map_source.h"
+#include "edgeloc/core/perception_eval.h"
+#include "edgeloc/core/world.h"
 #include "wait_for.h"
 
 namespace {
@@ -44,6 +46,10 @@ TEST(Mapping, SaveMapWritesTheLearnedEdgesWithTheWalls) {
   pnh.getParam("max_edge_error", max_edge_error);
   ASSERT_TRUE(pnh.getParam("map_out", map_out));
   ASSERT_TRUE(pnh.getParam("walls_file", walls_file));
+  // With the world: a corner of its unmapped furniture (a chair's post) is a real vertical edge
+  // too, which the mapping learns like the building's (docs/mapping.md, limits).
+  std::string world_file;
+  pnh.getParam("world_file", world_file);
   pnh.getParam("min_edges", min_edges);
   pnh.getParam("min_keyframes", min_keyframes);
   std::error_code ec;
@@ -118,6 +124,9 @@ TEST(Mapping, SaveMapWritesTheLearnedEdgesWithTheWalls) {
   ASSERT_NO_THROW(learned = edgeloc::loadMapSource(map_out)) << map_out;
   EXPECT_EQ(learned.walls.size(), plan.walls.size());
   EXPECT_GE(static_cast<int>(learned.edges.size()), min_edges);
+  std::vector<Eigen::Vector2d> unmapped;
+  if (!world_file.empty())
+    unmapped = edgeloc::perceptionTruthFromWorld(edgeloc::loadWorldYaml(world_file)).optional_edges;
   const Eigen::Vector4d b = plan.bounds();
   for (const auto& e : learned.edges) {
     EXPECT_EQ(e.source, "learned");
@@ -126,8 +135,11 @@ TEST(Mapping, SaveMapWritesTheLearnedEdgesWithTheWalls) {
         << "edge at " << e.p.transpose() << " outside the plan";
     double nearest = 1e9;
     for (const auto& t : plan.edges) nearest = std::min(nearest, (t.p - e.p).norm());
-    EXPECT_LT(nearest, max_edge_error) << "edge at " << e.p.transpose() << " is " << nearest
-                                       << " m from the nearest edge of " << walls_file;
+    for (const auto& o : unmapped) nearest = std::min(nearest, (o - e.p).norm());
+    EXPECT_LT(nearest, max_edge_error)
+        << "edge at " << e.p.transpose() << " is " << nearest << " m from the nearest edge of "
+        << walls_file
+        << (world_file.empty() ? "" : " and of the unmapped furniture of " + world_file);
   }
   EXPECT_NE(save.response.message.find(std::to_string(learned.edges.size()) + " edges"),
             std::string::npos)
