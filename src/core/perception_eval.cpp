@@ -81,6 +81,60 @@ std::vector<double> visibleEdgeRanges(const PerceptionTruth& truth, const Percep
   return out;
 }
 
+void EdgeContrastOptions::validate() const {
+  auto bad = [](const std::string& f, const std::string& why) {
+    throw std::invalid_argument("EdgeContrastOptions." + f + ": " + why);
+  };
+  if (!(offset_px > 0) || !std::isfinite(offset_px)) bad("offset_px", "must be > 0 [px]");
+  if (!std::isfinite(z_min)) bad("z_min", "must be finite [m]");
+  if (!(z_max > z_min) || !std::isfinite(z_max)) bad("z_max", "must be > z_min [m]");
+  if (!(z_step > 0) || !std::isfinite(z_step)) bad("z_step", "must be > 0 [m]");
+  if (!(window_m >= z_step) || !std::isfinite(window_m)) bad("window_m", "must be >= z_step [m]");
+}
+
+double trueEdgeImageContrast(const cv::Mat& img, const PerceptionView& view,
+                             const Eigen::Vector2d& edge, const EdgeContrastOptions& o) {
+  o.validate();
+  checkView(view);
+  if (img.type() != CV_8UC1 || img.empty())
+    throw std::invalid_argument("trueEdgeImageContrast: the image must be CV_8UC1 (mono8)");
+  const Eigen::Isometry3d cam_from_map =
+      (view.map_to_base.toIsometry() * view.base_to_left_optical).inverse();
+  const double fx = view.left.P(0, 0), fy = view.left.P(1, 1), cx = view.left.P(0, 2),
+               cy = view.left.P(1, 2);
+  auto grey = [&](double u, double v) {  // bilinear; the caller keeps (u, v) inside
+    const int u0 = int(std::floor(u)), v0 = int(std::floor(v));
+    const double a = u - u0, b = v - v0;
+    const int u1 = std::min(u0 + 1, img.cols - 1), v1 = std::min(v0 + 1, img.rows - 1);
+    return (1 - b) * ((1 - a) * img.at<uchar>(v0, u0) + a * img.at<uchar>(v0, u1)) +
+           b * ((1 - a) * img.at<uchar>(v1, u0) + a * img.at<uchar>(v1, u1));
+  };
+  // |step| at each height, NaN where the line is behind the camera or off the image.
+  const int n = int(std::floor((o.z_max - o.z_min) / o.z_step)) + 1;
+  std::vector<double> step(n, std::numeric_limits<double>::quiet_NaN());
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d q =
+        cam_from_map * Eigen::Vector3d(edge.x(), edge.y(), o.z_min + k * o.z_step);
+    if (q.z() <= 1e-6) continue;
+    const double u = cx + fx * q.x() / q.z(), v = cy + fy * q.y() / q.z();
+    if (u - o.offset_px < 0 || u + o.offset_px > img.cols - 1 || v < 0 || v > img.rows - 1)
+      continue;
+    step[k] = std::abs(grey(u + o.offset_px, v) - grey(u - o.offset_px, v));
+  }
+  const int w = std::max(1, int(std::lround(o.window_m / o.z_step)));
+  double best = -1.0;
+  std::vector<double> win;
+  for (int k0 = 0; k0 + w <= n; ++k0) {
+    win.clear();
+    for (int k = k0; k < k0 + w; ++k)
+      if (std::isfinite(step[k])) win.push_back(step[k]);
+    if (int(win.size()) < w) continue;  // the whole window must be in the image
+    std::nth_element(win.begin(), win.begin() + w / 2, win.end());
+    best = std::max(best, win[w / 2]);
+  }
+  return best;
+}
+
 PerceptionFrameResult evaluatePerceptionFrame(const PerceptionTruth& truth,
                                               const PerceptionView& view,
                                               const std::vector<Eigen::Vector2d>& points_base,

@@ -10,6 +10,7 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/String.h>
 
@@ -19,6 +20,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,7 @@
 #include "edgeloc/core/world.h"
 #include "edgeloc/ros/bag_reader.h"
 #include "edgeloc/ros/conversions.h"
+#include "edgeloc/ros/image_input.h"
 #include "edgeloc/ros/msg_conversions.h"
 #include "edgeloc/tools/cli.h"
 #include "edgeloc/tools/joint_track.h"
@@ -39,7 +42,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Args {
-  std::string bag, world, calib, csv;
+  std::string bag, world, calib, csv, images, image_topic = "/stereo/left/image_raw";
   std::string local_map_topic = "/edgeloc/local_map";
   bool json = false, unmapped_optional = true;
   PerceptionEvalOptions o;
@@ -56,6 +59,10 @@ const char* const kUsage =
     "  --min-range M --max-range M   recall band, horizontal range from the camera [1 4 m]\n"
     "  --no-unmapped     unmapped furniture corners do not count as correct points\n"
     "  --csv FILE        one row per matched point, false point and missed edge\n"
+    "  --images BAG      the simulated bag the result came from: measures each visible true\n"
+    "                    edge's contrast in the left image (trueEdgeImageContrast) for the CSV's\n"
+    "                    edge_contrast column and the recall by contrast\n"
+    "  --image-topic T   left images in --images [/stereo/left/image_raw]\n"
     "  --json            print the figures as one JSON object";
 
 // Declares the options into `p` and parses; false when --help was printed.
@@ -65,6 +72,8 @@ bool parse(edgeloc::cli::Parser& p, int argc, char** argv, Args* a) {
       .value("--calib", &a->calib)
       .value("--topic", &a->local_map_topic)
       .value("--csv", &a->csv)
+      .value("--images", &a->images)
+      .value("--image-topic", &a->image_topic)
       .number("--gate", &a->o.match_gate)
       .number("--min-range", &a->o.min_range)
       .number("--max-range", &a->o.max_range)
@@ -188,8 +197,15 @@ int main(int argc, char** argv) {
       csv.open(a.csv);
       if (!csv) throw std::runtime_error("cannot write " + a.csv);
       csv << "stamp,kind,x,y,range,error,edge,source,u,depth,height_span,length_px,contrast,"
-             "score\n";
+             "score,edge_contrast,near_edge,near_source,near_dist\n";
     }
+    struct Scored {
+      PerceptionView view;
+      PerceptionFrameResult result;
+      edgeloc::LocalEdgeMap::ConstPtr map;
+      std::map<int, double> edge_contrast;  ///< true edge index -> image contrast
+    };
+    std::vector<Scored> scored;
     PerceptionScore score(a.o);
     long skipped = 0;
     for (const auto& lm : maps) {
@@ -218,7 +234,65 @@ int main(int argc, char** argv) {
       }
       const PerceptionFrameResult f = evaluatePerceptionFrame(truth, v, pts, a.o);
       score.add(f);
-      if (csv.is_open()) {
+      scored.push_back({v, f, lm, {}});
+    }
+    // The true edges' image contrast, from the left image at each scored stamp.
+    long contrast_frames = 0;
+    if (!a.images.empty()) {
+      EdgeContrastOptions co;
+      co.offset_px = 2.0;
+      co.z_max = world.ceiling.height;
+      std::map<long long, size_t> by_stamp;  // stamp [us] -> index into scored
+      for (size_t i = 0; i < scored.size(); ++i)
+        by_stamp[std::llround(scored[i].view.stamp * 1e6)] = i;
+      BagReader ib(a.images);
+      std::string img_error;
+      ib.forEach({a.image_topic}, [&](const rosbag::MessageInstance& m) {
+        auto img = ib.as<sensor_msgs::Image>(m);
+        if (!img) return;
+        auto it = by_stamp.find(std::llround(img->header.stamp.toSec() * 1e6));
+        if (it == by_stamp.end()) return;
+        cv::Mat mono;
+        if (!ros_conv::toMono8(img, &mono, &img_error)) return;
+        Scored& s = scored[it->second];
+        for (int e : s.result.visible_edge_indices)
+          s.edge_contrast[e] = trueEdgeImageContrast(mono, s.view, truth.map.edges[e].p, co);
+        for (const auto& mt : s.result.matches)
+          if (mt.edge >= 0 && !s.edge_contrast.count(mt.edge))
+            s.edge_contrast[mt.edge] =
+                trueEdgeImageContrast(mono, s.view, truth.map.edges[mt.edge].p, co);
+        ++contrast_frames;
+      });
+      if (contrast_frames == 0)
+        throw std::runtime_error(a.images + " has no image on " + a.image_topic +
+                                 " at the local maps' stamps" +
+                                 (img_error.empty() ? "" : " (" + img_error + ")"));
+    }
+    // Recall by the visible edge's image contrast: < 8, 8-16, >= 16 grey levels (after the 1 px
+    // smoothing a step c gives a Sobel magnitude of about 3.2 c: Canny's 25 / 50 are about 8 / 16).
+    const double kContrastBins[] = {8.0, 16.0};
+    long c_vis[3] = {0, 0, 0}, c_hit[3] = {0, 0, 0};
+    for (const Scored& s : scored) {
+      if (s.edge_contrast.empty()) continue;
+      std::vector<char> hit(truth.map.edges.size(), 0);
+      for (const auto& mt : s.result.matches)
+        if (mt.edge >= 0) hit[mt.edge] = 1;
+      for (int e : s.result.visible_edge_indices) {
+        const auto it = s.edge_contrast.find(e);
+        if (it == s.edge_contrast.end() || it->second < 0) continue;
+        const int b = it->second < kContrastBins[0] ? 0 : it->second < kContrastBins[1] ? 1 : 2;
+        ++c_vis[b];
+        c_hit[b] += hit[e];
+      }
+    }
+    auto cRecall = [&](int b) { return c_vis[b] ? double(c_hit[b]) / c_vis[b] : NAN; };
+    for (const Scored& sc : scored) {
+      if (!csv.is_open()) break;
+      const double t = sc.view.stamp;
+      const PerceptionView& v = sc.view;
+      const PerceptionFrameResult& f = sc.result;
+      const auto& lm = sc.map;
+      {
         const Eigen::Isometry3d map_to_cam = v.map_to_base.toIsometry() * v.base_to_left_optical;
         const Eigen::Isometry3d cam_from_map = map_to_cam.inverse();
         auto row = [&](const char* kind, const Eigen::Vector2d& q, double range, double err,
@@ -231,7 +305,25 @@ int main(int argc, char** argv) {
               << jnum(left.P(0, 2) + left.P(0, 0) * c.x() / c.z(), 1) << ',' << jnum(c.z(), 3)
               << ',' << (p ? jnum(p->height_span, 3) : "") << ','
               << (p ? jnum(p->length_px, 1) : "") << ',' << (p ? jnum(p->contrast, 1) : "") << ','
-              << (p ? jnum(p->score, 2) : "") << '\n';
+              << (p ? jnum(p->score, 2) : "") << ',';
+          const auto ec = edge >= 0 ? sc.edge_contrast.find(edge) : sc.edge_contrast.end();
+          if (ec != sc.edge_contrast.end() && ec->second >= 0) csv << jnum(ec->second, 2);
+          // A false point's nearest true edge (any, visible or not): what it may be a bad copy of.
+          if (std::string(kind) == "false") {
+            int best = -1;
+            double bd = 1e9;
+            for (size_t i = 0; i < truth.map.edges.size(); ++i) {
+              const double d = (truth.map.edges[i].p - q).norm();
+              if (d < bd) bd = d, best = int(i);
+            }
+            if (best >= 0)
+              csv << ',' << best << ',' << truth.map.edges[best].source << ',' << jnum(bd);
+            else
+              csv << ",,,";
+          } else {
+            csv << ",,,";
+          }
+          csv << '\n';
         };
         const Eigen::Vector2d cam =
             (v.map_to_base.toIsometry() * v.base_to_left_optical).translation().head<2>();
@@ -269,7 +361,9 @@ int main(int argc, char** argv) {
           "\"median_error_m\": %s, \"median_error_2m_m\": %s, "
           "\"matches_2m\": %ld, \"median_range_error_2m_m\": %s, \"gate_m\": %s, \"min_range_m\": "
           "%s, \"max_range_m\": %s, "
-          "\"unmapped_optional\": %s, \"invalid_maps\": %ld",
+          "\"unmapped_optional\": %s, \"invalid_maps\": %ld, \"contrast_frames\": %ld, "
+          "\"visible_weak_lt8\": %ld, \"recall_weak_lt8\": %s, \"visible_mid_8_16\": %ld, "
+          "\"recall_mid_8_16\": %s, \"visible_strong_ge16\": %ld, \"recall_strong_ge16\": %s",
           jsonString(a.bag).c_str(), jsonString(world.name).c_str(), score.frames(), skipped,
           score.points(), score.matchedPoints(), score.visibleEdges(), score.matchedVisible(),
           jnum(score.precision()).c_str(), jnum(score.recall()).c_str(), jnum(r12).c_str(),
@@ -277,7 +371,9 @@ int main(int argc, char** argv) {
           score.isolatedVisibleEdges(), jnum(med, 5).c_str(), jnum(med_band, 5).c_str(), n_band,
           jnum(bias_band, 5).c_str(), jnum(a.o.match_gate, 3).c_str(),
           jnum(a.o.min_range, 2).c_str(), jnum(a.o.max_range, 2).c_str(),
-          a.unmapped_optional ? "true" : "false", bad_points);
+          a.unmapped_optional ? "true" : "false", bad_points, contrast_frames, c_vis[0],
+          jnum(cRecall(0)).c_str(), c_vis[1], jnum(cRecall(1)).c_str(), c_vis[2],
+          jnum(cRecall(2)).c_str());
       std::string j = buf;
       if (!invalid.empty()) j += ", \"error\": " + jsonString("eval_perception: " + invalid);
       jout.print(j + "}");
@@ -303,6 +399,12 @@ int main(int argc, char** argv) {
           "  median error %.2f cm overall, %.2f cm at %.2f-%.2f m (%ld matches; signed range "
           "error there %+.2f cm)\n",
           100 * med, 100 * med_band, a.o.band_min, a.o.band_max, n_band, 100 * bias_band);
+      if (contrast_frames)
+        std::printf(
+            "  recall by image contrast (%ld frames): < 8 grey levels %.1f %% of %ld, 8-16 %.1f %% "
+            "of %ld, >= 16 %.1f %% of %ld\n",
+            contrast_frames, 100 * cRecall(0), c_vis[0], 100 * cRecall(1), c_vis[1],
+            100 * cRecall(2), c_vis[2]);
     }
     return invalid.empty() ? 0 : 1;
   } catch (const std::exception& e) {

@@ -405,3 +405,56 @@ TEST(PerceptionEval, WallSegmentsAreScoredAlongTheFaceNormal) {
     EXPECT_NE(std::string(e.what()).find("WallEvalOptions.search_gate"), std::string::npos);
   }
 }
+
+// trueEdgeImageContrast: a grey step drawn at the column where the true edge projects.
+namespace {
+
+// A 640x480 image of grey `lo` with `hi` right of column u_step on rows [v0, v1).
+cv::Mat stepImage(double u_step, int v0, int v1, int lo = 100, int hi = 140) {
+  cv::Mat img(480, 640, CV_8UC1, cv::Scalar(lo));
+  for (int v = v0; v < v1; ++v)
+    for (int u = 0; u < img.cols; ++u)
+      if (u > u_step) img.at<uchar>(v, u) = uchar(hi);
+  return img;
+}
+
+}  // namespace
+
+TEST(PerceptionEval, TrueEdgeContrastOfAStepAtTheProjectedColumn) {
+  const PerceptionView v = view();
+  // 2 m straight ahead of the left camera: column 319.5; at depth 2 m, height z is on row
+  // 239.5 + 210 (1.25 - z).
+  const Eigen::Vector2d e = kCam + Eigen::Vector2d(2.0, 0.0);
+  EXPECT_NEAR(trueEdgeImageContrast(stepImage(319.5, 0, 480), v, e), 40.0, 0.5);
+  // The step over 0.4 m of the line only (z 0.5-0.9): still the full contrast (best window).
+  EXPECT_NEAR(trueEdgeImageContrast(stepImage(319.5, 313, 397), v, e), 40.0, 0.5);
+  // Over 0.1 m only: shorter than the 0.3 m window, so the median sees no step.
+  EXPECT_NEAR(trueEdgeImageContrast(stepImage(319.5, 355, 376), v, e), 0.0, 0.5);
+  // A step 20 px away from the projected column is not this edge's contrast.
+  EXPECT_NEAR(trueEdgeImageContrast(stepImage(339.5, 0, 480), v, e), 0.0, 0.5);
+  // A uniform image: no contrast.
+  EXPECT_NEAR(trueEdgeImageContrast(stepImage(1e9, 0, 480), v, e), 0.0, 1e-9);
+  // Behind the camera or outside the image: -1.
+  EXPECT_EQ(trueEdgeImageContrast(stepImage(319.5, 0, 480), v, kCam - Eigen::Vector2d(2, 0)), -1.0);
+  EXPECT_EQ(trueEdgeImageContrast(stepImage(319.5, 0, 480), v, kCam + Eigen::Vector2d(0.1, 2)),
+            -1.0);
+}
+
+TEST(PerceptionEval, TrueEdgeContrastFollowsTheViewAndRefusesBadInput) {
+  // Turned by 0.2 rad: the edge 2 m ahead of the turned camera projects to the centre again.
+  const Pose2 pose(0.0, 0.0, 0.2);
+  const PerceptionView v = view(pose);
+  const Eigen::Isometry3d cam = pose.toIsometry() * v.base_to_left_optical;
+  const Eigen::Vector3d ahead = cam * Eigen::Vector3d(0, 0, 2.0);
+  const Eigen::Vector2d e = ahead.head<2>();
+  EXPECT_NEAR(trueEdgeImageContrast(stepImage(319.5, 0, 480, 60, 30), v, e), 30.0, 0.5);
+  EXPECT_THROW(trueEdgeImageContrast(cv::Mat(480, 640, CV_8UC3), v, e), std::invalid_argument);
+  EdgeContrastOptions o;
+  o.window_m = 0.0;
+  try {
+    trueEdgeImageContrast(stepImage(319.5, 0, 480), v, e, o);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& ex) {
+    EXPECT_NE(std::string(ex.what()).find("EdgeContrastOptions.window_m"), std::string::npos);
+  }
+}

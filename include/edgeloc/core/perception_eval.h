@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -152,6 +153,32 @@ class PerceptionScore {
   std::vector<std::pair<double, double>> range_errors_;  ///< (range, range_error) per match
   std::vector<std::pair<double, bool>> visible_ranges_;  ///< (range, matched) per visible edge
 };
+
+/// The image contrast of a true vertical edge (issue 15, item 4: is a missed edge a weak one?).
+/// The edge's vertical line from z_min to z_max (map frame, height above the floor) is projected
+/// into the left image in steps of z_step; at each projected point inside the image the grey
+/// levels at +-offset_px across the column (bilinear) give one |step|, as the edge detector's
+/// contrast samples do (EdgeOptions::contrast_offset_px). The edge's contrast is the largest
+/// median |step| over any run of window_m of the line (the stereo keeps edges of >= 0.3 m of
+/// height support), so a 0.6 m cabinet corner below a wall of the same shade counts by its lit
+/// part. Ground truth only: whatever is in front of the edge in the image (a person) is measured.
+struct EdgeContrastOptions {
+  double offset_px = 2.0;  ///< distance of the samples from the projected column [px], > 0
+  double z_min = 0.0;      ///< lowest point of the line [m]
+  double z_max = 2.5;      ///< highest (the ceiling, or the tallest edge) [m], > z_min
+  double z_step = 0.02;    ///< [m], > 0
+  double window_m = 0.3;   ///< [m], >= z_step
+  /// Throws std::invalid_argument naming the field ("EdgeContrastOptions.offset_px: ...").
+  void validate() const;
+};
+
+/// Contrast [grey levels] of the true edge at map point `edge` in the rectified left image
+/// `left_mono8` (CV_8UC1, the view's camera), or -1 when less than one window of the line is in
+/// front of the camera and inside the image (with offset_px of margin). Throws
+/// std::invalid_argument for bad options, a camera without P / width, or an image that is not
+/// CV_8UC1.
+double trueEdgeImageContrast(const cv::Mat& left_mono8, const PerceptionView& view,
+                             const Eigen::Vector2d& edge, const EdgeContrastOptions& options = {});
 
 // ---------------------------------------------------------------------------------------------
 // Wall segments (issue 17, part 1) against the true wall faces (PerceptionTruth::map.walls: every
