@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
       csv.open(a.csv);
       if (!csv) throw std::runtime_error("cannot write " + a.csv);
       csv << "stamp,kind,x,y,range,error,edge,source,u,depth,height_span,length_px,contrast,"
-             "score,edge_contrast,near_edge,near_source,near_dist\n";
+             "score,edge_contrast,near_edge,near_source,near_dist,cam_x,cam_y\n";
     }
     struct Scored {
       PerceptionView view;
@@ -323,7 +323,8 @@ int main(int argc, char** argv) {
           } else {
             csv << ",,,";
           }
-          csv << '\n';
+          csv << ',' << jnum(map_to_cam.translation().x()) << ','
+              << jnum(map_to_cam.translation().y()) << '\n';
         };
         const Eigen::Vector2d cam =
             (v.map_to_base.toIsometry() * v.base_to_left_optical).translation().head<2>();
