@@ -25,6 +25,9 @@ ambiguity_margin: 0.3        # cost gap to the second-best candidate; closer one
 merge_sigma: 3.0             # floor points of one pair within this many sigma of each other and
                              # disjoint in height are one edge (split by a door handle or a
                              # person's leg); 0 disables merging
+limb_max_width: 0.25         # two points of opposite contrast sign limb_min_width..limb_max_width
+limb_min_width: 0.06         # apart, both shorter than limb_max_height and side by side in
+limb_max_height: 0.9         # height, are a person's leg or arm and are dropped [m]; 0: off
 pixel_noise_px: 0.3          # std of an edge's column, gives each point's covariance [px]
 
 # Heading from the vanishing point.

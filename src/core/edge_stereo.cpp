@@ -158,6 +158,7 @@ EdgeStereoResult EdgeStereoProcessor::process(const cv::Mat& left, const cv::Mat
   r.floor_points = floorPoints(r.matches, r.left_vertical, T, options_.stereo);
   r.view = stereoViewCone(m, T, options_.stereo);
   mergeEdgePieces(&r.matches, &r.floor_points, options_.stereo);
+  dropLimbPairs(&r.matches, &r.floor_points, options_.stereo);
   const double t4 = cpu_ms();
   if (r.heading.supporting_lines > 0) {
     const WallImages images{left, right};  // for the band rule (wall_segments.h)

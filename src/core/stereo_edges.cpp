@@ -28,6 +28,13 @@ void StereoMatchOptions::validate() const {
   if (!(pixel_noise_px > 0)) bad("pixel_noise_px", "must be > 0 [px]");
   if (!(score_full_height > 0)) bad("score_full_height", "must be > 0 [m]");
   if (!(score_height_sigma > 0)) bad("score_height_sigma", "must be > 0 [m]");
+  if (!(limb_max_width >= 0) || !std::isfinite(limb_max_width))
+    bad("limb_max_width", "must be >= 0 [m] (0: off)");
+  if (!(limb_min_width >= 0) || !std::isfinite(limb_min_width) ||
+      (limb_max_width > 0 && !(limb_min_width < limb_max_width)))
+    bad("limb_min_width", "must be >= 0 and < limb_max_width [m]");
+  if (!(limb_max_height > 0) || !std::isfinite(limb_max_height))
+    bad("limb_max_height", "must be > 0 [m]");
 }
 
 namespace {
@@ -232,6 +239,43 @@ void mergeEdgePieces(std::vector<StereoMatch>* matches, std::vector<VerticalEdge
     }
   *matches = std::move(m2);
   *points = std::move(p2);
+}
+
+int dropLimbPairs(std::vector<StereoMatch>* matches, std::vector<VerticalEdgePoint>* points,
+                  const StereoMatchOptions& o) {
+  o.validate();
+  if (matches->size() != points->size())
+    throw std::invalid_argument("dropLimbPairs: matches and points must be parallel");
+  if (o.limb_max_width <= 0) return 0;
+  const size_t n = points->size();
+  std::vector<char> drop(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const VerticalEdgePoint& a = (*points)[i];
+    if (a.height_span >= o.limb_max_height || a.contrast_sign == 0) continue;
+    for (size_t j = i + 1; j < n; ++j) {
+      const VerticalEdgePoint& b = (*points)[j];
+      if (b.height_span >= o.limb_max_height || b.contrast_sign != -a.contrast_sign) continue;
+      const double d = (a.xy - b.xy).norm();
+      if (d < o.limb_min_width || d > o.limb_max_width) continue;
+      const double overlap = std::min(a.z_top, b.z_top) - std::max(a.z_bottom, b.z_bottom);
+      if (overlap < 0.5 * std::min(a.height_span, b.height_span)) continue;
+      drop[i] = drop[j] = 1;
+    }
+  }
+  std::vector<StereoMatch> m2;
+  std::vector<VerticalEdgePoint> p2;
+  int dropped = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (drop[i]) {
+      ++dropped;
+      continue;
+    }
+    m2.push_back((*matches)[i]);
+    p2.push_back((*points)[i]);
+  }
+  *matches = std::move(m2);
+  *points = std::move(p2);
+  return dropped;
 }
 
 }  // namespace edgeloc

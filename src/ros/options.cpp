@@ -25,6 +25,9 @@ EdgeStereoOptions loadEdgeStereoOptions(ParamReader& p, const EdgeStereoOptions&
   p.get("match_min_contrast", o.stereo.min_contrast);
   p.get("ambiguity_margin", o.stereo.ambiguity_margin);
   p.get("merge_sigma", o.stereo.merge_sigma);
+  p.get("limb_max_width", o.stereo.limb_max_width);
+  p.get("limb_min_width", o.stereo.limb_min_width);
+  p.get("limb_max_height", o.stereo.limb_max_height);
   p.get("pixel_noise_px", o.stereo.pixel_noise_px);
   p.get("vertical_tolerance", o.heading.vertical_tolerance);
   p.get("min_supporting_lines", o.heading.min_supporting_lines);

@@ -209,3 +209,55 @@ TEST(StereoEdges, PiecesOfOneEdgeAreMergedIntoOnePoint) {
     EXPECT_NE(std::string(e.what()).find("merge_sigma"), std::string::npos);
   }
 }
+
+TEST(StereoEdges, ThinShortBarsOfOppositeContrastAreDroppedAsLimbs) {
+  auto pt = [](double x, double y, double z0, double z1, int sign) {
+    VerticalEdgePoint p;
+    p.xy = Eigen::Vector2d(x, y);
+    p.z_bottom = z0;
+    p.z_top = z1;
+    p.height_span = z1 - z0;
+    p.contrast_sign = sign;
+    p.contrast = 30;
+    return p;
+  };
+  StereoMatchOptions o;  // the defaults: 0.06-0.25 m wide, under 0.9 m
+  auto run = [&](std::vector<VerticalEdgePoint> pts, int* dropped = nullptr) {
+    std::vector<StereoMatch> m(pts.size());
+    for (size_t i = 0; i < m.size(); ++i) m[i].left = int(i);  // tells the survivors apart
+    const int d = dropLimbPairs(&m, &pts, o);
+    EXPECT_EQ(m.size(), pts.size());
+    if (dropped) *dropped = d;
+    std::vector<int> kept;
+    for (const auto& x : m) kept.push_back(x.left);
+    return kept;
+  };
+  int dropped = 0;
+  // A leg: two silhouette edges 0.13 m apart, 0.1-0.7 m, opposite signs; a door frame 0.5 m
+  // away stays.
+  EXPECT_EQ(
+      run({pt(2.0, 0.0, 0.1, 0.7, 1), pt(2.0, 0.13, 0.05, 0.65, -1), pt(2.0, 0.6, 0.0, 2.0, 1)},
+          &dropped),
+      std::vector<int>({2}));
+  EXPECT_EQ(dropped, 2);
+  // Same sign (two edges of a staircase of shades), too tall (a trim), too wide (a cabinet),
+  // too near (the two sides of a board 4 cm proud), or one above the other: kept.
+  EXPECT_EQ(run({pt(2.0, 0.0, 0.1, 0.7, 1), pt(2.0, 0.13, 0.1, 0.7, 1)}).size(), 2u);
+  EXPECT_EQ(run({pt(2.0, 0.0, 0.0, 2.0, 1), pt(2.0, 0.13, 0.0, 2.0, -1)}).size(), 2u);
+  EXPECT_EQ(run({pt(2.0, 0.0, 0.1, 0.7, 1), pt(2.0, 0.41, 0.1, 0.7, -1)}).size(), 2u);
+  EXPECT_EQ(run({pt(2.0, 0.0, 0.9, 1.7, 1), pt(2.0, 0.04, 0.9, 1.7, -1)}).size(), 2u);
+  EXPECT_EQ(run({pt(2.0, 0.0, 0.0, 0.5, 1), pt(2.0, 0.13, 0.6, 1.1, -1)}).size(), 2u);
+  // Off with limb_max_width 0; bad options name their field.
+  o.limb_max_width = 0;
+  EXPECT_EQ(run({pt(2.0, 0.0, 0.1, 0.7, 1), pt(2.0, 0.13, 0.05, 0.65, -1)}).size(), 2u);
+  o.limb_max_width = 0.05;  // below limb_min_width
+  try {
+    o.validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("limb_min_width"), std::string::npos);
+  }
+  o = {};
+  o.limb_max_height = 0;
+  EXPECT_THROW(o.validate(), std::invalid_argument);
+}

@@ -50,7 +50,15 @@ struct StereoMatchOptions {
   /// occluder) and whose difference is within this many sigma of their summed covariances are
   /// one edge (mergeEdgePieces), >= 0; 0 = no merging.
   double merge_sigma = 3.0;
-  double pixel_noise_px = 0.3;  ///< std of a fitted edge's column [px], > 0
+  /// People's limbs (dropLimbPairs): two floor points of opposite contrast sign whose
+  /// horizontal distance lies in [limb_min_width, limb_max_width], both shorter than
+  /// limb_max_height and side by side in height, are a thin short bar (a leg or an arm: 0.08 to
+  /// 0.15 m wide, under 0.9 m) rather than a building's edge (door frames, pillars, cabinets and
+  /// boards are taller or wider); both are dropped. limb_max_width 0 disables the rule [m].
+  double limb_max_width = 0.25;
+  double limb_min_width = 0.06;  ///< [m], >= 0, < limb_max_width when enabled
+  double limb_max_height = 0.9;  ///< [m], > 0
+  double pixel_noise_px = 0.3;   ///< std of a fitted edge's column [px], > 0
   /// Floor-point score, a Gaussian in the missing height support:
   /// score = 10 exp(-0.5 (max(0, score_full_height - height_span) / score_height_sigma)^2).
   double score_full_height = 1.0;   ///< height span that scores 10 [m], > 0
@@ -105,5 +113,12 @@ std::vector<VerticalEdgePoint> floorPoints(const std::vector<StereoMatch>& match
 /// `points` stay parallel (merged-away entries leave both).
 void mergeEdgePieces(std::vector<StereoMatch>* matches, std::vector<VerticalEdgePoint>* points,
                      const StereoMatchOptions& options);
+
+/// Drops the thin short bars of StereoMatchOptions::limb_max_width (a pair of points of opposite
+/// contrast sign, limb_min_width to limb_max_width apart, both under limb_max_height, whose
+/// height ranges overlap by at least half the shorter one); nothing when limb_max_width is 0.
+/// `matches` and `points` stay parallel. Returns the number of points dropped.
+int dropLimbPairs(std::vector<StereoMatch>* matches, std::vector<VerticalEdgePoint>* points,
+                  const StereoMatchOptions& options);
 
 }  // namespace edgeloc
