@@ -8,6 +8,8 @@
 #include "edgeloc/sim/people.h"
 #include "edgeloc/sim/scenario.h"
 
+#include "sim_test_camera.h"
+
 using namespace edgeloc;
 using namespace edgeloc::sim;
 
@@ -19,15 +21,6 @@ PersonSpec straightWalker() {
   s.speed = 1.0;
   s.start_time = 1.0;
   return s;
-}
-
-std::string errorOf(const std::string& text) {
-  try {
-    parseScenarioYaml(text, "test.yaml");
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 const char* kHead = "start: {x: 1, y: 2, theta_deg: 0}\nsegments:\n  - {straight: 1.0}\n";

@@ -16,18 +16,6 @@ using namespace edgeloc::sim;
 
 namespace {
 
-// Optical frame at (x, y, z) looking along world +x rotated by yaw [rad], REP-103 optical axes.
-Eigen::Isometry3d opticalPose(double x, double y, double z, double yaw) {
-  Eigen::Matrix3d R;
-  R.col(0) = Eigen::Vector3d(std::sin(yaw), -std::cos(yaw), 0);  // x right
-  R.col(1) = Eigen::Vector3d(0, 0, -1);                          // y down
-  R.col(2) = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0);   // z forward
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = R;
-  T.translation() = Eigen::Vector3d(x, y, z);
-  return T;
-}
-
 // A dark back wall at x = 4 and a bright box whose left (+y) face edge is a vertical corner.
 Scene cornerScene(double box_y_left) {
   Scene s;

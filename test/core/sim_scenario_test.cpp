@@ -8,6 +8,8 @@
 #include "edgeloc/sim/scenario.h"
 #include "edgeloc/sim/simulator.h"
 
+#include "sim_test_camera.h"
+
 using namespace edgeloc;
 using namespace edgeloc::sim;
 namespace fs = std::filesystem;
@@ -15,15 +17,6 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* kMinimal = "start: {x: 1, y: 2, theta_deg: 90}\nsegments:\n  - {straight: 1.0}\n";
-
-std::string errorOf(const std::string& text) {
-  try {
-    parseScenarioYaml(text, "test.yaml");
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 

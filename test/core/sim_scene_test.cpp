@@ -12,33 +12,12 @@
 #include "edgeloc/sim/scene.h"
 #include "edgeloc/sim/world_scene.h"
 
+#include "sim_test_camera.h"
+
 using namespace edgeloc;
 using namespace edgeloc::sim;
 
 namespace {
-
-CameraInfo testCamera(int w, int h, double f) {
-  CameraInfo c;
-  c.width = w;
-  c.height = h;
-  c.K << f, 0, (w - 1) / 2.0, 0, f, (h - 1) / 2.0, 0, 0, 1;
-  c.P.setZero();
-  c.P.block<3, 3>(0, 0) = c.K;
-  c.D.assign(5, 0.0);
-  return c;
-}
-
-// Optical frame at (x, y, z) looking along world +x rotated by yaw [rad], REP-103 optical axes.
-Eigen::Isometry3d opticalPose(double x, double y, double z, double yaw) {
-  Eigen::Matrix3d R;
-  R.col(0) = Eigen::Vector3d(std::sin(yaw), -std::cos(yaw), 0);  // x right
-  R.col(1) = Eigen::Vector3d(0, 0, -1);                          // y down
-  R.col(2) = Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0);   // z forward
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = R;
-  T.translation() = Eigen::Vector3d(x, y, z);
-  return T;
-}
 
 // Pixel of a world point seen from an optical pose with the test camera.
 Eigen::Vector2d project(const CameraInfo& c, const Eigen::Isometry3d& map_T_opt,
