@@ -309,24 +309,19 @@ int main(int argc, char** argv) {
         const sim::SimFrame f = simr.frame(t);
         const ros::Time wt = stampOf(t + kImageLatency);
         // A dropped image is not written (nor its camera_info), as a lost frame of a driver.
-        if (!f.left.empty()) {
-          bag.writeImage("/stereo/left/image_raw", wt,
-                         toImage(f.left, "left_camera_optical_frame", stamp));
-          bag.write("/stereo/left/camera_info", wt,
-                    toMsg(simr.leftInfo(), "left_camera_optical_frame", stamp));
-        } else {
-          ++dropped;
-        }
-        if (!f.right.empty()) {
-          // Stamped with the pair's trigger time like the left image, as a stereo driver does:
-          // the sync jitter is in the exposure (f.right_delay), not in the stamp.
-          bag.writeImage("/stereo/right/image_raw", wt,
-                         toImage(f.right, "right_camera_optical_frame", stamp));
-          bag.write("/stereo/right/camera_info", wt,
-                    toMsg(simr.rightInfo(), "right_camera_optical_frame", stamp));
-        } else {
-          ++dropped;
-        }
+        // Both are stamped with the pair's trigger time, as a stereo driver does: the sync
+        // jitter is in the right camera's exposure (f.right_delay), not in its stamp.
+        auto writeCamera = [&](const cv::Mat& img, const std::string& ns, const CameraInfo& info,
+                               const std::string& frame) {
+          if (img.empty()) {
+            ++dropped;
+            return;
+          }
+          bag.writeImage(ns + "/image_raw", wt, toImage(img, frame, stamp));
+          bag.write(ns + "/camera_info", wt, toMsg(info, frame, stamp));
+        };
+        writeCamera(f.left, "/stereo/left", simr.leftInfo(), "left_camera_optical_frame");
+        writeCamera(f.right, "/stereo/right", simr.rightInfo(), "right_camera_optical_frame");
         writeTruth(f.state, stamp);
         ++k_cam;
         if (!quiet && (k_cam % 10 == 0 || k_cam == n_frames)) {
