@@ -46,6 +46,10 @@ innovation_gate: 16.27       # chi2 (3 dof, 99.9 %): a registration farther off 
 heading_gate: 10.83          # chi2 (1 dof, 99.9 %): a vanishing-point heading farther from the
                              # prediction is not used
 max_outliers_in_row: 5       # outliers in a row before the robot counts as lost
+heading_reset_after: 3       # refused vanishing-point headings in a row that agree with each
+                             # other and with a heading-free registration: the tracker's
+                             # heading is widened and the heading used (an odometry bump); 0: off
+heading_reset_spread: 0.0262 # [rad] (1.5 deg) their innovations' max - min, at most
 
 # Observation model (include/edgeloc/core/observation_model.h, docs/localization.md): the
 # log-likelihood of a mature map at a pose, with the map's own errors and negative evidence.

@@ -46,6 +46,7 @@ void LocalizerOptions::validate() const {
     throw std::invalid_argument("LocalizerOptions.view_change_check must be in (0, 1]");
   if (lost_score > 1.0) throw std::invalid_argument("LocalizerOptions.lost_score must be <= 1");
   if (lost_after < 1) throw std::invalid_argument("LocalizerOptions.lost_after must be >= 1");
+  fin(heading_reset_spread, "heading_reset_spread", true);
   if (max_outliers_in_row < 1)
     throw std::invalid_argument("LocalizerOptions.max_outliers_in_row must be >= 1");
   if (min_points < 1) throw std::invalid_argument("LocalizerOptions.min_points must be >= 1");
@@ -217,6 +218,7 @@ Localizer::Step Localizer::refineEdges(PlaceHypothesis& h, const MatureMap& m, b
   const bool seen = headingUsable(m.heading, pred.theta, &heading);
   const bool ok = seen && headingUsable(m.heading, pred.theta, &heading, pvar);
   s.heading_refused = seen && !ok;
+  if (s.heading_refused) s.heading_disagreement = angleDiff(heading, pred.theta);
   const double hvar = std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
   if (m.points.size() < opt_.min_points) {
     // Thesis Fig. 17: no usable edges, the heading alone corrects theta (gated by the update).
@@ -236,7 +238,15 @@ Localizer::Step Localizer::refineEdges(PlaceHypothesis& h, const MatureMap& m, b
     return s;
   }
   s.registered = true;
-  s.reg = registerNear(m, pred, pvar);
+  if (s.heading_refused && gate_heading && opt_.heading_reset_after > 0 && opt_.fuse_odometry &&
+      headingReset(h, m, heading, hvar)) {
+    s.heading_refused = false;
+    s.heading_reset = true;
+    ++diag_.heading_resets;
+  } else if (!s.heading_refused) {
+    h.heading_refused_in_row = 0;
+  }
+  s.reg = registerNear(m, h.track.pose(), gate_heading ? h.track.covariance()(2, 2) : -1.0);
   s.good = s.reg.score >= opt_.lost_score && s.reg.peak_sharpness >= opt_.lost_sharpness &&
            !s.reg.at_window_edge;
   if (!s.good) return s;
@@ -248,6 +258,38 @@ Localizer::Step Localizer::refineEdges(PlaceHypothesis& h, const MatureMap& m, b
     s.good = false;
   }
   return s;
+}
+
+bool Localizer::headingReset(PlaceHypothesis& h, const MatureMap& m, double heading, double hvar) {
+  const Pose2 pred = h.track.pose();
+  const double nu = angleDiff(heading, pred.theta);
+  if (h.heading_refused_in_row == 0) {
+    h.refused_lo = h.refused_hi = nu;
+  } else {
+    h.refused_lo = std::min(h.refused_lo, nu);
+    h.refused_hi = std::max(h.refused_hi, nu);
+  }
+  ++h.heading_refused_in_row;
+  if (h.refused_hi - h.refused_lo > opt_.heading_reset_spread) {
+    // They disagree among themselves: start counting again from this one.
+    h.heading_refused_in_row = 1;
+    h.refused_lo = h.refused_hi = nu;
+  }
+  if (h.heading_refused_in_row < opt_.heading_reset_after) return false;
+  // Corroborated by the view's vertical edges, heading free: a registration that the
+  // vanishing point did not steer must land on the same heading.
+  const RegistrationResult free = registrar_->register3D(m.points, pred);
+  const bool good = free.score >= opt_.lost_score && free.peak_sharpness >= opt_.lost_sharpness &&
+                    !free.at_window_edge;
+  if (!good) return false;
+  const double tol = 3.0 * std::sqrt(hvar + std::max(free.covariance(2, 2), 0.0));
+  if (!(std::abs(angleDiff(free.pose.theta, heading)) <= tol)) return false;
+  // The prediction's heading is not believed: its variance covers the disagreement.
+  Eigen::Matrix3d c = h.track.covariance();
+  c(2, 2) += nu * nu;
+  h.track.reset(pred, c, h.track.odom());
+  h.heading_refused_in_row = 0;
+  return true;
 }
 
 Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool gate_heading,
@@ -568,6 +610,10 @@ void Localizer::publish(const PlaceHypothesis& h, const Step& s, const Pose2& od
   r.covariance(0, 0) += opt_.covariance_floor_xy * opt_.covariance_floor_xy;
   r.covariance(1, 1) += opt_.covariance_floor_xy * opt_.covariance_floor_xy;
   r.covariance(2, 2) += opt_.covariance_floor_theta * opt_.covariance_floor_theta;
+  // A vanishing-point heading the gate refused is either wrong (clutter at another angle) or
+  // right with the prediction off (an odometry bump, until heading_reset_after): the filter
+  // cannot tell yet, the published heading must cover both.
+  if (s.heading_refused) r.covariance(2, 2) += s.heading_disagreement * s.heading_disagreement;
   state_ = rv.rivals > 0 ? LocalizerState::Ambiguous : LocalizerState::Tracking;
   r.state = state_;
   r.ambiguous = rv.rivals > 0;

@@ -138,6 +138,8 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p, const LocalizerOptions& st
   p.get("innovation_gate", o.tracker.innovation_gate);
   p.get("heading_gate", o.tracker.heading_gate);
   p.get("max_outliers_in_row", o.max_outliers_in_row);
+  p.get("heading_reset_after", o.heading_reset_after);
+  p.get("heading_reset_spread", o.heading_reset_spread);
   p.get("research_growth", o.research_growth);
   p.get("sweep_merge", o.sweep_merge);
   p.get("sweep_max_travel", o.sweep_max_travel);

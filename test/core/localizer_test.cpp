@@ -211,10 +211,58 @@ TEST(Localizer, WrongVanishingPointHeadingRefusedWhileTracking) {
     EXPECT_LT(err(r.pose, truth), 0.05) << k << " " << r.message;
   }
   EXPECT_EQ(loc.diagnostics().headings_refused, 5u);
+  // Consistent refusals, but the heading-free registration stays on the true heading: the
+  // tracker's heading is not widened onto the clutter's.
+  EXPECT_EQ(loc.diagnostics().heading_resets, 0u);
   // A heading that agrees with the prediction is used.
   MatureMap good = mature(map, truth, 10.0, rng, true, vo);
   EXPECT_TRUE(loc.update(good, odom).heading_used);
   EXPECT_EQ(loc.diagnostics().headings_refused, 5u);
+}
+
+TEST(Localizer, OdometryBumpHeadingRecoveredAndCovered) {
+  // A bump turns the odometry by 5 deg that the base never turned: beyond the motion noise, so
+  // the gate refuses the vanishing-point heading. After heading_reset_after consistent
+  // refusals, corroborated by the heading-free registration, the tracker's heading is widened
+  // and taken. Until then every published heading covers the error (3 sigma), and the pose is
+  // never given up for another place.
+  const GlobalMap map = synthetic::corridor(20.0, 2.4, 35);
+  std::mt19937 rng(11);
+  const auto vo = cleanView();
+  for (const double bump_deg : {5.0, -4.0}) {
+    Pose2 truth(4.0, 1.2, 0.0), odom;
+    Localizer loc(map);
+    loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
+    int after = -1;
+    for (int k = 0; k < 25; ++k) {
+      if (k == 5) odom = odom * Pose2(0.0, 0.0, deg2rad(bump_deg));
+      const auto r = loc.update(mature(map, truth, 1.0 + 0.1 * k, rng, true, vo), odom);
+      ASSERT_TRUE(r.pose_valid) << k << " " << r.message;
+      EXPECT_EQ(r.state, LocalizerState::Tracking) << k << " " << r.message;
+      const double dth = std::abs(angleDiff(r.pose.theta, truth.theta));
+      EXPECT_LT(err(r.pose, truth), 0.1) << k << " " << r.message;
+      EXPECT_LT(dth, 3.0 * std::sqrt(r.covariance(2, 2))) << k << " " << r.message;
+      if (k >= 5 && after < 0 && dth < deg2rad(1.0)) after = k - 5;
+      truth = truth * Pose2(0.05, 0.0, 0.0);
+      odom = odom * Pose2(0.05, 0.0, 0.0);
+    }
+    EXPECT_GE(after, 0) << bump_deg;
+    EXPECT_LE(after, static_cast<int>(loc.options().heading_reset_after) + 1) << bump_deg;
+    EXPECT_EQ(loc.diagnostics().heading_resets, 1u) << bump_deg;
+    EXPECT_EQ(loc.diagnostics().kidnaps, 0u) << bump_deg;
+  }
+  // Off: the heading is refused all along and crawls back through the registrations.
+  LocalizerOptions off;
+  off.heading_reset_after = 0;
+  Localizer loc(map, off);
+  Pose2 truth(4.0, 1.2, 0.0), odom;
+  loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
+  for (int k = 0; k < 10; ++k) {
+    if (k == 5) odom = odom * Pose2(0.0, 0.0, deg2rad(5.0));
+    loc.update(mature(map, truth, 1.0 + 0.1 * k, rng, true, vo), odom);
+  }
+  EXPECT_EQ(loc.diagnostics().heading_resets, 0u);
+  EXPECT_GE(loc.diagnostics().headings_refused, 4u);
 }
 
 TEST(Localizer, SymmetricCorridorStaysAmbiguous) {

@@ -87,7 +87,11 @@ struct PlaceHypothesis {
   /// Running mean (weight 0.3 on the newest) of the fraction of each view's points explained.
   double explained = 1.0;
   double last_score = 0.0;  ///< the last registration's normalised score
-  ViewEvaluation last;      ///< the last view's evaluation
+  /// Vanishing-point headings refused by the tracker's gate in a row, and the range of their
+  /// innovations (heading - predicted) [rad] (LocalizerOptions::heading_reset_after).
+  unsigned heading_refused_in_row = 0;
+  double refused_lo = 0.0, refused_hi = 0.0;
+  ViewEvaluation last;  ///< the last view's evaluation
   /// Per map edge (index): the evidence-weighted penalty of its expected, unmatched sightings,
   /// -sum w log(1 - p_d) [nats] >= 0: what the place would regain were that edge spurious.
   std::unordered_map<int, double> missed;

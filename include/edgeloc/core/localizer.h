@@ -53,7 +53,18 @@ struct LocalizerOptions {
   /// Bad cycles in a row (bad registrations, or gated ones) before the committed hypothesis
   /// counts as lost [cycles].
   unsigned lost_after = 3;
-  unsigned max_outliers_in_row = 5;        ///< registrations gated out in a row: lost [cycles]
+  unsigned max_outliers_in_row = 5;  ///< registrations gated out in a row: lost [cycles]
+  /// An odometry fault the motion noise does not cover (a bump turning the base, a wheel
+  /// slipping on a turn) leaves the tracker's heading off by more than its covariance says, so
+  /// the gate refuses every vanishing-point heading after it and the registrations pull the
+  /// heading back by a fraction of a degree a cycle while the view is explained badly. After
+  /// this many refusals in a row that agree with each other (within heading_reset_spread) and
+  /// with a registration whose heading is free (within 3 sigma of both), the tracker's heading
+  /// variance is widened to cover the disagreement and the heading is used [cycles]; 0: never.
+  /// The registration's agreement is what keeps a consistently wrong vanishing point (clutter
+  /// at another angle, a wall off the Manhattan axes) from being taken.
+  unsigned heading_reset_after = 3;
+  double heading_reset_spread = 0.0262;    ///< refused innovations' max - min (1.5 deg) [rad], > 0
   double lost_search_radius = 1.0;         ///< widened search half-width when lost [m]
   double lost_search_angle = deg2rad(15);  ///< widened search half-width in theta [rad]
   bool global_when_lost = true;            ///< when lost, search the whole map too
@@ -170,6 +181,7 @@ struct LocalizerDiagnostics {
                 ambiguous_cycles = 0, wall_rejections = 0, outliers = 0, kidnap_checks = 0,
                 kidnaps = 0;
   std::uint64_t headings_refused = 0;    ///< vanishing-point headings outside heading_gate
+  std::uint64_t heading_resets = 0;      ///< tracker headings widened (heading_reset_after)
   std::uint64_t places_added = 0;        ///< hypotheses that entered the bank
   std::uint64_t impossible = 0;          ///< hypotheses dropped in a wall or outside the building
   std::uint64_t commits_refused = 0;     ///< most likely pose did not explain enough of the view
@@ -237,7 +249,9 @@ class Localizer {
     bool good = false;        ///< a good registration was used
     bool outlier = false;     ///< good but gated out against the prediction
     bool heading_only = false, heading_refused = false;
-    bool heading_outlier = false;  ///< heading-only update gated out
+    bool heading_outlier = false;       ///< heading-only update gated out
+    bool heading_reset = false;         ///< the tracker's heading widened (heading_reset_after)
+    double heading_disagreement = 0.0;  ///< a refused heading's innovation [rad]
     double innovation = 0.0;
     int walls_used = 0;   ///< wall faces whose measurement updated the tracker
     int walls_gated = 0;  ///< wall faces gated out against the prediction
@@ -258,6 +272,10 @@ class Localizer {
   /// The registration (or the heading alone) and then the walls (updateWalls).
   Step refine(PlaceHypothesis& h, const MatureMap& m, bool gate_heading, double independence);
   Step refineEdges(PlaceHypothesis& h, const MatureMap& m, bool gate_heading, double independence);
+  /// One more vanishing-point heading refused for h (`heading`, variance `hvar`): after
+  /// heading_reset_after consistent refusals corroborated by a registration with the heading
+  /// free, h's heading variance is widened to cover them (true: the heading is then used).
+  bool headingReset(PlaceHypothesis& h, const MatureMap& m, double heading, double hvar);
   /// EKF updates of `h` with the view's wall faces (ObservationModel::matchWalls), counted in
   /// *s.
   void updateWalls(PlaceHypothesis& h, const MatureMap& m, double independence, Step* s);
