@@ -30,6 +30,29 @@ void PerceptionEvalOptions::validate() const {
 PerceptionTruth perceptionTruthFromWorld(const World& world, bool unmapped_optional) {
   PerceptionTruth t;
   t.map = deriveGlobalMap(world);
+  // A see-through glass pane (an opening's `glass`) hides nothing: the stereo sees, and matches,
+  // the edges behind it, and its face has no floor-wall junction a camera sees. Its outline
+  // segments stay walls of the localizer's map (deriveGlobalMap: the robot cannot pass).
+  std::vector<MapWall> walls;
+  for (const MapWall& mw : t.map.walls) {
+    bool on_pane = false;
+    for (const Wall& w : world.walls) {
+      const Eigen::Vector2d d = w.direction(), n = w.leftNormal();
+      for (const WallOpening& o : w.openings) {
+        if (!o.glass || !o.door) continue;
+        const Eigen::Vector2d off = w.doorPanelOffsets(o);
+        auto inside = [&](const Eigen::Vector2d& p) {
+          const double s = (p - w.from).dot(d), q = (p - w.from).dot(n);
+          constexpr double tol = 2e-3;
+          return s > o.at - tol && s < o.at + o.width + tol && q > off.x() - tol &&
+                 q < off.y() + tol;
+        };
+        if (inside(mw.a) && inside(mw.b)) on_pane = true;
+      }
+    }
+    if (!on_pane) walls.push_back(mw);
+  }
+  t.map.walls.swap(walls);
   if (unmapped_optional)
     for (const Box& b : world.unmapped)
       for (const Eigen::Vector2d& c : b.corners()) t.optional_edges.push_back(c);

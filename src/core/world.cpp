@@ -304,6 +304,27 @@ Eigen::Vector4d World::bounds() const {
   return b;
 }
 
+double World::ceilingHeightAt(const Eigen::Vector2d& p) const {
+  for (auto it = ceiling_regions.rbegin(); it != ceiling_regions.rend(); ++it)
+    if (it->contains(p)) return it->height;
+  return ceiling.height;
+}
+
+double World::defaultWallHeight(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                                double thickness) const {
+  if (ceiling_regions.empty()) return ceiling.height;
+  const Eigen::Vector2d d = to - from;
+  const double L = d.norm();
+  const Eigen::Vector2d n =
+      L > 1e-9 ? Eigen::Vector2d(-d.y() / L, d.x() / L) : Eigen::Vector2d(0, 1);
+  const int steps = std::max(1, static_cast<int>(std::ceil(L / 0.05)));
+  double h = 0.0;
+  for (int i = 0; i <= steps; ++i)
+    for (double off : {-0.5 * thickness, 0.0, 0.5 * thickness})
+      h = std::max(h, ceilingHeightAt(from + d * (static_cast<double>(i) / steps) + n * off));
+  return h;
+}
+
 void World::validate() const {
   const std::string file = source_path.empty() ? "<world>" : source_path;
   auto fail = [&file](const std::string& key, const std::string& what) {
@@ -315,6 +336,16 @@ void World::validate() const {
   if (walls.empty()) fail("walls", "a world needs at least one wall");
   if (!(ceiling.height > 0.0)) fail("ceiling.height", "must be > 0");
   if (!(floor.tile_size >= 0.0)) fail("floor.tile_size", "must be >= 0");
+  if (!(floor.tile_size_y >= 0.0) || !std::isfinite(floor.tile_size_y))
+    fail("floor.tile_size", "the second size must be >= 0");
+  if (!std::isfinite(floor.angle)) fail("floor.angle", "must be finite");
+  for (std::size_t i = 0; i < ceiling_regions.size(); ++i) {
+    const CeilingRegion& c = ceiling_regions[i];
+    const std::string ck = "ceiling.regions[" + std::to_string(i) + "]";
+    if (!finite2(c.min) || !finite2(c.max) || !(c.max.x() > c.min.x()) || !(c.max.y() > c.min.y()))
+      fail(ck, "needs finite min < max");
+    if (!(c.height > 0.0) || !std::isfinite(c.height)) fail(ck + ".height", "must be > 0");
+  }
   if (!(baseboard.height >= 0.0) || !(baseboard.depth >= 0.0))
     fail("baseboard", "height and depth must be >= 0");
   for (std::size_t i = 0; i < walls.size(); ++i) {
@@ -434,6 +465,21 @@ World parseWorldImpl(const std::string& text, const std::string& source_name,
     def.texture = "plaster";
     def.rgb = textureBaseColor("plaster");
     w.ceiling.surface = c.surface("surface", def);
+    for (const auto& [node, path] : c.list("regions", false)) {
+      Reader cr(node, path, file);
+      CeilingRegion reg;
+      reg.min = cr.vec2("min");
+      reg.max = cr.vec2("max");
+      if (!(reg.max.x() > reg.min.x()))
+        cr.fail(cr.key("max") + "[0]", "must be > min[0] (" + Reader::fmt(reg.min.x()) + "), got " +
+                                           Reader::fmt(reg.max.x()));
+      if (!(reg.max.y() > reg.min.y()))
+        cr.fail(cr.key("max") + "[1]", "must be > min[1] (" + Reader::fmt(reg.min.y()) + "), got " +
+                                           Reader::fmt(reg.max.y()));
+      reg.height = cr.positiveReq("height");
+      cr.finish();
+      w.ceiling_regions.push_back(reg);
+    }
     c.finish();
   } else {
     w.ceiling.surface.texture = "plaster";
@@ -448,7 +494,20 @@ World parseWorldImpl(const std::string& text, const std::string& source_name,
     w.floor.b = b;
     if (r.has("floor")) {
       Reader f(r.get("floor"), "floor", file);
-      w.floor.tile_size = f.positive("tile_size", w.floor.tile_size, true);
+      if (f.has("tile_size") && f.at("tile_size").IsSequence()) {
+        const Eigen::Vector2d ts = f.vec2("tile_size");
+        for (int i = 0; i < 2; ++i)
+          if (!(ts[i] > 0.0))
+            f.fail(f.key("tile_size") + "[" + std::to_string(i) + "]",
+                   "must be > 0, got " + Reader::fmt(ts[i]));
+        w.floor.tile_size = ts.x();
+        w.floor.tile_size_y = ts.y();
+      } else {
+        w.floor.tile_size = f.positive("tile_size", w.floor.tile_size, true);
+      }
+      if (f.has("angle") && f.has("angle_deg"))
+        f.fail(f.key("angle_deg"), "give either angle or angle_deg");
+      w.floor.angle = f.has("angle_deg") ? deg2rad(f.num("angle_deg")) : f.num("angle", 0.0);
       w.floor.origin = f.vec2("origin", w.floor.origin);
       w.floor.a = f.surface("a", a);
       w.floor.b = f.surface("b", b);
@@ -469,6 +528,37 @@ World parseWorldImpl(const std::string& text, const std::string& source_name,
     }
   }
 
+  if (r.has("materials")) {
+    Reader m(r.get("materials"), "materials", file);
+    if (m.has("brick")) {
+      Reader b(m.get("brick"), m.key("brick"), file);
+      BrickMaterial& bm = w.materials.brick;
+      bm.brick_length = b.positive("length", bm.brick_length);
+      bm.brick_height = b.positive("height", bm.brick_height);
+      bm.joint = b.positive("joint", bm.joint);
+      if (b.has("mortar")) bm.mortar = b.color(b.key("mortar"), b.at("mortar"));
+      b.finish();
+      w.materials.brick_enabled = true;
+    }
+    if (m.has("marble")) {
+      Reader b(m.get("marble"), m.key("marble"), file);
+      MarbleMaterial& mm = w.materials.marble;
+      mm.vein_spacing = b.positive("vein_spacing", mm.vein_spacing);
+      mm.vein_width = b.positive("vein_width", mm.vein_width);
+      if (mm.vein_width * 2.0 > mm.vein_spacing)
+        b.fail(b.key("vein_width"), "must be at most half of vein_spacing (" +
+                                        Reader::fmt(mm.vein_spacing) + " m), got " +
+                                        Reader::fmt(mm.vein_width));
+      mm.vein_depth = b.positive("vein_depth", mm.vein_depth);
+      if (mm.vein_depth > 1.0)
+        b.fail(b.key("vein_depth"), "must be in (0, 1], got " + Reader::fmt(mm.vein_depth));
+      mm.turbulence = b.positive("turbulence", mm.turbulence, true);
+      b.finish();
+      w.materials.marble_enabled = true;
+    }
+    m.finish();
+  }
+
   Surface wall_def;
   wall_def.texture = "plaster";
   wall_def.rgb = textureBaseColor("plaster");
@@ -478,7 +568,11 @@ World parseWorldImpl(const std::string& text, const std::string& source_name,
     wall.from = wr.vec2("from");
     wall.to = wr.vec2("to");
     wall.thickness = wr.positive("thickness", wall.thickness);
-    wall.height = wr.positive("height", w.ceiling.height);
+    // Without ceiling regions the default is ceiling.height itself (bit for bit as before).
+    wall.height =
+        wr.positive("height", w.ceiling_regions.empty()
+                                  ? w.ceiling.height
+                                  : w.defaultWallHeight(wall.from, wall.to, wall.thickness));
     wall.visible = parseSide(wr, "visible");
     wall.baseboard = wr.boolean("baseboard", true);
     wall.surface = wr.surface("surface", wall_def);
@@ -503,6 +597,20 @@ World parseWorldImpl(const std::string& text, const std::string& source_name,
       ddef.rgb = textureBaseColor("wood");
       op.frame_surface = o.surface("frame_surface", fdef);
       op.door_surface = o.surface("door_surface", ddef);
+      if (o.has("glass")) {
+        if (!op.door)
+          o.fail(o.key("glass"), "needs a pane to be see-through: door must be 'closed'");
+        Reader g(o.get("glass"), o.key("glass"), file);
+        op.glass_transmission = g.positive("transmission", op.glass_transmission, true);
+        if (op.glass_transmission > 1.0)
+          g.fail(g.key("transmission"),
+                 "must be in [0, 1], got " + Reader::fmt(op.glass_transmission));
+        op.glass_reflection = g.positive("reflection", op.glass_reflection, true);
+        if (op.glass_reflection > 1.0)
+          g.fail(g.key("reflection"), "must be in [0, 1], got " + Reader::fmt(op.glass_reflection));
+        g.finish();
+        op.glass = true;
+      }
       o.finish();
       wall.openings.push_back(op);
     }

@@ -225,6 +225,9 @@ struct Renderer::Impl {
   mrpt::math::CMatrixFloat depth;
   cv::Mat gray_hi;   ///< grey render at the supersampled size
   int textures = 0;  ///< texture objects (atlas pages) in the scene
+  std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr> glass;  ///< see-through panes' pages
+  mrpt::img::CImage rgb_behind;                                   ///< the pass without panes
+  mrpt::math::CMatrixFloat depth_behind;
 };
 
 Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOptions& opt)
@@ -252,12 +255,15 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   // Textured quads: packed into atlas pages (one texture and one draw call per page) instead of one
   // CTexturedPlane each: MRPT reserves one of the GL implementation's texture units per texture
   // for its lifetime (192 under Mesa's software renderer), and a large site has more quads.
-  {
+  // See-through panes (issue 14) get pages of their own, drawn only in a second pass (render()).
+  for (int glass = 0; glass < 2; ++glass) {
     std::vector<const TexturedQuad*> quads;
     for (const TexturedQuad& q : scene.quads)
-      if (!q.texture.empty() && q.width > 0 && q.height > 0) quads.push_back(&q);
+      if (!q.texture.empty() && q.width > 0 && q.height > 0 && q.seeThrough() == (glass == 1))
+        quads.push_back(&q);
+    if (glass == 1 && quads.empty()) break;
     const std::vector<AtlasPage> atlas = packAtlas(quads);
-    impl_->textures = static_cast<int>(atlas.size());
+    impl_->textures += static_cast<int>(atlas.size());
     for (const AtlasPage& page : atlas) {
       auto tris = mrpt::opengl::CSetOfTexturedTriangles::Create();
       tris->enableLight(false);  // lighting is baked into the textures
@@ -289,9 +295,24 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
         tris->insertTriangle(b);
       }
       cv::Mat bgr;
-      cv::cvtColor(page.image, bgr, cv::COLOR_GRAY2BGR);
+      if (glass == 0) {
+        cv::cvtColor(page.image, bgr, cv::COLOR_GRAY2BGR);
+      } else {
+        // A pane's texel carries what the composite needs, whatever the channel order: the
+        // transmission in the first and third channel, reflection x the lit pane in the second.
+        cv::Mat t(page.image.size(), CV_8U, cv::Scalar(0)), g;
+        page.image.convertTo(g, CV_8U, 1.0, 0.0);
+        for (const AtlasPage::Tile& tile : page.tiles) {
+          const cv::Rect rc(tile.x - 1, tile.y - 1, tile.w + 2, tile.h + 2);
+          t(rc).setTo(cv::Scalar(std::round(255.0 * tile.quad->transmission)));
+          cv::Mat gr = g(rc);
+          gr.convertTo(gr, CV_8U, tile.quad->reflection, 0.0);
+        }
+        cv::merge(std::vector<cv::Mat>{t, g, t}, bgr);
+      }
       tris->assignImage(mrpt::img::CImage(bgr, mrpt::img::DEEP_COPY));
       impl_->scene.insert(tris);
+      if (glass == 1) impl_->glass.push_back(tris);
     }
   }
   // All boxes in one triangle set: one draw call instead of one per box. Their shading by the
@@ -373,7 +394,14 @@ cv::Mat Renderer::render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth)
   Impl& I = *impl_;
   I.camera.setPose(toMrpt(map_T_optical));
   I.fbo->setCamera(I.scene, I.camera);
-  if (depth)
+  if (!I.glass.empty()) {
+    // Panes: a pass without them (what is behind), one with them; where a pane is the nearest
+    // surface, the pixel is transmission x behind + reflection x the lit pane.
+    for (auto& g : I.glass) g->setVisibility(false);
+    I.fbo->render_RGBD(I.scene, I.rgb_behind, I.depth_behind);
+    for (auto& g : I.glass) g->setVisibility(true);
+  }
+  if (depth || !I.glass.empty())
     I.fbo->render_RGBD(I.scene, I.rgb, I.depth);
   else
     I.fbo->render_RGB(I.scene, I.rgb);
@@ -383,6 +411,23 @@ cv::Mat Renderer::render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth)
     cv::cvtColor(m, I.gray_hi, cv::COLOR_BGR2GRAY);
   else
     m.copyTo(I.gray_hi);
+  if (!I.glass.empty()) {
+    cv::Mat behind;
+    const cv::Mat& mb = I.rgb_behind.asCvMatRef();
+    if (mb.channels() == 3)
+      cv::cvtColor(mb, behind, cv::COLOR_BGR2GRAY);
+    else
+      mb.copyTo(behind);
+    for (int r = 0; r < I.gray_hi.rows; ++r)
+      for (int c = 0; c < I.gray_hi.cols; ++c) {
+        const float zp = I.depth(r, c), zb = I.depth_behind(r, c);
+        if (!(zp > 0.0f) || (zb > 0.0f && zp >= zb - 1e-4f)) continue;  // no pane in front
+        const cv::Vec3b px = m.at<cv::Vec3b>(r, c);
+        const double t = px[0] / 255.0;
+        I.gray_hi.at<uint8_t>(r, c) =
+            cv::saturate_cast<uint8_t>(t * behind.at<uint8_t>(r, c) + px[1]);
+      }
+  }
   cv::Mat gray;
   if (s == 1)
     gray = I.gray_hi.clone();

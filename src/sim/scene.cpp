@@ -10,6 +10,7 @@ namespace {
 
 // The fixtures' downward lobe: a constant part (diffuser, reflections) and a cosine part.
 constexpr double kLobeConstant = 0.3, kLobeCosine = 0.7;
+constexpr double kPiMarble = 3.14159265358979323846;
 
 /// Band-limited noise: sum of octaves of smoothed white noise, zero mean, unit-ish std.
 cv::Mat fractalNoise(int w, int h, double base_scale_px, int octaves, cv::RNG& rng) {
@@ -30,7 +31,124 @@ cv::Mat fractalNoise(int w, int h, double base_scale_px, int octaves, cv::RNG& r
   return acc / std::sqrt(total);
 }
 
+// A hash of integer lattice coordinates and a seed, uniform in [-1, 1].
+double latticeValue(int64_t i, int64_t j, uint64_t seed) {
+  uint64_t h = seed * 0x9E3779B97F4A7C15ull;
+  h ^= static_cast<uint64_t>(i) * 0xBF58476D1CE4E5B9ull;
+  h = (h ^ (h >> 31)) * 0x94D049BB133111EBull;
+  h ^= static_cast<uint64_t>(j) * 0xD6E8FEB86659FD93ull;
+  h = (h ^ (h >> 29)) * 0xBF58476D1CE4E5B9ull;
+  h ^= h >> 32;
+  return static_cast<double>(h & 0xFFFFFFull) / static_cast<double>(0xFFFFFF) * 2.0 - 1.0;
+}
+
+// Value noise of the plane (smoothstep between lattice values), continuous everywhere.
+double valueNoise(double x, double y, uint64_t seed) {
+  const double fx = std::floor(x), fy = std::floor(y);
+  const int64_t i = static_cast<int64_t>(fx), j = static_cast<int64_t>(fy);
+  const double a = x - fx, b = y - fy;
+  const double sa = a * a * (3 - 2 * a), sb = b * b * (3 - 2 * b);
+  const double v00 = latticeValue(i, j, seed), v10 = latticeValue(i + 1, j, seed),
+               v01 = latticeValue(i, j + 1, seed), v11 = latticeValue(i + 1, j + 1, seed);
+  return (1 - sb) * ((1 - sa) * v00 + sa * v10) + sb * ((1 - sa) * v01 + sa * v11);
+}
+
+// Fractal sum of value noise (4 octaves, gain 0.5), roughly in [-1, 1].
+double fbm(double x, double y, uint64_t seed) {
+  double acc = 0.0, amp = 0.5, f = 1.0;
+  for (int o = 0; o < 4; ++o) {
+    acc += amp * valueNoise(x * f, y * f, seed + 101 * o);
+    amp *= 0.5;
+    f *= 2.0;
+  }
+  return acc / 0.9375;
+}
+
+// Length of [x0, x1] covered by the joints [k p, k p + w] (all integers k), over x1 - x0.
+double jointCoverage(double x0, double x1, double p, double w) {
+  auto cum = [p, w](double x) {
+    const double k = std::floor(x / p);
+    return k * w + std::min(x - k * p, w);
+  };
+  return x1 > x0 ? std::max(0.0, std::min(1.0, (cum(x1) - cum(x0)) / (x1 - x0))) : 0.0;
+}
+
 }  // namespace
+
+TexelFrame texelFrameOf(const TexturedQuad& q, int px_w, int px_h) {
+  TexelFrame f;
+  const Eigen::Vector3d u = q.u.normalized(), v = q.v.normalized();
+  f.s0 = q.origin.dot(u);
+  f.ds = q.width / std::max(1, px_w);
+  f.t0 = q.origin.dot(v) + q.height;
+  f.dt = q.height / std::max(1, px_h);
+  return f;
+}
+
+cv::Mat makeBrickTexture(int px_w, int px_h, const TexelFrame& f, double albedo,
+                         const BrickMaterial& m, uint64_t seed) {
+  px_w = std::max(2, px_w);
+  px_h = std::max(2, px_h);
+  const double course = m.brick_height + m.joint, period = m.brick_length + m.joint;
+  const double mortar = std::max(
+      0.0, std::min(1.0, 0.299 * m.mortar.x() + 0.587 * m.mortar.y() + 0.114 * m.mortar.z()));
+  cv::Mat out(px_h, px_w, CV_8U);
+  for (int r = 0; r < px_h; ++r) {
+    const double t = f.t0 - (r + 0.5) * f.dt;
+    const double bed = jointCoverage(t - 0.5 * f.dt, t + 0.5 * f.dt, course, m.joint);
+    const int64_t k = static_cast<int64_t>(std::floor(t / course));
+    const double shift = (k & 1) ? 0.5 * period : 0.0;
+    for (int c = 0; c < px_w; ++c) {
+      const double s = f.s0 + (c + 0.5) * f.ds + shift;
+      const double head = jointCoverage(s - 0.5 * f.ds, s + 0.5 * f.ds, period, m.joint);
+      const double mf = bed + head - bed * head;
+      const int64_t b = static_cast<int64_t>(std::floor(s / period));
+      // Each brick its own shade (+-10 %), a fine grain (+-4 %, 1 cm) on brick and mortar.
+      const double shade = 1.0 + 0.10 * latticeValue(k, b, seed);
+      const double grain = 1.0 + 0.04 * valueNoise(s / 0.01, t / 0.01, seed + 7);
+      const double g = ((1.0 - mf) * albedo * shade + mf * mortar) * grain * 255.0;
+      out.at<uint8_t>(r, c) = cv::saturate_cast<uint8_t>(g);
+    }
+  }
+  return out;
+}
+
+cv::Mat makeMarbleTexture(int px_w, int px_h, const TexelFrame& f, double albedo,
+                          const MarbleMaterial& m, uint64_t seed) {
+  px_w = std::max(2, px_w);
+  px_h = std::max(2, px_h);
+  const double angle = 0.35 + 0.8 * (0.5 + 0.5 * latticeValue(17, 23, seed));  // 20-66 deg
+  const double ca = std::cos(angle), sa = std::sin(angle);
+  const double sp = m.vein_spacing, scale = 1.0 / (1.5 * sp);  // noise features ~1.5 spacings
+  auto phase = [&](double s, double t) {
+    return kPiMarble * (s * ca + t * sa) / sp +
+           kPiMarble * m.turbulence * fbm(s * scale, t * scale, seed);
+  };
+  // A vein is exp(-(d / hw)^2) deep at distance d from its centre line, hw half its width (its
+  // full width at 1/e is vein_width), widened to at least half a texel with the same area.
+  const double texel = std::max(f.ds, f.dt), hw0 = 0.5 * m.vein_width;
+  const double w = std::sqrt(hw0 * hw0 + 0.25 * texel * texel);
+  const double depth = m.vein_depth * hw0 / w;
+  const double h = 0.5 * texel;
+  cv::Mat out(px_h, px_w, CV_8U);
+  for (int r = 0; r < px_h; ++r) {
+    const double t = f.t0 - (r + 0.5) * f.dt;
+    for (int c = 0; c < px_w; ++c) {
+      const double s = f.s0 + (c + 0.5) * f.ds;
+      const double ph = phase(s, t);
+      const double gs = (phase(s + h, t) - phase(s - h, t)) / (2 * h);
+      const double gt = (phase(s, t + h) - phase(s, t - h)) / (2 * h);
+      const double grad = std::max(1e-6, std::sqrt(gs * gs + gt * gt));
+      // Distance to the nearest zero line of sin(phase): |phase - n pi| / |grad phase|.
+      const double psi = ph - kPiMarble * std::round(ph / kPiMarble);
+      const double d = std::abs(psi) / grad;
+      const double vein = depth * std::exp(-(d / w) * (d / w));
+      const double cloud = 1.0 + 0.03 * fbm(s / (0.5 * sp), t / (0.5 * sp), seed + 3);
+      out.at<uint8_t>(r, c) = cv::saturate_cast<uint8_t>(albedo * cloud * (1.0 - vein) * 255.0);
+    }
+  }
+  return out;
+}
 
 cv::Mat makeTexture(Pattern pattern, int px_w, int px_h, double ppm, double albedo, uint64_t seed) {
   px_w = std::max(2, px_w);

@@ -62,6 +62,27 @@ class Builder {
 
   uint64_t nextSeed() { return o_.seed * 1000003ull + (++seed_counter_) * 7919ull; }
 
+  // Brick and marble with their own patterns (world materials); their joints and veins are a
+  // few millimetres, so they get kMaterialTexelScale times the texel density.
+  static constexpr double kMaterialTexelScale = 4.0;
+  bool distinct(const Surface& s) const {
+    return (s.texture == "brick" && w_.materials.brick_enabled) ||
+           (s.texture == "marble" && w_.materials.marble_enabled);
+  }
+  // The texture of `surf` on quad q: the world's brick or marble pattern (continuous over the
+  // pieces of a face: it follows the quad's surface coordinates, one pattern seed per site),
+  // else the legacy noise pattern of its name.
+  cv::Mat surfaceTexture(const Surface& surf, const TexturedQuad& q, int tw, int th, double ppm,
+                         double gray, uint64_t seed) const {
+    if (surf.texture == "brick" && w_.materials.brick_enabled)
+      return makeBrickTexture(tw, th, texelFrameOf(q, tw, th), gray, w_.materials.brick,
+                              o_.seed * 31 + 1);
+    if (surf.texture == "marble" && w_.materials.marble_enabled)
+      return makeMarbleTexture(tw, th, texelFrameOf(q, tw, th), gray, w_.materials.marble,
+                               o_.seed * 31 + 2);
+    return makeTexture(patternOf(surf.texture), tw, th, ppm, gray, seed);
+  }
+
   void texturedQuad(TexturedQuad q, const Surface& surf, double gray_scale = 1.0) {
     if (q.width <= 1e-4 || q.height <= 1e-4) return;
     const int n = std::max(1, static_cast<int>(std::ceil(q.width / o_.max_quad_length)));
@@ -70,10 +91,11 @@ class Builder {
       TexturedQuad p = q;
       p.origin = q.origin + q.u * (piece * i);
       p.width = piece;
-      const int tw = std::max(4, static_cast<int>(std::ceil(piece * o_.texels_per_metre)));
-      const int th = std::max(4, static_cast<int>(std::ceil(q.height * o_.texels_per_metre)));
-      p.texture = makeTexture(patternOf(surf.texture), tw, th, o_.texels_per_metre,
-                              surfaceGray(surf) * gray_scale, nextSeed());
+      const uint64_t seed = nextSeed();
+      const double ppm = o_.texels_per_metre * (distinct(surf) ? kMaterialTexelScale : 1.0);
+      const int tw = std::max(4, static_cast<int>(std::ceil(piece * ppm)));
+      const int th = std::max(4, static_cast<int>(std::ceil(q.height * ppm)));
+      p.texture = surfaceTexture(surf, p, tw, th, ppm, surfaceGray(surf) * gray_scale, seed);
       s_.quads.push_back(p);
     }
   }
@@ -87,8 +109,9 @@ class Builder {
   }
 
   void makeLights() {
-    const double zc = w_.ceiling.height;
     for (const LightStrip& l : w_.lights) {
+      // A strip hangs under the ceiling over its midpoint (ceiling.height without regions).
+      const double zc = w_.ceilingHeightAt(0.5 * (l.from + l.to));
       const Eigen::Vector2d d = l.to - l.from;
       const double len = d.norm();
       const int n = std::max(1, static_cast<int>(std::round(len / o_.light_spacing)));
@@ -182,6 +205,10 @@ class Builder {
           const Eigen::Vector2d a = wl.from + d * op.at + sn * (half - rec);
           const Eigen::Vector2d b = wl.from + d * (op.at + op.width) + sn * (half - rec);
           TexturedQuad q = left ? wallQuad(a, b, 0.0, op.height) : wallQuad(b, a, 0.0, op.height);
+          if (op.glass) {
+            q.transmission = op.glass_transmission;
+            q.reflection = op.glass_reflection;
+          }
           texturedQuad(q, op.door_surface);
           // Handle: a small dark box near the latch side.
           const Eigen::Vector2d hp =
@@ -238,44 +265,110 @@ class Builder {
     }
   }
 
+  // Cell boundaries along one axis: every `step` from lo (the quads of old), plus the ceiling
+  // regions' sides inside (lo, hi) when there are regions.
+  std::vector<double> cellBreaks(double lo, double hi, double step, int axis) const {
+    std::vector<double> v;
+    for (double x = lo; x < hi - 1e-6; x += step) v.push_back(x);
+    if (!w_.ceiling_regions.empty()) {
+      for (const CeilingRegion& r : w_.ceiling_regions)
+        for (double e : {r.min[axis], r.max[axis]})
+          if (e > lo + 1e-6 && e < hi - 1e-6) v.push_back(e);
+      std::sort(v.begin(), v.end());
+      std::vector<double> u;
+      for (double x : v)
+        if (u.empty() || x - u.back() > 1e-6) u.push_back(x);
+      v.swap(u);
+    }
+    return v;
+  }
+
   void addFloorAndCeiling() {
     Eigen::Vector4d b = w_.bounds();
     b += Eigen::Vector4d(-0.5, -0.5, 0.5, 0.5);
     const double step = o_.max_quad_length;
     const double ppm = o_.texels_per_metre;
-    for (double x = b(0); x < b(2) - 1e-6; x += step)
-      for (double y = b(1); y < b(3) - 1e-6; y += step) {
-        const double x1 = std::min(b(2), x + step), y1 = std::min(b(3), y + step);
+    const bool regions = !w_.ceiling_regions.empty();
+    const std::vector<double> xs = cellBreaks(b(0), b(2), step, 0),
+                              ys = cellBreaks(b(1), b(3), step, 1);
+    // Without regions a cell ends at min(end, start + step), bit for bit the old quads.
+    auto cellEnd = [&](const std::vector<double>& v, size_t i, double hi) {
+      return regions ? (i + 1 < v.size() ? v[i + 1] : hi) : std::min(hi, v[i] + step);
+    };
+    std::vector<std::vector<double>> heights(xs.size(), std::vector<double>(ys.size()));
+    const double cos_a = std::cos(w_.floor.angle), sin_a = std::sin(w_.floor.angle);
+    for (size_t i = 0; i < xs.size(); ++i)
+      for (size_t j = 0; j < ys.size(); ++j) {
+        const double x = xs[i], y = ys[j];
+        const double x1 = cellEnd(xs, i, b(2)), y1 = cellEnd(ys, j, b(3));
         // Floor: checkerboard of the two surfaces, aligned to the world's tile origin.
         TexturedQuad f = horizontalQuad(x, y, x1, y1, 0.0, true);
         const int tw = std::max(4, static_cast<int>(std::ceil((x1 - x) * ppm)));
         const int th = std::max(4, static_cast<int>(std::ceil((y1 - y) * ppm)));
         const double ga = surfaceGray(w_.floor.a), gb = surfaceGray(w_.floor.b);
-        cv::Mat ta = makeTexture(patternOf(w_.floor.a.texture), tw, th, ppm, ga, nextSeed());
+        cv::Mat ta = surfaceTexture(w_.floor.a, f, tw, th, ppm, ga, nextSeed());
         cv::Mat tex = ta.clone();
         if (w_.floor.tile_size > 0.0) {
-          cv::Mat tb = makeTexture(patternOf(w_.floor.b.texture), tw, th, ppm, gb, nextSeed());
-          const double ts = w_.floor.tile_size;
+          cv::Mat tb = surfaceTexture(w_.floor.b, f, tw, th, ppm, gb, nextSeed());
+          const double ts = w_.floor.tile_size, ts_y = w_.floor.tileSizeY();
           const int grout = std::max(1, static_cast<int>(std::round(0.005 * ppm)));
           for (int r = 0; r < th; ++r)
             for (int c = 0; c < tw; ++c) {
               // Texture row 0 is the top (y1 for a floor quad facing up, v = +y).
-              const double wx = x + (c + 0.5) / ppm - w_.floor.origin.x();
-              const double wy = y1 - (r + 0.5) / ppm - w_.floor.origin.y();
+              const double px = x + (c + 0.5) / ppm - w_.floor.origin.x();
+              const double py = y1 - (r + 0.5) / ppm - w_.floor.origin.y();
+              // In the tiling's frame (rotated by floor.angle; the identity at angle 0).
+              const double wx = cos_a * px + sin_a * py, wy = cos_a * py - sin_a * px;
               const long ix = static_cast<long>(std::floor(wx / ts)),
-                         iy = static_cast<long>(std::floor(wy / ts));
+                         iy = static_cast<long>(std::floor(wy / ts_y));
               if (((ix + iy) & 1L) != 0) tex.at<uint8_t>(r, c) = tb.at<uint8_t>(r, c);
-              const double fx = wx / ts - ix, fy = wy / ts - iy;
-              if (fx * ts * ppm < grout || fy * ts * ppm < grout)
+              const double fx = wx / ts - ix, fy = wy / ts_y - iy;
+              if (fx * ts * ppm < grout || fy * ts_y * ppm < grout)
                 tex.at<uint8_t>(r, c) = static_cast<uint8_t>(tex.at<uint8_t>(r, c) * 0.7);
             }
         }
         f.texture = tex;
         s_.quads.push_back(f);
-        TexturedQuad c = horizontalQuad(x, y, x1, y1, w_.ceiling.height, false);
+        const double zc = regions
+                              ? w_.ceilingHeightAt(Eigen::Vector2d(0.5 * (x + x1), 0.5 * (y + y1)))
+                              : w_.ceiling.height;
+        heights[i][j] = zc;
+        TexturedQuad c = horizontalQuad(x, y, x1, y1, zc, false);
         c.texture = makeTexture(Pattern::Ceiling, tw / 2 + 2, th / 2 + 2, ppm / 2,
                                 surfaceGray(w_.ceiling.surface), nextSeed());
         s_.quads.push_back(c);
+      }
+    if (!regions) return;
+    // Where the ceiling steps between two cells, a vertical face (a bulkhead) closes the gap from
+    // the lower ceiling up to the higher one, facing the higher cell (it is seen from under it).
+    const double gray = surfaceGray(w_.ceiling.surface);
+    auto bulkhead = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& e, double z0, double z1) {
+      TexturedQuad q = wallQuad(a, e, z0, z1);  // faces the left of a->e
+      const int tw = std::max(4, static_cast<int>(std::ceil(q.width * ppm)));
+      const int th = std::max(4, static_cast<int>(std::ceil(q.height * ppm)));
+      q.texture = makeTexture(patternOf(w_.ceiling.surface.texture), tw, th, ppm, gray, nextSeed());
+      s_.quads.push_back(q);
+    };
+    for (size_t i = 0; i < xs.size(); ++i)
+      for (size_t j = 0; j < ys.size(); ++j) {
+        const double x1 = cellEnd(xs, i, b(2)), y1 = cellEnd(ys, j, b(3));
+        const double h = heights[i][j];
+        if (i + 1 < xs.size() && heights[i + 1][j] != h) {  // the face at x = x1
+          const double h2 = heights[i + 1][j];
+          const Eigen::Vector2d lo(x1, ys[j]), hi(x1, y1);
+          if (h2 > h)  // the higher cell is at +x: face +x, the left of hi -> lo
+            bulkhead(hi, lo, h, h2);
+          else
+            bulkhead(lo, hi, h2, h);
+        }
+        if (j + 1 < ys.size() && heights[i][j + 1] != h) {  // the face at y = y1
+          const double h2 = heights[i][j + 1];
+          const Eigen::Vector2d lo(xs[i], y1), hi(x1, y1);
+          if (h2 > h)  // the higher cell is at +y: face +y, the left of lo -> hi
+            bulkhead(lo, hi, h, h2);
+          else
+            bulkhead(hi, lo, h2, h);
+        }
       }
   }
 

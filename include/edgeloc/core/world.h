@@ -47,6 +47,12 @@ struct WallOpening {
   double door_recess = 0.03;     ///< depth of the panel's face behind the wall's left face [m]
   Surface frame_surface;         ///< frame trim
   Surface door_surface;          ///< door panel
+  /// A see-through glass pane instead of an opaque panel (door only; the `glass` key): what is
+  /// behind shows through, scaled by `glass_transmission`, plus `glass_reflection` x the pane's
+  /// own lit surface. Off (the default): the panel is opaque, as before issue 14.
+  bool glass = false;
+  double glass_transmission = 0.8;  ///< in [0, 1]
+  double glass_reflection = 0.1;    ///< in [0, 1]
   /// Start and end of the frame along the wall [m]: at - frame_width, at + width + frame_width.
   double frameStart() const { return at - frame_width; }
   double frameEnd() const { return at + width + frame_width; }
@@ -114,10 +120,14 @@ struct LightStrip {
   double intensity = 1.0;                          ///< relative brightness [0, 1]
 };
 
-/// Floor tiling: a checkerboard of square tiles of two colours starting at `origin`.
+/// Floor tiling: a checkerboard of tiles of two colours starting at `origin`: tile_size x
+/// tile_size_y rectangles whose first side runs at `angle` from the world's x axis.
 struct Floor {
   double tile_size = 0.3;                            ///< [m]; 0 = plain floor of colour a
+  double tile_size_y = 0.0;                          ///< [m]; 0 = square tiles (tile_size)
+  double angle = 0.0;                                ///< rotation of the tiling [rad]
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< a tile corner [m]
+  double tileSizeY() const { return tile_size_y > 0.0 ? tile_size_y : tile_size; }
   Surface a;
   Surface b;
 };
@@ -125,6 +135,44 @@ struct Floor {
 struct Ceiling {
   double height = 2.8;  ///< [m]
   Surface surface;
+};
+
+/// A region with its own ceiling height (an atrium, a lower corridor): an axis-aligned rectangle
+/// [min, max] on the floor. Where regions overlap, the later one in the list wins.
+struct CeilingRegion {
+  Eigen::Vector2d min = Eigen::Vector2d::Zero();  ///< [m]
+  Eigen::Vector2d max = Eigen::Vector2d::Zero();  ///< [m]
+  double height = 2.8;                            ///< [m]
+  bool contains(const Eigen::Vector2d& p) const {
+    return p.x() >= min.x() && p.x() <= max.x() && p.y() >= min.y() && p.y() <= max.y();
+  }
+};
+
+/// Brick with mortar joints (`materials.brick`): courses of `brick_height` + `joint`, head
+/// joints every `brick_length` + `joint`, staggered by half a brick from course to course
+/// (stretcher bond), counted from the floor.
+struct BrickMaterial {
+  double brick_length = 0.215;  ///< [m] (a metric brick: 215 x 102.5 x 65 mm)
+  double brick_height = 0.065;  ///< [m]
+  double joint = 0.010;         ///< mortar joint width [m]
+  Eigen::Vector3d mortar = Eigen::Vector3d(0.66, 0.64, 0.60);  ///< mortar colour
+};
+
+/// Marble with veins (`materials.marble`): thin dark lines meandering by a turbulence function.
+struct MarbleMaterial {
+  double vein_spacing = 0.25;  ///< mean distance between veins [m]
+  double vein_width = 0.004;   ///< [m]
+  double vein_depth = 0.45;    ///< how much darker a vein's core is, relative, in (0, 1]
+  double turbulence = 1.2;     ///< meander amplitude, in vein spacings, >= 0
+};
+
+/// Optional materials (issue 14). Without them brick and marble are the concrete noise pattern in
+/// their colour, as before (so existing worlds render unchanged).
+struct Materials {
+  bool brick_enabled = false;
+  BrickMaterial brick;
+  bool marble_enabled = false;
+  MarbleMaterial marble;
 };
 
 struct Baseboard {
@@ -138,6 +186,8 @@ struct World {
   std::string source_path;  ///< the file it was loaded from, "" if built in code
   Floor floor;
   Ceiling ceiling;
+  std::vector<CeilingRegion> ceiling_regions;  ///< local ceiling heights (default: ceiling.height)
+  Materials materials;
   Baseboard baseboard;
   std::vector<Wall> walls;
   std::vector<Box> objects;   ///< mapped: pillars, shelves, cabinets, notice boards
@@ -146,6 +196,13 @@ struct World {
 
   /// Axis-aligned bounds of walls and objects (min x, min y, max x, max y) [m].
   Eigen::Vector4d bounds() const;
+  /// The ceiling height over a floor point: the last ceiling region containing it, else
+  /// ceiling.height [m].
+  double ceilingHeightAt(const Eigen::Vector2d& p) const;
+  /// The default height of a wall: the highest ceiling over its slab's footprint (sampled every
+  /// 5 cm along both faces and the centre line), so its top meets every ceiling it runs under [m].
+  double defaultWallHeight(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                           double thickness) const;
   /// Checks the consistency rules of the loader (sizes, openings inside their wall and not
   /// overlapping, finite numbers); throws std::runtime_error naming the key (e.g.
   /// "walls[3].openings[1].width") and what is wrong.

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "edgeloc/core/world.h"
 #include "edgeloc/sim/people.h"
 
 namespace edgeloc {
@@ -22,6 +23,11 @@ struct TexturedQuad {
   Eigen::Vector3d v = Eigen::Vector3d::UnitZ();
   double width = 1.0, height = 1.0;  ///< [m]
   cv::Mat texture;
+  /// A see-through pane when >= 0 (issue 14): the renderer shows what is behind it scaled by
+  /// `transmission`, plus `reflection` x the pane's own (lit) texture. < 0: opaque.
+  double transmission = -1.0;
+  double reflection = 0.0;
+  bool seeThrough() const { return transmission >= 0.0; }
 };
 
 /// An axis-aligned (in its own pose) solid box of the given size centred at pose, uniform albedo,
@@ -51,6 +57,32 @@ enum class Pattern { Plaster, Concrete, Wood, Tiles, Carpet, Ceiling };
 /// A texture of `px_w` x `px_h` texels showing the pattern around mean albedo `albedo` (0..1) with
 /// feature scale given in texels per metre `ppm`.
 cv::Mat makeTexture(Pattern pattern, int px_w, int px_h, double ppm, double albedo, uint64_t seed);
+
+/// Where a quad's texels lie on its surface: texel (column c, row r) is at surface coordinates
+/// s = s0 + (c + 0.5) ds, t = t0 - (r + 0.5) dt [m]. A quad's (s, t) are the dot products of the
+/// texel's point with u and v, so the pieces of one face continue each other's pattern; on a wall
+/// face (v = +z) t is the height above the floor.
+struct TexelFrame {
+  double s0 = 0.0, ds = 1.0 / 64, t0 = 0.0, dt = 1.0 / 64;
+};
+/// The texel frame of a quad with a px_w x px_h texture.
+TexelFrame texelFrameOf(const TexturedQuad& q, int px_w, int px_h);
+
+/// Brick in stretcher bond (issue 14): bed joints every brick_height + joint in t (the first at
+/// t = 0), head joints every brick_length + joint in s, offset by half of that in odd courses;
+/// mortar in the mortar colour's grey, the bricks around `albedo` with a shade per brick and a
+/// fine grain. Joints are area-sampled (a texel's mortar fraction), so joints narrower than a
+/// texel keep their mean darkness. Deterministic for a seed.
+cv::Mat makeBrickTexture(int px_w, int px_h, const TexelFrame& f, double albedo,
+                         const BrickMaterial& m, uint64_t seed);
+/// Marble (issue 14): a light, faintly clouded ground around `albedo` with thin dark veins along
+/// the zero lines of sin(pi (s cos a + t sin a) / vein_spacing + pi turbulence n(s, t)), n a
+/// fractal value noise of the surface coordinates (so the veins meander and continue across
+/// pieces). A vein's darkening is vein_depth exp(-(d / w)^2) at distance d from its centre line,
+/// w = vein_width / 2, prefiltered to the texel size (w = sqrt(w^2 + texel^2 / 4), the depth
+/// scaled to keep its area). `a` and the noise derive from the seed.
+cv::Mat makeMarbleTexture(int px_w, int px_h, const TexelFrame& f, double albedo,
+                          const MarbleMaterial& m, uint64_t seed);
 
 /// Multiplies each texel of quad.texture by the irradiance from `lights` plus `ambient`, times
 /// `exposure` (at most 1.6). Each light is a ceiling fixture whose radiant intensity towards a
