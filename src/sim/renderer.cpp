@@ -227,7 +227,6 @@ struct Renderer::Impl {
   int textures = 0;  ///< texture objects (atlas pages) in the scene
   std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr> glass;  ///< see-through panes' pages
   mrpt::img::CImage rgb_behind;                                   ///< the pass without panes
-  mrpt::math::CMatrixFloat depth_behind;
 };
 
 Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOptions& opt)
@@ -298,8 +297,10 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
       if (glass == 0) {
         cv::cvtColor(page.image, bgr, cv::COLOR_GRAY2BGR);
       } else {
-        // A pane's texel carries what the composite needs, whatever the channel order: the
-        // transmission in the first and third channel, reflection x the lit pane in the second.
+        // A pane's texel carries what the composite needs: the transmission T in the first
+        // channel (round(255 T)), 255 minus that in the third (never equal to the first: 255 is
+        // odd, so a pane's pixel is told from the grey ones, whose channels are equal), and
+        // reflection x the lit pane in the second.
         cv::Mat t(page.image.size(), CV_8U, cv::Scalar(0)), g;
         page.image.convertTo(g, CV_8U, 1.0, 0.0);
         for (const AtlasPage::Tile& tile : page.tiles) {
@@ -308,7 +309,8 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
           cv::Mat gr = g(rc);
           gr.convertTo(gr, CV_8U, tile.quad->reflection, 0.0);
         }
-        cv::merge(std::vector<cv::Mat>{t, g, t}, bgr);
+        cv::Mat t_inv = cv::Scalar(255) - t;
+        cv::merge(std::vector<cv::Mat>{t, g, t_inv}, bgr);
       }
       tris->assignImage(mrpt::img::CImage(bgr, mrpt::img::DEEP_COPY));
       impl_->scene.insert(tris);
@@ -398,10 +400,10 @@ cv::Mat Renderer::render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth)
     // Panes: a pass without them (what is behind), one with them; where a pane is the nearest
     // surface, the pixel is transmission x behind + reflection x the lit pane.
     for (auto& g : I.glass) g->setVisibility(false);
-    I.fbo->render_RGBD(I.scene, I.rgb_behind, I.depth_behind);
+    I.fbo->render_RGB(I.scene, I.rgb_behind);
     for (auto& g : I.glass) g->setVisibility(true);
   }
-  if (depth || !I.glass.empty())
+  if (depth)
     I.fbo->render_RGBD(I.scene, I.rgb, I.depth);
   else
     I.fbo->render_RGB(I.scene, I.rgb);
@@ -411,22 +413,23 @@ cv::Mat Renderer::render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth)
     cv::cvtColor(m, I.gray_hi, cv::COLOR_BGR2GRAY);
   else
     m.copyTo(I.gray_hi);
-  if (!I.glass.empty()) {
+  if (!I.glass.empty() && m.channels() == 3) {  // panes are coded in the colour channels
     cv::Mat behind;
     const cv::Mat& mb = I.rgb_behind.asCvMatRef();
     if (mb.channels() == 3)
       cv::cvtColor(mb, behind, cv::COLOR_BGR2GRAY);
     else
       mb.copyTo(behind);
-    for (int r = 0; r < I.gray_hi.rows; ++r)
-      for (int c = 0; c < I.gray_hi.cols; ++c) {
-        const float zp = I.depth(r, c), zb = I.depth_behind(r, c);
-        if (!(zp > 0.0f) || (zb > 0.0f && zp >= zb - 1e-4f)) continue;  // no pane in front
-        const cv::Vec3b px = m.at<cv::Vec3b>(r, c);
-        const double t = px[0] / 255.0;
-        I.gray_hi.at<uint8_t>(r, c) =
-            cv::saturate_cast<uint8_t>(t * behind.at<uint8_t>(r, c) + px[1]);
-      }
+    std::vector<cv::Mat> ch;
+    cv::split(m, ch);
+    const cv::Mat pane = ch[0] != ch[2];  // a pane's texel (grey pixels have equal channels)
+    cv::Mat t, b, comp;
+    ch[0].convertTo(t, CV_32F, 1.0 / 255.0);
+    behind.convertTo(b, CV_32F);
+    ch[1].convertTo(comp, CV_32F);
+    comp += t.mul(b);
+    comp.convertTo(comp, CV_8U);  // rounded, saturated
+    comp.copyTo(I.gray_hi, pane);
   }
   cv::Mat gray;
   if (s == 1)

@@ -283,6 +283,17 @@ class Builder {
     return v;
   }
 
+  // A floor surface's texture. The `tiles` pattern has its own axis-aligned 0.3 m grid; under a
+  // rotated or rectangular tiling (whose grout is drawn over it) that grid would cross the
+  // tiles, so there a `tiles` surface is the plain fine-grained ground (the plaster pattern).
+  cv::Mat floorTexture(const Surface& surf, const TexturedQuad& q, int tw, int th, double ppm,
+                       double gray, uint64_t seed) const {
+    const bool custom = w_.floor.angle != 0.0 || w_.floor.tile_size_y > 0.0;
+    if (custom && w_.floor.tile_size > 0.0 && patternOf(surf.texture) == Pattern::Tiles)
+      return makeTexture(Pattern::Plaster, tw, th, ppm, gray, seed);
+    return surfaceTexture(surf, q, tw, th, ppm, gray, seed);
+  }
+
   void addFloorAndCeiling() {
     Eigen::Vector4d b = w_.bounds();
     b += Eigen::Vector4d(-0.5, -0.5, 0.5, 0.5);
@@ -306,10 +317,10 @@ class Builder {
         const int tw = std::max(4, static_cast<int>(std::ceil((x1 - x) * ppm)));
         const int th = std::max(4, static_cast<int>(std::ceil((y1 - y) * ppm)));
         const double ga = surfaceGray(w_.floor.a), gb = surfaceGray(w_.floor.b);
-        cv::Mat ta = surfaceTexture(w_.floor.a, f, tw, th, ppm, ga, nextSeed());
+        cv::Mat ta = floorTexture(w_.floor.a, f, tw, th, ppm, ga, nextSeed());
         cv::Mat tex = ta.clone();
         if (w_.floor.tile_size > 0.0) {
-          cv::Mat tb = surfaceTexture(w_.floor.b, f, tw, th, ppm, gb, nextSeed());
+          cv::Mat tb = floorTexture(w_.floor.b, f, tw, th, ppm, gb, nextSeed());
           const double ts = w_.floor.tile_size, ts_y = w_.floor.tileSizeY();
           const int grout = std::max(1, static_cast<int>(std::round(0.005 * ppm)));
           for (int r = 0; r < th; ++r)
