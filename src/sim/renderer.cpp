@@ -225,6 +225,8 @@ struct Renderer::Impl {
   mrpt::math::CMatrixFloat depth;
   cv::Mat gray_hi;   ///< grey render at the supersampled size
   int textures = 0;  ///< texture objects (atlas pages) in the scene
+  std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr> glass;  ///< see-through panes' pages
+  mrpt::img::CImage rgb_behind;                                   ///< the pass without panes
 };
 
 Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOptions& opt)
@@ -252,12 +254,15 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   // Textured quads: packed into atlas pages (one texture and one draw call per page) instead of one
   // CTexturedPlane each: MRPT reserves one of the GL implementation's texture units per texture
   // for its lifetime (192 under Mesa's software renderer), and a large site has more quads.
-  {
+  // See-through panes (issue 14) get pages of their own, drawn only in a second pass (render()).
+  for (int glass = 0; glass < 2; ++glass) {
     std::vector<const TexturedQuad*> quads;
     for (const TexturedQuad& q : scene.quads)
-      if (!q.texture.empty() && q.width > 0 && q.height > 0) quads.push_back(&q);
+      if (!q.texture.empty() && q.width > 0 && q.height > 0 && q.seeThrough() == (glass == 1))
+        quads.push_back(&q);
+    if (glass == 1 && quads.empty()) break;
     const std::vector<AtlasPage> atlas = packAtlas(quads);
-    impl_->textures = static_cast<int>(atlas.size());
+    impl_->textures += static_cast<int>(atlas.size());
     for (const AtlasPage& page : atlas) {
       auto tris = mrpt::opengl::CSetOfTexturedTriangles::Create();
       tris->enableLight(false);  // lighting is baked into the textures
@@ -289,9 +294,27 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
         tris->insertTriangle(b);
       }
       cv::Mat bgr;
-      cv::cvtColor(page.image, bgr, cv::COLOR_GRAY2BGR);
+      if (glass == 0) {
+        cv::cvtColor(page.image, bgr, cv::COLOR_GRAY2BGR);
+      } else {
+        // A pane's texel carries what the composite needs: the transmission T in the first
+        // channel (round(255 T)), 255 minus that in the third (never equal to the first: 255 is
+        // odd, so a pane's pixel is told from the grey ones, whose channels are equal), and
+        // reflection x the lit pane in the second.
+        cv::Mat t(page.image.size(), CV_8U, cv::Scalar(0)), g;
+        page.image.convertTo(g, CV_8U, 1.0, 0.0);
+        for (const AtlasPage::Tile& tile : page.tiles) {
+          const cv::Rect rc(tile.x - 1, tile.y - 1, tile.w + 2, tile.h + 2);
+          t(rc).setTo(cv::Scalar(std::round(255.0 * tile.quad->transmission)));
+          cv::Mat gr = g(rc);
+          gr.convertTo(gr, CV_8U, tile.quad->reflection, 0.0);
+        }
+        cv::Mat t_inv = cv::Scalar(255) - t;
+        cv::merge(std::vector<cv::Mat>{t, g, t_inv}, bgr);
+      }
       tris->assignImage(mrpt::img::CImage(bgr, mrpt::img::DEEP_COPY));
       impl_->scene.insert(tris);
+      if (glass == 1) impl_->glass.push_back(tris);
     }
   }
   // All boxes in one triangle set: one draw call instead of one per box. Their shading by the
@@ -373,6 +396,13 @@ cv::Mat Renderer::render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth)
   Impl& I = *impl_;
   I.camera.setPose(toMrpt(map_T_optical));
   I.fbo->setCamera(I.scene, I.camera);
+  if (!I.glass.empty()) {
+    // Panes: a pass without them (what is behind), one with them; where a pane is the nearest
+    // surface, the pixel is transmission x behind + reflection x the lit pane.
+    for (auto& g : I.glass) g->setVisibility(false);
+    I.fbo->render_RGB(I.scene, I.rgb_behind);
+    for (auto& g : I.glass) g->setVisibility(true);
+  }
   if (depth)
     I.fbo->render_RGBD(I.scene, I.rgb, I.depth);
   else
@@ -383,6 +413,24 @@ cv::Mat Renderer::render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth)
     cv::cvtColor(m, I.gray_hi, cv::COLOR_BGR2GRAY);
   else
     m.copyTo(I.gray_hi);
+  if (!I.glass.empty() && m.channels() == 3) {  // panes are coded in the colour channels
+    cv::Mat behind;
+    const cv::Mat& mb = I.rgb_behind.asCvMatRef();
+    if (mb.channels() == 3)
+      cv::cvtColor(mb, behind, cv::COLOR_BGR2GRAY);
+    else
+      mb.copyTo(behind);
+    std::vector<cv::Mat> ch;
+    cv::split(m, ch);
+    const cv::Mat pane = ch[0] != ch[2];  // a pane's texel (grey pixels have equal channels)
+    cv::Mat t, b, comp;
+    ch[0].convertTo(t, CV_32F, 1.0 / 255.0);
+    behind.convertTo(b, CV_32F);
+    ch[1].convertTo(comp, CV_32F);
+    comp += t.mul(b);
+    comp.convertTo(comp, CV_8U);  // rounded, saturated
+    comp.copyTo(I.gray_hi, pane);
+  }
   cv::Mat gray;
   if (s == 1)
     gray = I.gray_hi.clone();
