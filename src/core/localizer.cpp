@@ -218,7 +218,12 @@ Localizer::Step Localizer::refineEdges(PlaceHypothesis& h, const MatureMap& m, b
   const bool seen = headingUsable(m.heading, pred.theta, &heading);
   const bool ok = seen && headingUsable(m.heading, pred.theta, &heading, pvar);
   s.heading_refused = seen && !ok;
-  if (s.heading_refused) s.heading_disagreement = angleDiff(heading, pred.theta);
+  if (s.heading_refused) {
+    s.heading_disagreement = angleDiff(heading, pred.theta);
+    h.unresolved_heading = s.heading_disagreement;
+  } else if (ok) {
+    h.unresolved_heading = 0.0;  // a heading within the gate: used below
+  }
   const double hvar = std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
   if (m.points.size() < opt_.min_points) {
     // Thesis Fig. 17: no usable edges, the heading alone corrects theta (gated by the update).
@@ -283,12 +288,20 @@ bool Localizer::headingReset(PlaceHypothesis& h, const MatureMap& m, double head
                     !free.at_window_edge;
   if (!good) return false;
   const double tol = 3.0 * std::sqrt(hvar + std::max(free.covariance(2, 2), 0.0));
-  if (!(std::abs(angleDiff(free.pose.theta, heading)) <= tol)) return false;
+  if (!(std::abs(angleDiff(free.pose.theta, heading)) <= tol)) {
+    // The edges side with the prediction: the vanishing point is the one off (clutter at
+    // another angle), and the published heading need not cover it any more.
+    const double tol_pred =
+        3.0 * std::sqrt(h.track.covariance()(2, 2) + std::max(free.covariance(2, 2), 0.0));
+    if (std::abs(angleDiff(free.pose.theta, pred.theta)) <= tol_pred) h.unresolved_heading = 0.0;
+    return false;
+  }
   // The prediction's heading is not believed: its variance covers the disagreement.
   Eigen::Matrix3d c = h.track.covariance();
   c(2, 2) += nu * nu;
   h.track.reset(pred, c, h.track.odom());
   h.heading_refused_in_row = 0;
+  h.unresolved_heading = 0.0;
   return true;
 }
 
@@ -611,9 +624,11 @@ void Localizer::publish(const PlaceHypothesis& h, const Step& s, const Pose2& od
   r.covariance(1, 1) += opt_.covariance_floor_xy * opt_.covariance_floor_xy;
   r.covariance(2, 2) += opt_.covariance_floor_theta * opt_.covariance_floor_theta;
   // A vanishing-point heading the gate refused is either wrong (clutter at another angle) or
-  // right with the prediction off (an odometry bump, until heading_reset_after): the filter
-  // cannot tell yet, the published heading must cover both.
-  if (s.heading_refused) r.covariance(2, 2) += s.heading_disagreement * s.heading_disagreement;
+  // right with the prediction off (an odometry bump, until heading_reset_after): until a
+  // heading is used again, or the edges side with the prediction, the filter cannot tell, and
+  // the published heading covers both, through a blind stretch too (no edges, no vanishing
+  // point: nothing resolves it).
+  r.covariance(2, 2) += h.unresolved_heading * h.unresolved_heading;
   state_ = rv.rivals > 0 ? LocalizerState::Ambiguous : LocalizerState::Tracking;
   r.state = state_;
   r.ambiguous = rv.rivals > 0;

@@ -265,6 +265,41 @@ TEST(Localizer, OdometryBumpHeadingRecoveredAndCovered) {
   EXPECT_GE(loc.diagnostics().headings_refused, 4u);
 }
 
+TEST(Localizer, RefusedHeadingStaysCoveredThroughABlindStretch) {
+  // A bump where the view has too few vertical edges: the vanishing point is refused once, then
+  // neither edges nor a heading are seen for a while. Nothing can resolve the disagreement, so
+  // every published heading keeps covering it until a view does.
+  const GlobalMap map = synthetic::corridor(20.0, 2.4, 35);
+  std::mt19937 rng(13);
+  const auto vo = cleanView();
+  Pose2 truth(4.0, 1.2, 0.0), odom;
+  Localizer loc(map);
+  loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
+  double stamp = 1.0;
+  const auto step = [&] {
+    truth = truth * Pose2(0.05, 0.0, 0.0);
+    odom = odom * Pose2(0.05, 0.0, 0.0);
+    stamp += 0.1;
+  };
+  for (int k = 0; k < 5; ++k, step()) loc.update(mature(map, truth, stamp, rng, true, vo), odom);
+  odom = odom * Pose2(0.0, 0.0, deg2rad(5.0));
+  for (int k = 0; k < 12; ++k, step()) {
+    MatureMap m;
+    m.stamp = stamp;
+    if (k == 0) synthetic::addHeading(m, truth, 0.0);  // the corridor's lines, no edges
+    const auto r = loc.update(m, odom);
+    ASSERT_TRUE(r.pose_valid) << k << " " << r.message;
+    EXPECT_LT(std::abs(angleDiff(r.pose.theta, truth.theta)), 3.0 * std::sqrt(r.covariance(2, 2)))
+        << k << " " << r.message;
+  }
+  // The view returns: the heading is recovered and the published heading tight again.
+  LocalizationResult r;
+  for (int k = 0; k < 8; ++k, step())
+    r = loc.update(mature(map, truth, stamp, rng, true, vo), odom);
+  EXPECT_LT(std::abs(angleDiff(r.pose.theta, truth.theta)), deg2rad(1.0)) << r.message;
+  EXPECT_LT(std::sqrt(r.covariance(2, 2)), deg2rad(1.5));
+}
+
 TEST(Localizer, SymmetricCorridorStaysAmbiguous) {
   const GlobalMap map = synthetic::corridor(12.0, 2.4, 8, true);
   Localizer loc(map);

@@ -91,6 +91,10 @@ struct PlaceHypothesis {
   /// innovations (heading - predicted) [rad] (LocalizerOptions::heading_reset_after).
   unsigned heading_refused_in_row = 0;
   double refused_lo = 0.0, refused_hi = 0.0;
+  /// The last refused vanishing-point heading's innovation, until a heading is used again or
+  /// the heading-free registration sides with the prediction [rad]: added to the published
+  /// heading variance.
+  double unresolved_heading = 0.0;
   ViewEvaluation last;  ///< the last view's evaluation
   /// Per map edge (index): the evidence-weighted penalty of its expected, unmatched sightings,
   /// -sum w log(1 - p_d) [nats] >= 0: what the place would regain were that edge spurious.
