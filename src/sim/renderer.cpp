@@ -10,6 +10,8 @@
 #include <mrpt/opengl/CSetOfTriangles.h>
 #include <mrpt/poses/CPose3D.h>
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -176,6 +178,42 @@ std::vector<AtlasPage> packAtlas(const std::vector<const TexturedQuad*>& quads) 
   return pages;
 }
 
+/// The GL calls the renderer makes itself, from the libraries MRPT has loaded (this
+/// library links MRPT's opengl module only).
+void* glEntry(const char* name) {
+  void* f = dlsym(RTLD_DEFAULT, name);
+  if (!f) throw std::runtime_error(std::string("render: no GL entry point ") + name);
+  return f;
+}
+
+/// MRPT's viewport enables blending (source alpha) for every draw. Every fragment here is opaque
+/// (alpha exactly 1: RGB textures, colours with alpha 255), for which blending returns the source
+/// colour unchanged, yet Mesa's software rasteriser reads and blends the destination for each
+/// fragment. These sets switch it off before drawing (MRPT enables it again at the next render).
+void disableBlending() {
+  static const auto gl_disable = reinterpret_cast<void (*)(unsigned)>(glEntry("glDisable"));
+  gl_disable(0x0BE2);  // GL_BLEND
+}
+class OpaqueTexturedTriangles : public mrpt::opengl::CSetOfTexturedTriangles {
+ public:
+  void render(const RenderContext& rc) const override {
+    disableBlending();
+    CSetOfTexturedTriangles::render(rc);
+  }
+};
+class OpaqueTriangles : public mrpt::opengl::CSetOfTriangles {
+ public:
+  void render(const RenderContext& rc) const override {
+    disableBlending();
+    CSetOfTriangles::render(rc);
+  }
+};
+
+mrpt::opengl::CSetOfTriangles::Ptr makeTriangles(const RenderOptions& opt) {
+  if (opt.opaque_no_blend) return std::make_shared<OpaqueTriangles>();
+  return mrpt::opengl::CSetOfTriangles::Create();
+}
+
 }  // namespace
 
 void RenderOptions::validate() const {
@@ -264,7 +302,11 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
     const std::vector<AtlasPage> atlas = packAtlas(quads);
     impl_->textures += static_cast<int>(atlas.size());
     for (const AtlasPage& page : atlas) {
-      auto tris = mrpt::opengl::CSetOfTexturedTriangles::Create();
+      mrpt::opengl::CSetOfTexturedTriangles::Ptr tris;
+      if (opt.opaque_no_blend)
+        tris = std::make_shared<OpaqueTexturedTriangles>();
+      else
+        tris = mrpt::opengl::CSetOfTexturedTriangles::Create();
       tris->enableLight(false);  // lighting is baked into the textures
       tris->enableTextureLinearInterpolation(true);
       const double W = page.image.cols, H = page.image.rows;
@@ -312,6 +354,7 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
         cv::Mat t_inv = cv::Scalar(255) - t;
         cv::merge(std::vector<cv::Mat>{t, g, t_inv}, bgr);
       }
+      if (opt.cull_back_faces && scene.one_sided) tris->cullFaces(mrpt::opengl::TCullFace::BACK);
       tris->assignImage(mrpt::img::CImage(bgr, mrpt::img::DEEP_COPY));
       impl_->scene.insert(tris);
       if (glass == 1) impl_->glass.push_back(tris);
@@ -326,8 +369,9 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   // and textured shaders take the projection x model-view product from the CPU (float) and are
   // exact to the depth buffer.
   if (!scene.boxes.empty()) {
-    auto tris = mrpt::opengl::CSetOfTriangles::Create();
+    auto tris = makeTriangles(opt);
     tris->enableLight(false);
+    if (opt.cull_back_faces) tris->cullFaces(mrpt::opengl::TCullFace::BACK);
     const Shading& sh = impl_->shading;
     tris->reserve(scene.boxes.size() * 12);
     static const int kFaces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
@@ -362,13 +406,15 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   // Static and dynamic parts (round pillars, people): CPU-shaded unlit triangles too, for their
   // depth (MRPT's CSphere and CCylinder use the lit shader).
   if (!scene.parts.empty()) {
-    auto parts = mrpt::opengl::CSetOfTriangles::Create();
+    auto parts = makeTriangles(opt);
     parts->enableLight(false);
+    if (opt.cull_back_faces) parts->cullFaces(mrpt::opengl::TCullFace::BACK);
     setParts(*parts, scene.parts, impl_->shading);
     impl_->scene.insert(parts);
   }
-  impl_->dynamic = mrpt::opengl::CSetOfTriangles::Create();
+  impl_->dynamic = makeTriangles(opt);
   impl_->dynamic->enableLight(false);
+  if (opt.cull_back_faces) impl_->dynamic->cullFaces(mrpt::opengl::TCullFace::BACK);
   impl_->dynamic->setVisibility(false);
   impl_->scene.insert(impl_->dynamic);
 

@@ -454,6 +454,7 @@ Scene buildWorldScene(const World& world, const WorldSceneOptions& opt) {
   opt.validate();
   Builder b(world, opt);
   Scene s = b.build();
+  s.one_sided = true;  // each wall face a quad facing its room, floors up, ceilings down
   return s;
 }
 

@@ -26,6 +26,14 @@ struct RenderOptions {
   /// An edge's column is then quantised to 1/supersample px (std 0.29 px / supersample; at 1,
   /// 1.95 cm of stereo range std at 2 m on the B21 head). Render time grows with its square.
   int supersample = 2;
+  /// Speed (issue 14 item 4). Back faces are not drawn: those of the boxes and parts (closed
+  /// solids, so a back face is always behind a front face of the same solid) and, in a scene
+  /// marked Scene::one_sided (buildWorldScene's), those of the textured quads.
+  bool cull_back_faces = true;
+  /// Speed: blending is off (MRPT's viewport turns it on for every draw). Every fragment of
+  /// the scene is opaque, alpha exactly 1, for which blending returns the source unchanged; the
+  /// software rasteriser still reads and blends the destination of each fragment.
+  bool opaque_no_blend = true;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };

@@ -50,6 +50,10 @@ struct Scene {
   std::vector<Part> parts;  ///< static primitives (e.g. round pillars)
   std::vector<SceneLight> lights;
   double background = 0.0;  ///< grey of the void [0..1]
+  /// Whether a quad is never seen from behind where nothing else is in front of it: every wall
+  /// face has a quad on each side, floor and ceiling face the rooms (buildWorldScene's scenes).
+  /// Then RenderOptions::cull_back_faces may skip the quads' back faces without changing a pixel.
+  bool one_sided = false;
 };
 
 /// Procedural textures (deterministic for a seed), grey levels 0..255.
