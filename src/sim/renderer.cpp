@@ -209,6 +209,79 @@ class OpaqueTriangles : public mrpt::opengl::CSetOfTriangles {
   }
 };
 
+/// A framebuffer of one 8-bit channel (and MRPT's depth format) that the viewport renders into
+/// directly: every pixel of an opaque scene without panes is grey (r = g = b), so the red
+/// channel is the image; a quarter of the colour bytes to clear, write and read back, and no
+/// BGR-to-grey conversion.
+struct GreyTarget {
+  void (*genFramebuffers)(int, unsigned*);
+  void (*bindFramebuffer)(unsigned, unsigned);
+  void (*genRenderbuffers)(int, unsigned*);
+  void (*bindRenderbuffer)(unsigned, unsigned);
+  void (*renderbufferStorage)(unsigned, unsigned, int, int);
+  void (*framebufferRenderbuffer)(unsigned, unsigned, unsigned, unsigned);
+  unsigned (*checkFramebufferStatus)(unsigned);
+  void (*getIntegerv)(unsigned, int*);
+  void (*viewport)(int, int, int, int);
+  void (*pixelStorei)(unsigned, int);
+  void (*readPixels)(int, int, int, int, unsigned, unsigned, void*);
+  unsigned fb = 0, color = 0, depth = 0;
+  int w = 0, h = 0;
+  static constexpr unsigned kFramebuffer = 0x8D40, kRenderbuffer = 0x8D41, kR8 = 0x8229,
+                            kDepth24Stencil8 = 0x88F0, kColor0 = 0x8CE0,
+                            kDepthStencilAttachment = 0x821A, kComplete = 0x8CD5,
+                            kFramebufferBinding = 0x8CA6, kRed = 0x1903, kUnsignedByte = 0x1401,
+                            kPackAlignment = 0x0D05;
+  /// In the current context; false when the framebuffer is incomplete.
+  bool create(int width, int height) {
+    genFramebuffers = reinterpret_cast<decltype(genFramebuffers)>(glEntry("glGenFramebuffers"));
+    bindFramebuffer = reinterpret_cast<decltype(bindFramebuffer)>(glEntry("glBindFramebuffer"));
+    genRenderbuffers = reinterpret_cast<decltype(genRenderbuffers)>(glEntry("glGenRenderbuffers"));
+    bindRenderbuffer = reinterpret_cast<decltype(bindRenderbuffer)>(glEntry("glBindRenderbuffer"));
+    renderbufferStorage =
+        reinterpret_cast<decltype(renderbufferStorage)>(glEntry("glRenderbufferStorage"));
+    framebufferRenderbuffer =
+        reinterpret_cast<decltype(framebufferRenderbuffer)>(glEntry("glFramebufferRenderbuffer"));
+    checkFramebufferStatus =
+        reinterpret_cast<decltype(checkFramebufferStatus)>(glEntry("glCheckFramebufferStatus"));
+    getIntegerv = reinterpret_cast<decltype(getIntegerv)>(glEntry("glGetIntegerv"));
+    viewport = reinterpret_cast<decltype(viewport)>(glEntry("glViewport"));
+    pixelStorei = reinterpret_cast<decltype(pixelStorei)>(glEntry("glPixelStorei"));
+    readPixels = reinterpret_cast<decltype(readPixels)>(glEntry("glReadPixels"));
+    w = width;
+    h = height;
+    int old = 0;
+    getIntegerv(kFramebufferBinding, &old);
+    genFramebuffers(1, &fb);
+    bindFramebuffer(kFramebuffer, fb);
+    genRenderbuffers(1, &color);
+    bindRenderbuffer(kRenderbuffer, color);
+    renderbufferStorage(kRenderbuffer, kR8, w, h);
+    framebufferRenderbuffer(kFramebuffer, kColor0, kRenderbuffer, color);
+    genRenderbuffers(1, &depth);
+    bindRenderbuffer(kRenderbuffer, depth);
+    renderbufferStorage(kRenderbuffer, kDepth24Stencil8, w, h);
+    framebufferRenderbuffer(kFramebuffer, kDepthStencilAttachment, kRenderbuffer, depth);
+    const bool ok = checkFramebufferStatus(kFramebuffer) == kComplete;
+    bindFramebuffer(kFramebuffer, static_cast<unsigned>(old));
+    return ok;
+  }
+  /// Renders the scene's viewport into the framebuffer and reads it into `out` (CV_8UC1, row 0
+  /// the bottom row, as GL reads).
+  void render(const mrpt::opengl::COpenGLScene& scene, const mrpt::opengl::CCamera& cam,
+              cv::Mat& out) {
+    int old = 0;
+    getIntegerv(kFramebufferBinding, &old);
+    bindFramebuffer(kFramebuffer, fb);
+    viewport(0, 0, w, h);
+    for (const auto& vp : scene.viewports()) vp->render(w, h, 0, 0, &cam);
+    out.create(h, w, CV_8UC1);
+    pixelStorei(kPackAlignment, 1);
+    readPixels(0, 0, w, h, kRed, kUnsignedByte, out.data);
+    bindFramebuffer(kFramebuffer, static_cast<unsigned>(old));
+  }
+};
+
 mrpt::opengl::CSetOfTriangles::Ptr makeTriangles(const RenderOptions& opt) {
   if (opt.opaque_no_blend) return std::make_shared<OpaqueTriangles>();
   return mrpt::opengl::CSetOfTriangles::Create();
@@ -265,6 +338,8 @@ struct Renderer::Impl {
   int textures = 0;  ///< texture objects (atlas pages) in the scene
   std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr> glass;  ///< see-through panes' pages
   mrpt::img::CImage rgb_behind;                                   ///< the pass without panes
+  std::unique_ptr<GreyTarget> grey;  ///< RenderOptions::grey_target, when usable
+  cv::Mat grey_flipped;              ///< its read-back (bottom row first)
 };
 
 Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOptions& opt)
@@ -426,6 +501,10 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   impl_->camera.set6DOFMode(true);
   mrpt::opengl::CFBORender::Parameters fp(static_cast<unsigned>(rw), static_cast<unsigned>(rh));
   impl_->fbo = std::make_unique<mrpt::opengl::CFBORender>(fp);
+  if (opt.grey_target && opt.opaque_no_blend && impl_->glass.empty()) {
+    auto g = std::make_unique<GreyTarget>();
+    if (g->create(rw, rh)) impl_->grey = std::move(g);
+  }
 }
 
 Renderer::~Renderer() = default;
@@ -451,9 +530,22 @@ cv::Mat Renderer::render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth)
   }
   if (depth)
     I.fbo->render_RGBD(I.scene, I.rgb, I.depth);
-  else
+  else if (!I.grey)
     I.fbo->render_RGB(I.scene, I.rgb);
   const int s = I.opt.supersample;
+  if (I.grey && !depth) {
+    // GL's rows run bottom-up. The s x s block means commute with flipping the rows (the
+    // height is a multiple of s), so the small image is flipped.
+    I.grey->render(I.scene, I.camera, I.grey_flipped);
+    cv::Mat small;
+    if (s == 1)
+      small = I.grey_flipped;
+    else
+      cv::resize(I.grey_flipped, small, cv::Size(I.opt.width, I.opt.height), 0, 0, cv::INTER_AREA);
+    cv::Mat gray;
+    cv::flip(small, gray, 0);
+    return gray;
+  }
   const cv::Mat& m = I.rgb.asCvMatRef();
   if (m.channels() == 3)
     cv::cvtColor(m, I.gray_hi, cv::COLOR_BGR2GRAY);

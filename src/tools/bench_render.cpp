@@ -46,9 +46,10 @@ const char* kUsage =
     "  --frames N      stereo frames, one per camera period from the start (default 100)\n"
     "  --supersample N samples per pixel axis (default 2)\n"
     "  --reference     render with the speed options off (RenderOptions cull_back_faces,\n"
-    "                  opaque_no_blend): the renderer before issue 14 item 4\n"
+    "                  opaque_no_blend, grey_target): the renderer before issue 14 item 4\n"
     "  --no-cull       the default renderer without back-face culling\n"
-    "  --blend         the default renderer with MRPT's blending left on\n"
+    "  --blend         the default renderer with MRPT's blending left on (and so no grey target)\n"
+    "  --rgb-target    the default renderer reading MRPT's RGB framebuffer\n"
     "  --compare       render every frame with both (alternating blocks of 10 frames) and\n"
     "                  print the grey-level differences: mean and max |a - b|, differing pixels\n"
     "  --json          one JSON object on stdout\n";
@@ -73,7 +74,8 @@ struct Timing {
 int main(int argc, char** argv) {
   std::string world_path, scenario_path, calib_dir;
   int frames = 100, supersample = sim::RenderOptions().supersample, width = 0, height = 0;
-  bool compare = false, reference = false, json = false, no_cull = false, no_blend_off = false;
+  bool compare = false, reference = false, json = false, no_cull = false, no_blend_off = false,
+       rgb_target = false;
   cli::JsonStdout json_out(cli::hasFlag(argc, argv, "--json"));
   cli::Parser p("bench_render", kUsage);
   p.setJsonStdout(&json_out);
@@ -88,6 +90,7 @@ int main(int argc, char** argv) {
       .flag("--reference", &reference)
       .flag("--no-cull", &no_cull)
       .flag("--blend", &no_blend_off)
+      .flag("--rgb-target", &rgb_target)
       .json(&json);
   try {
     if (!p.parse(argc, argv)) return 0;
@@ -113,8 +116,10 @@ int main(int argc, char** argv) {
     sim::RenderOptions ref = fast;
     ref.cull_back_faces = false;
     ref.opaque_no_blend = false;
+    ref.grey_target = false;
     if (no_cull) fast.cull_back_faces = false;
     if (no_blend_off) fast.opaque_no_blend = false;
+    if (rgb_target) fast.grey_target = false;
     sim::WorldSceneOptions so;
     so.include_unmapped = sc.include_unmapped;
     so.seed = sc.seed;

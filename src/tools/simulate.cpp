@@ -64,7 +64,9 @@ const char* const kUsage =
     "                  (shot/read noise, auto-exposure, motion blur, vignetting, L/R offset,\n"
     "                  sync jitter, dropped images), lens distortion recorded in camera_info\n"
     "                  when the calibration has none, a calibration error (+0.5 % baseline,\n"
-    "                  0.3 deg head yaw) and odometry faults (wheel radius, bumps)\n";
+    "                  0.3 deg head yaw) and odometry faults (wheel radius, bumps)\n"
+    "  --reference-render  the renderer without its speed options (blending on, no back-face\n"
+    "                  culling: the renderer before issue 14 item 4), for benchmarks\n";
 
 ros::Time stampOf(double t) { return ros::Time(kEpoch + t); }
 
@@ -187,7 +189,7 @@ int main(int argc, char** argv) {
   int width = 0, height = 0, supersample = sim::RenderOptions().supersample;
   long max_frames = -1;
   long seed = -1;
-  bool quiet = false, realistic = false;
+  bool quiet = false, realistic = false, reference_render = false;
   cli::Parser p("simulate", kUsage);
   p.value("--world", &world_path)
       .value("--scenario", &scenario_path)
@@ -199,6 +201,7 @@ int main(int argc, char** argv) {
       .count("--max-frames", &max_frames)
       .count("--seed", &seed, 0, 1e18)
       .flag("--realistic", &realistic)
+      .flag("--reference-render", &reference_render)
       .flag("--quiet", &quiet);
   try {
     if (!p.parse(argc, argv)) return 0;
@@ -227,6 +230,11 @@ int main(int argc, char** argv) {
     so.render.width = width > 0 ? width : left.width;
     so.render.height = height > 0 ? height : left.height;
     so.render.supersample = supersample;
+    if (reference_render) {
+      so.render.cull_back_faces = false;
+      so.render.opaque_no_blend = false;
+      so.render.grey_target = false;
+    }
     so.scene.seed = sc.seed;
     const auto t_build = std::chrono::steady_clock::now();
     sim::Simulator simr(world, sc, left, right, head, so);

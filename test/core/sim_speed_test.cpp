@@ -31,6 +31,7 @@ namespace {
 RenderOptions referenceOptions(RenderOptions o) {
   o.cull_back_faces = false;
   o.opaque_no_blend = false;
+  o.grey_target = false;
   return o;
 }
 

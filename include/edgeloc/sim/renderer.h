@@ -34,6 +34,10 @@ struct RenderOptions {
   /// the scene is opaque, alpha exactly 1, for which blending returns the source unchanged; the
   /// software rasteriser still reads and blends the destination of each fragment.
   bool opaque_no_blend = true;
+  /// Speed: with opaque_no_blend and no see-through panes, the scene is rendered into a one-
+  /// channel (8-bit) framebuffer and read back as grey, not into MRPT's RGB one (the same values:
+  /// every pixel of such a scene has r = g = b). Not used when render() is asked for depth.
+  bool grey_target = true;
   /// Throws std::invalid_argument naming the field.
   void validate() const;
 };
