@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
     const auto t_build = std::chrono::steady_clock::now();
     const sim::Scene scene = sim::buildWorldScene(world, so);
     const CameraInfo cam = sim::scaleCameraInfo(left, fast.width, fast.height);
-    const double build_s =
+    const double scene_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_build).count();
     const sim::PathFollower path(sc.start, sc.start_pan, sc.start_tilt, sc.segments, sc.motion,
                                  sc.kidnap);
@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
          << ", \"scenario\": " << jsonString(scenario_path) << ", \"frames\": " << frames
          << ", \"width\": " << fast.width << ", \"height\": " << fast.height
          << ", \"supersample\": " << supersample << ", \"textures\": " << textures
-         << ", \"quads\": " << scene.quads.size() << ", \"build_s\": " << build_s
+         << ", \"quads\": " << scene.quads.size() << ", \"scene_s\": " << scene_s
          << ", \"mode\": \"" << mode << "\", \"cpu_ms_per_stereo_frame\": " << ms(t_main)
          << ", \"stereo_frames_per_s\": " << fps(t_main);
       if (compare)
@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
           "%s, %s: %d stereo frames %dx%d, supersample %d; %zu quads in %d textures, "
           "scene %.2f s\n",
           world_path.c_str(), scenario_path.c_str(), frames, fast.width, fast.height, supersample,
-          scene.quads.size(), textures, build_s);
+          scene.quads.size(), textures, scene_s);
       std::printf("  %-9s  %6.1f ms CPU per stereo frame  %5.1f stereo frames/s (render only)\n",
                   mode, ms(t_main), fps(t_main));
       if (compare) {

@@ -49,7 +49,7 @@ constexpr double kExposurePhase = 0.033;  // first exposure after the first odom
 const char* const kUsage =
     "Usage: simulate --world maps/<site>/world.yaml --scenario maps/<site>/scenarios/X.yaml\n"
     "                --out run.bag [--calib DIR] [--width W --height H] [--max-frames N]\n"
-    "                [--seed S] [--realistic] [--quiet]\n"
+    "                [--seed S] [--realistic] [--reference-render] [--quiet]\n"
     "Renders the scenario's stereo pairs in the world and writes a rosbag with images,\n"
     "camera_info, odometry, tf, pan-tilt joint states and ground truth (no ROS master).\n"
     "  --calib DIR     left.yaml, right.yaml, head.yaml (default: <repo>/calib/b21, found\n"

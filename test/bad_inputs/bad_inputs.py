@@ -915,6 +915,8 @@ def main():
         "bench_perception": (["--pairs", "1", "--repeats", "1", "--yud", J("no_such_yud")],
                              "no_such_yud"),
         "bench_plan": (["--maps", J("no_such_maps")], "no_such_maps"),
+        "bench_render": (["--world", J("no_such_world.yaml"), "--scenario", J("no_such.yaml")],
+                         "no_such_world.yaml"),
         "calib_benchmark": (["--data", J("no_such_data")], "no_such_data"),
         "calibrate_intrinsics": (["--images", J("no_such_image*.png"), "--out", J("ci_out")],
                                  "no_such_image"),
