@@ -225,8 +225,19 @@ struct GreyTarget {
   void (*viewport)(int, int, int, int);
   void (*pixelStorei)(unsigned, int);
   void (*readPixels)(int, int, int, int, unsigned, unsigned, void*);
+  void (*deleteFramebuffers)(int, const unsigned*) = nullptr;
+  void (*deleteRenderbuffers)(int, const unsigned*) = nullptr;
   unsigned fb = 0, color = 0, depth = 0;
   int w = 0, h = 0;
+  GreyTarget() = default;
+  GreyTarget(const GreyTarget&) = delete;
+  GreyTarget& operator=(const GreyTarget&) = delete;
+  /// Before the CFBORender (whose context is current) goes.
+  ~GreyTarget() {
+    if (deleteFramebuffers && fb) deleteFramebuffers(1, &fb);
+    const unsigned rb[2] = {color, depth};
+    if (deleteRenderbuffers && color) deleteRenderbuffers(2, rb);
+  }
   static constexpr unsigned kFramebuffer = 0x8D40, kRenderbuffer = 0x8D41, kR8 = 0x8229,
                             kDepth24Stencil8 = 0x88F0, kColor0 = 0x8CE0,
                             kDepthStencilAttachment = 0x821A, kComplete = 0x8CD5,
@@ -248,6 +259,10 @@ struct GreyTarget {
     viewport = reinterpret_cast<decltype(viewport)>(glEntry("glViewport"));
     pixelStorei = reinterpret_cast<decltype(pixelStorei)>(glEntry("glPixelStorei"));
     readPixels = reinterpret_cast<decltype(readPixels)>(glEntry("glReadPixels"));
+    deleteFramebuffers =
+        reinterpret_cast<decltype(deleteFramebuffers)>(glEntry("glDeleteFramebuffers"));
+    deleteRenderbuffers =
+        reinterpret_cast<decltype(deleteRenderbuffers)>(glEntry("glDeleteRenderbuffers"));
     w = width;
     h = height;
     int old = 0;
@@ -338,7 +353,8 @@ struct Renderer::Impl {
   int textures = 0;  ///< texture objects (atlas pages) in the scene
   std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr> glass;  ///< see-through panes' pages
   mrpt::img::CImage rgb_behind;                                   ///< the pass without panes
-  std::unique_ptr<GreyTarget> grey;  ///< RenderOptions::grey_target, when usable
+  std::unique_ptr<GreyTarget> grey;  ///< RenderOptions::grey_target, when usable (after fbo:
+                                     ///< destroyed first, in fbo's context)
   cv::Mat grey_flipped;              ///< its read-back (bottom row first)
 };
 
