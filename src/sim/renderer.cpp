@@ -10,6 +10,8 @@
 #include <mrpt/opengl/CSetOfTriangles.h>
 #include <mrpt/poses/CPose3D.h>
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -176,6 +178,130 @@ std::vector<AtlasPage> packAtlas(const std::vector<const TexturedQuad*>& quads) 
   return pages;
 }
 
+/// The GL calls the renderer makes itself, from the libraries MRPT has loaded (this
+/// library links MRPT's opengl module only).
+void* glEntry(const char* name) {
+  void* f = dlsym(RTLD_DEFAULT, name);
+  if (!f) throw std::runtime_error(std::string("render: no GL entry point ") + name);
+  return f;
+}
+
+/// MRPT's viewport enables blending (source alpha) for every draw. Every fragment here is opaque
+/// (alpha exactly 1: RGB textures, colours with alpha 255), for which blending returns the source
+/// colour unchanged, yet Mesa's software rasteriser reads and blends the destination for each
+/// fragment. These sets switch it off before drawing (MRPT enables it again at the next render).
+void disableBlending() {
+  static const auto gl_disable = reinterpret_cast<void (*)(unsigned)>(glEntry("glDisable"));
+  gl_disable(0x0BE2);  // GL_BLEND
+}
+class OpaqueTexturedTriangles : public mrpt::opengl::CSetOfTexturedTriangles {
+ public:
+  void render(const RenderContext& rc) const override {
+    disableBlending();
+    CSetOfTexturedTriangles::render(rc);
+  }
+};
+class OpaqueTriangles : public mrpt::opengl::CSetOfTriangles {
+ public:
+  void render(const RenderContext& rc) const override {
+    disableBlending();
+    CSetOfTriangles::render(rc);
+  }
+};
+
+/// A framebuffer of one 8-bit channel (and MRPT's depth format) that the viewport renders into
+/// directly: every pixel of an opaque scene without panes is grey (r = g = b), so the red
+/// channel is the image; a quarter of the colour bytes to clear, write and read back, and no
+/// BGR-to-grey conversion.
+struct GreyTarget {
+  void (*genFramebuffers)(int, unsigned*);
+  void (*bindFramebuffer)(unsigned, unsigned);
+  void (*genRenderbuffers)(int, unsigned*);
+  void (*bindRenderbuffer)(unsigned, unsigned);
+  void (*renderbufferStorage)(unsigned, unsigned, int, int);
+  void (*framebufferRenderbuffer)(unsigned, unsigned, unsigned, unsigned);
+  unsigned (*checkFramebufferStatus)(unsigned);
+  void (*getIntegerv)(unsigned, int*);
+  void (*viewport)(int, int, int, int);
+  void (*pixelStorei)(unsigned, int);
+  void (*readPixels)(int, int, int, int, unsigned, unsigned, void*);
+  void (*deleteFramebuffers)(int, const unsigned*) = nullptr;
+  void (*deleteRenderbuffers)(int, const unsigned*) = nullptr;
+  unsigned fb = 0, color = 0, depth = 0;
+  int w = 0, h = 0;
+  GreyTarget() = default;
+  GreyTarget(const GreyTarget&) = delete;
+  GreyTarget& operator=(const GreyTarget&) = delete;
+  /// Before the CFBORender (whose context is current) goes.
+  ~GreyTarget() {
+    if (deleteFramebuffers && fb) deleteFramebuffers(1, &fb);
+    const unsigned rb[2] = {color, depth};
+    if (deleteRenderbuffers && color) deleteRenderbuffers(2, rb);
+  }
+  static constexpr unsigned kFramebuffer = 0x8D40, kRenderbuffer = 0x8D41, kR8 = 0x8229,
+                            kDepth24Stencil8 = 0x88F0, kColor0 = 0x8CE0,
+                            kDepthStencilAttachment = 0x821A, kComplete = 0x8CD5,
+                            kFramebufferBinding = 0x8CA6, kRed = 0x1903, kUnsignedByte = 0x1401,
+                            kPackAlignment = 0x0D05;
+  /// In the current context; false when the framebuffer is incomplete.
+  bool create(int width, int height) {
+    genFramebuffers = reinterpret_cast<decltype(genFramebuffers)>(glEntry("glGenFramebuffers"));
+    bindFramebuffer = reinterpret_cast<decltype(bindFramebuffer)>(glEntry("glBindFramebuffer"));
+    genRenderbuffers = reinterpret_cast<decltype(genRenderbuffers)>(glEntry("glGenRenderbuffers"));
+    bindRenderbuffer = reinterpret_cast<decltype(bindRenderbuffer)>(glEntry("glBindRenderbuffer"));
+    renderbufferStorage =
+        reinterpret_cast<decltype(renderbufferStorage)>(glEntry("glRenderbufferStorage"));
+    framebufferRenderbuffer =
+        reinterpret_cast<decltype(framebufferRenderbuffer)>(glEntry("glFramebufferRenderbuffer"));
+    checkFramebufferStatus =
+        reinterpret_cast<decltype(checkFramebufferStatus)>(glEntry("glCheckFramebufferStatus"));
+    getIntegerv = reinterpret_cast<decltype(getIntegerv)>(glEntry("glGetIntegerv"));
+    viewport = reinterpret_cast<decltype(viewport)>(glEntry("glViewport"));
+    pixelStorei = reinterpret_cast<decltype(pixelStorei)>(glEntry("glPixelStorei"));
+    readPixels = reinterpret_cast<decltype(readPixels)>(glEntry("glReadPixels"));
+    deleteFramebuffers =
+        reinterpret_cast<decltype(deleteFramebuffers)>(glEntry("glDeleteFramebuffers"));
+    deleteRenderbuffers =
+        reinterpret_cast<decltype(deleteRenderbuffers)>(glEntry("glDeleteRenderbuffers"));
+    w = width;
+    h = height;
+    int old = 0;
+    getIntegerv(kFramebufferBinding, &old);
+    genFramebuffers(1, &fb);
+    bindFramebuffer(kFramebuffer, fb);
+    genRenderbuffers(1, &color);
+    bindRenderbuffer(kRenderbuffer, color);
+    renderbufferStorage(kRenderbuffer, kR8, w, h);
+    framebufferRenderbuffer(kFramebuffer, kColor0, kRenderbuffer, color);
+    genRenderbuffers(1, &depth);
+    bindRenderbuffer(kRenderbuffer, depth);
+    renderbufferStorage(kRenderbuffer, kDepth24Stencil8, w, h);
+    framebufferRenderbuffer(kFramebuffer, kDepthStencilAttachment, kRenderbuffer, depth);
+    const bool ok = checkFramebufferStatus(kFramebuffer) == kComplete;
+    bindFramebuffer(kFramebuffer, static_cast<unsigned>(old));
+    return ok;
+  }
+  /// Renders the scene's viewport into the framebuffer and reads it into `out` (CV_8UC1, row 0
+  /// the bottom row, as GL reads).
+  void render(const mrpt::opengl::COpenGLScene& scene, const mrpt::opengl::CCamera& cam,
+              cv::Mat& out) {
+    int old = 0;
+    getIntegerv(kFramebufferBinding, &old);
+    bindFramebuffer(kFramebuffer, fb);
+    viewport(0, 0, w, h);
+    for (const auto& vp : scene.viewports()) vp->render(w, h, 0, 0, &cam);
+    out.create(h, w, CV_8UC1);
+    pixelStorei(kPackAlignment, 1);
+    readPixels(0, 0, w, h, kRed, kUnsignedByte, out.data);
+    bindFramebuffer(kFramebuffer, static_cast<unsigned>(old));
+  }
+};
+
+mrpt::opengl::CSetOfTriangles::Ptr makeTriangles(const RenderOptions& opt) {
+  if (opt.opaque_no_blend) return std::make_shared<OpaqueTriangles>();
+  return mrpt::opengl::CSetOfTriangles::Create();
+}
+
 }  // namespace
 
 void RenderOptions::validate() const {
@@ -227,6 +353,9 @@ struct Renderer::Impl {
   int textures = 0;  ///< texture objects (atlas pages) in the scene
   std::vector<mrpt::opengl::CSetOfTexturedTriangles::Ptr> glass;  ///< see-through panes' pages
   mrpt::img::CImage rgb_behind;                                   ///< the pass without panes
+  std::unique_ptr<GreyTarget> grey;  ///< RenderOptions::grey_target, when usable (after fbo:
+                                     ///< destroyed first, in fbo's context)
+  cv::Mat grey_flipped;              ///< its read-back (bottom row first)
 };
 
 Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOptions& opt)
@@ -264,7 +393,11 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
     const std::vector<AtlasPage> atlas = packAtlas(quads);
     impl_->textures += static_cast<int>(atlas.size());
     for (const AtlasPage& page : atlas) {
-      auto tris = mrpt::opengl::CSetOfTexturedTriangles::Create();
+      mrpt::opengl::CSetOfTexturedTriangles::Ptr tris;
+      if (opt.opaque_no_blend)
+        tris = std::make_shared<OpaqueTexturedTriangles>();
+      else
+        tris = mrpt::opengl::CSetOfTexturedTriangles::Create();
       tris->enableLight(false);  // lighting is baked into the textures
       tris->enableTextureLinearInterpolation(true);
       const double W = page.image.cols, H = page.image.rows;
@@ -312,6 +445,7 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
         cv::Mat t_inv = cv::Scalar(255) - t;
         cv::merge(std::vector<cv::Mat>{t, g, t_inv}, bgr);
       }
+      if (opt.cull_back_faces && scene.one_sided) tris->cullFaces(mrpt::opengl::TCullFace::BACK);
       tris->assignImage(mrpt::img::CImage(bgr, mrpt::img::DEEP_COPY));
       impl_->scene.insert(tris);
       if (glass == 1) impl_->glass.push_back(tris);
@@ -326,8 +460,9 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   // and textured shaders take the projection x model-view product from the CPU (float) and are
   // exact to the depth buffer.
   if (!scene.boxes.empty()) {
-    auto tris = mrpt::opengl::CSetOfTriangles::Create();
+    auto tris = makeTriangles(opt);
     tris->enableLight(false);
+    if (opt.cull_back_faces) tris->cullFaces(mrpt::opengl::TCullFace::BACK);
     const Shading& sh = impl_->shading;
     tris->reserve(scene.boxes.size() * 12);
     static const int kFaces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
@@ -362,13 +497,15 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   // Static and dynamic parts (round pillars, people): CPU-shaded unlit triangles too, for their
   // depth (MRPT's CSphere and CCylinder use the lit shader).
   if (!scene.parts.empty()) {
-    auto parts = mrpt::opengl::CSetOfTriangles::Create();
+    auto parts = makeTriangles(opt);
     parts->enableLight(false);
+    if (opt.cull_back_faces) parts->cullFaces(mrpt::opengl::TCullFace::BACK);
     setParts(*parts, scene.parts, impl_->shading);
     impl_->scene.insert(parts);
   }
-  impl_->dynamic = mrpt::opengl::CSetOfTriangles::Create();
+  impl_->dynamic = makeTriangles(opt);
   impl_->dynamic->enableLight(false);
+  if (opt.cull_back_faces) impl_->dynamic->cullFaces(mrpt::opengl::TCullFace::BACK);
   impl_->dynamic->setVisibility(false);
   impl_->scene.insert(impl_->dynamic);
 
@@ -380,6 +517,10 @@ Renderer::Renderer(const Scene& scene, const CameraInfo& camera, const RenderOpt
   impl_->camera.set6DOFMode(true);
   mrpt::opengl::CFBORender::Parameters fp(static_cast<unsigned>(rw), static_cast<unsigned>(rh));
   impl_->fbo = std::make_unique<mrpt::opengl::CFBORender>(fp);
+  if (opt.grey_target && opt.opaque_no_blend && impl_->glass.empty()) {
+    auto g = std::make_unique<GreyTarget>();
+    if (g->create(rw, rh)) impl_->grey = std::move(g);
+  }
 }
 
 Renderer::~Renderer() = default;
@@ -405,9 +546,22 @@ cv::Mat Renderer::render(const Eigen::Isometry3d& map_T_optical, cv::Mat* depth)
   }
   if (depth)
     I.fbo->render_RGBD(I.scene, I.rgb, I.depth);
-  else
+  else if (!I.grey)
     I.fbo->render_RGB(I.scene, I.rgb);
   const int s = I.opt.supersample;
+  if (I.grey && !depth) {
+    // GL's rows run bottom-up. The s x s block means commute with flipping the rows (the
+    // height is a multiple of s), so the small image is flipped.
+    I.grey->render(I.scene, I.camera, I.grey_flipped);
+    cv::Mat small;
+    if (s == 1)
+      small = I.grey_flipped;
+    else
+      cv::resize(I.grey_flipped, small, cv::Size(I.opt.width, I.opt.height), 0, 0, cv::INTER_AREA);
+    cv::Mat gray;
+    cv::flip(small, gray, 0);
+    return gray;
+  }
   const cv::Mat& m = I.rgb.asCvMatRef();
   if (m.channels() == 3)
     cv::cvtColor(m, I.gray_hi, cv::COLOR_BGR2GRAY);
