@@ -5,6 +5,9 @@
 // transform on /tf is sent twice with one stamp (what makes every tf listener print
 // TF_REPEATED_DATA, issue 18).
 // Waits on wall time: sim time stands still until /clock arrives.
+// With ~check_perception, the same node also runs the perception check (perception_check.h,
+// parameters under ~perception/) on the same replay: each <test> of a .test file relaunches the
+// whole stack and replays the bag, so one test node that checks both halves the replays.
 // Live faults (issue 13): every map -> odom on /tf must be finite; with confident_sigma > 0 no
 // pose may be more than max_confident_error off with a sigma under confident_sigma (settle time
 // included); with expect_time_jumps > 0 (a looped bag), the poses after the jump back are checked
@@ -30,6 +33,7 @@
 
 #include "edgeloc/core/pose_check.h"
 #include "edgeloc/ros/conversions.h"
+#include "perception_check.h"
 
 namespace {
 
@@ -54,117 +58,137 @@ Collected g;
 // longer than this; the stack never lags this far).
 constexpr double kNewLine = 5.0;
 
-}  // namespace
-
-TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
-  ros::NodeHandle nh, pnh("~");
+/// The pose check's parameters, checker, tf listener and subscriptions: made in main() before
+/// the tests run, so that it collects from the start of the replay.
+struct PoseCheck {
   edgeloc::PoseCheckOptions o;
   double timeout = 240.0, idle = 4.0;
   int min_poses = 10, expect_jumps = 0;
   double after_jump = 20.0;
   std::string map_frame = "map", odom_frame = "odom";
-  pnh.param("max_position_error", o.max_position_error, o.max_position_error);
-  pnh.param("max_heading_error", o.max_heading_error, o.max_heading_error);
-  pnh.param("sigma_factor", o.sigma_factor, o.sigma_factor);
-  pnh.param("covariance_floor", o.covariance_floor, o.covariance_floor);
-  pnh.param("settle_time", o.settle_time, o.settle_time);
-  pnh.param("excuse_start", o.excuse_start, o.excuse_start);
-  pnh.param("excuse_duration", o.excuse_duration, o.excuse_duration);
-  pnh.param("min_poses", min_poses, min_poses);
-  pnh.param("timeout", timeout, timeout);
-  pnh.param("idle_end", idle, idle);
-  pnh.param("confident_sigma", o.confident_sigma, o.confident_sigma);
-  pnh.param("max_confident_error", o.max_confident_error, o.max_confident_error);
-  pnh.param("expect_time_jumps", expect_jumps, expect_jumps);
-  pnh.param("after_jump_duration", after_jump, after_jump);
-  pnh.param("map_frame", map_frame, map_frame);
-  pnh.param("odom_frame", odom_frame, odom_frame);
-  o.min_poses = static_cast<unsigned>(min_poses);
-  edgeloc::PoseChecker checker(o);
-  g.checker = &checker;
-  g.after_opts = o;
-
-  tf2_ros::Buffer tf(ros::Duration(60));
-  tf2_ros::TransformListener listener(tf);
-  ros::Subscriber truth_sub = nh.subscribe<geometry_msgs::PoseStamped>(
-      "/ground_truth/pose", 200,
-      boost::function<void(const geometry_msgs::PoseStamped::ConstPtr&)>(
-          [](const geometry_msgs::PoseStamped::ConstPtr& m) {
-            std::lock_guard<std::mutex> l(g.m);
-            const double t = m->header.stamp.toSec();
-            const edgeloc::Pose2 p = edgeloc::ros_conv::pose2FromPose(m->pose);
-            if (g.truth > 0 && t + 1.0 < g.last_truth_stamp) {  // the bag looped
-              if (++g.jumps == 1) {
-                g.after_jump = std::make_unique<edgeloc::PoseChecker>(g.after_opts);
-                g.jump_stamp = t;
-              }
-            }
-            g.checker->addTruth(t, p);
-            if (g.after_jump) g.after_jump->addTruth(t, p);
-            g.last_truth_stamp = t;
-            g.max_truth_stamp = std::max(g.max_truth_stamp, t);
-            ++g.truth;
-            g.last_truth = ros::WallTime::now();
-          }));
-  ros::Subscriber tf_sub = nh.subscribe<tf2_msgs::TFMessage>(
-      "/tf", 500,
-      boost::function<void(const tf2_msgs::TFMessage::ConstPtr&)>(
-          [&](const tf2_msgs::TFMessage::ConstPtr& m) {
-            std::lock_guard<std::mutex> l(g.m);
-            for (const auto& t : m->transforms) {
-              // Re-sent stamps (TF_REPEATED_DATA); a looped bag replays its stamps, so the
-              // books restart at each jump back.
-              const std::string key = t.header.frame_id + " -> " + t.child_frame_id;
-              if (g.tf_stamps_jumps != g.jumps) {
-                g.tf_stamps.clear();
-                g.tf_stamps_jumps = g.jumps;
-              }
-              if (!g.tf_stamps[key].insert(t.header.stamp).second && g.tf_repeats++ == 0)
-                g.first_repeat = key + " at " + std::to_string(t.header.stamp.toSec());
-              if (t.header.frame_id != map_frame || t.child_frame_id != odom_frame) continue;
-              const auto& v = t.transform.translation;
-              const auto& q = t.transform.rotation;
-              if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) ||
-                  !std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) ||
-                  !std::isfinite(q.w)) {
-                if (g.nonfinite_tf++ == 0)
-                  g.nonfinite_example = "at t=" + std::to_string(t.header.stamp.toSec()) + ": (" +
-                                        std::to_string(v.x) + ", " + std::to_string(v.y) + ")";
-              }
-              // A map -> odom of the new time line (a stamp well before the latest truth).
-              if (g.jumps > 0 && t.header.stamp.toSec() + kNewLine < g.max_truth_stamp)
-                g.new_line_tf.push_back(t.header.stamp.toSec());
-            }
-          }));
+  std::unique_ptr<edgeloc::PoseChecker> checker_ptr;
+  std::unique_ptr<tf2_ros::Buffer> tf_ptr;
+  std::unique_ptr<tf2_ros::TransformListener> listener;
   bool tf_ok = false;
   std::string tf_error = "never looked up";
-  ros::Subscriber pose_sub = nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
-      "/edgeloc/pose", 200,
-      boost::function<void(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr&)>(
-          [&](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
-            const Eigen::Matrix3d cov = edgeloc::ros_conv::planarCovariance(m->pose);
-            std::lock_guard<std::mutex> l(g.m);
-            const double t = m->header.stamp.toSec();
-            const edgeloc::Pose2 p = edgeloc::ros_conv::pose2FromPose(m->pose.pose);
-            if (g.after_jump && t + kNewLine < g.max_truth_stamp) {  // of the new time line
-              g.after_jump->addEstimate(t, p, cov);
-              ++g.poses_after_jump;
-              if (g.first_new_pose_stamp < 0) g.first_new_pose_stamp = t;
-            } else {
-              g.checker->addEstimate(t, p, cov);
-            }
-            ++g.poses;
-            try {
-              tf.lookupTransform("map", "base_link", ros::Time(0));
-              tf_ok = true;
-            } catch (const tf2::TransformException& e) {
-              tf_error = e.what();
-            }
-          }));
+  ros::Subscriber truth_sub, tf_sub, pose_sub;
+  ros::WallTime start;
 
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const ros::WallTime start = ros::WallTime::now();
+  PoseCheck() {
+    ros::NodeHandle nh, pnh("~");
+    pnh.param("max_position_error", o.max_position_error, o.max_position_error);
+    pnh.param("max_heading_error", o.max_heading_error, o.max_heading_error);
+    pnh.param("sigma_factor", o.sigma_factor, o.sigma_factor);
+    pnh.param("covariance_floor", o.covariance_floor, o.covariance_floor);
+    pnh.param("settle_time", o.settle_time, o.settle_time);
+    pnh.param("excuse_start", o.excuse_start, o.excuse_start);
+    pnh.param("excuse_duration", o.excuse_duration, o.excuse_duration);
+    pnh.param("min_poses", min_poses, min_poses);
+    pnh.param("timeout", timeout, timeout);
+    pnh.param("idle_end", idle, idle);
+    pnh.param("confident_sigma", o.confident_sigma, o.confident_sigma);
+    pnh.param("max_confident_error", o.max_confident_error, o.max_confident_error);
+    pnh.param("expect_time_jumps", expect_jumps, expect_jumps);
+    pnh.param("after_jump_duration", after_jump, after_jump);
+    pnh.param("map_frame", map_frame, map_frame);
+    pnh.param("odom_frame", odom_frame, odom_frame);
+    o.min_poses = static_cast<unsigned>(min_poses);
+    checker_ptr = std::make_unique<edgeloc::PoseChecker>(o);
+    g.checker = checker_ptr.get();
+    g.after_opts = o;
+
+    tf_ptr = std::make_unique<tf2_ros::Buffer>(ros::Duration(60));
+    listener = std::make_unique<tf2_ros::TransformListener>(*tf_ptr);
+    truth_sub = nh.subscribe<geometry_msgs::PoseStamped>(
+        "/ground_truth/pose", 200,
+        boost::function<void(const geometry_msgs::PoseStamped::ConstPtr&)>(
+            [](const geometry_msgs::PoseStamped::ConstPtr& m) {
+              std::lock_guard<std::mutex> l(g.m);
+              const double t = m->header.stamp.toSec();
+              const edgeloc::Pose2 p = edgeloc::ros_conv::pose2FromPose(m->pose);
+              if (g.truth > 0 && t + 1.0 < g.last_truth_stamp) {  // the bag looped
+                if (++g.jumps == 1) {
+                  g.after_jump = std::make_unique<edgeloc::PoseChecker>(g.after_opts);
+                  g.jump_stamp = t;
+                }
+              }
+              g.checker->addTruth(t, p);
+              if (g.after_jump) g.after_jump->addTruth(t, p);
+              g.last_truth_stamp = t;
+              g.max_truth_stamp = std::max(g.max_truth_stamp, t);
+              ++g.truth;
+              g.last_truth = ros::WallTime::now();
+            }));
+    tf_sub = nh.subscribe<tf2_msgs::TFMessage>(
+        "/tf", 500,
+        boost::function<void(const tf2_msgs::TFMessage::ConstPtr&)>(
+            [this](const tf2_msgs::TFMessage::ConstPtr& m) {
+              std::lock_guard<std::mutex> l(g.m);
+              for (const auto& t : m->transforms) {
+                // Re-sent stamps (TF_REPEATED_DATA); a looped bag replays its stamps, so the
+                // books restart at each jump back.
+                const std::string key = t.header.frame_id + " -> " + t.child_frame_id;
+                if (g.tf_stamps_jumps != g.jumps) {
+                  g.tf_stamps.clear();
+                  g.tf_stamps_jumps = g.jumps;
+                }
+                if (!g.tf_stamps[key].insert(t.header.stamp).second && g.tf_repeats++ == 0)
+                  g.first_repeat = key + " at " + std::to_string(t.header.stamp.toSec());
+                if (t.header.frame_id != map_frame || t.child_frame_id != odom_frame) continue;
+                const auto& v = t.transform.translation;
+                const auto& q = t.transform.rotation;
+                if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z) ||
+                    !std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z) ||
+                    !std::isfinite(q.w)) {
+                  if (g.nonfinite_tf++ == 0)
+                    g.nonfinite_example = "at t=" + std::to_string(t.header.stamp.toSec()) + ": (" +
+                                          std::to_string(v.x) + ", " + std::to_string(v.y) + ")";
+                }
+                // A map -> odom of the new time line (a stamp well before the latest truth).
+                if (g.jumps > 0 && t.header.stamp.toSec() + kNewLine < g.max_truth_stamp)
+                  g.new_line_tf.push_back(t.header.stamp.toSec());
+              }
+            }));
+    pose_sub = nh.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
+        "/edgeloc/pose", 200,
+        boost::function<void(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr&)>(
+            [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
+              const Eigen::Matrix3d cov = edgeloc::ros_conv::planarCovariance(m->pose);
+              std::lock_guard<std::mutex> l(g.m);
+              const double t = m->header.stamp.toSec();
+              const edgeloc::Pose2 p = edgeloc::ros_conv::pose2FromPose(m->pose.pose);
+              if (g.after_jump && t + kNewLine < g.max_truth_stamp) {  // of the new time line
+                g.after_jump->addEstimate(t, p, cov);
+                ++g.poses_after_jump;
+                if (g.first_new_pose_stamp < 0) g.first_new_pose_stamp = t;
+              } else {
+                g.checker->addEstimate(t, p, cov);
+              }
+              ++g.poses;
+              try {
+                tf_ptr->lookupTransform("map", "base_link", ros::Time(0));
+                tf_ok = true;
+              } catch (const tf2::TransformException& e) {
+                tf_error = e.what();
+              }
+            }));
+    start = ros::WallTime::now();
+  }
+};
+
+std::unique_ptr<PoseCheck> g_pose;
+std::unique_ptr<edgeloc_test::PerceptionCheck> g_perception;
+
+}  // namespace
+
+TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
+  ASSERT_TRUE(g_pose);
+  PoseCheck& pc = *g_pose;
+  const edgeloc::PoseCheckOptions& o = pc.o;
+  const double timeout = pc.timeout, idle = pc.idle, after_jump = pc.after_jump;
+  const int expect_jumps = pc.expect_jumps;
+  const std::string &map_frame = pc.map_frame, &odom_frame = pc.odom_frame;
+  const ros::WallTime start = pc.start;
   while (ros::ok() && (ros::WallTime::now() - start).toSec() < timeout) {
     ros::WallDuration(0.2).sleep();
     std::lock_guard<std::mutex> l(g.m);
@@ -173,12 +197,11 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
         g.last_truth_stamp - g.jump_stamp >= after_jump)
       break;  // enough of the looped pass
   }
-  spinner.stop();
   std::lock_guard<std::mutex> l(g.m);
   ASSERT_GT(g.truth, 0u) << "no /ground_truth/pose arrived within " << timeout
                          << " s: did the bag play?";
   ASSERT_GT(g.poses, 0u) << "the localizer published no /edgeloc/pose";
-  const edgeloc::PoseCheckResult r = checker.check();
+  const edgeloc::PoseCheckResult r = pc.checker_ptr->check();
   std::printf(
       "pose check: %u truth, %u poses, %u checked, mean %.3f m, max %.3f m, max heading "
       "%.2f deg, failures: position %u heading %u covariance %u\n",
@@ -214,7 +237,7 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
     EXPECT_EQ(early, 0u) << "map -> odom was broadcast after the time jump before any new pose: "
                             "the old correction was re-broadcast as if valid";
   }
-  EXPECT_TRUE(tf_ok) << "map -> base_link was not available on tf: " << tf_error;
+  EXPECT_TRUE(pc.tf_ok) << "map -> base_link was not available on tf: " << pc.tf_error;
   std::printf("tf check: %zu transforms, %u sent again with the same stamp\n", g.tf_stamps.size(),
               g.tf_repeats);
   EXPECT_EQ(g.tf_repeats, 0u) << "transforms re-sent with a stamp already sent (TF_REPEATED_DATA "
@@ -222,9 +245,29 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
                               << g.first_repeat;
 }
 
+// On the same replay as the pose check (pose_checker_node with ~check_perception).
+TEST(EdgeStereo, HeadingAndLocalMapsMatchGroundTruth) {
+  ASSERT_TRUE(g_perception);
+  g_perception->waitForEnd();
+  g_perception->check();
+}
+
 int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "pose_checker");
-  ros::NodeHandle nh;
-  return RUN_ALL_TESTS();
+  ros::NodeHandle nh, pnh("~");
+  bool check_perception = false;
+  pnh.param("check_perception", check_perception, check_perception);
+  g_pose = std::make_unique<PoseCheck>();
+  if (check_perception)
+    g_perception = std::make_unique<edgeloc_test::PerceptionCheck>(ros::NodeHandle("~perception"));
+  else
+    testing::GTEST_FLAG(filter) = "Stack.*";
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int rc = RUN_ALL_TESTS();
+  spinner.stop();
+  g_perception.reset();
+  g_pose.reset();
+  return rc;
 }

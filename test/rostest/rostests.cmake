@@ -49,7 +49,7 @@ if(TARGET simulate)
   edgeloc_surveyed_map(mmw4f_surveyed_s1 mmw4f 1)
   edgeloc_surveyed_map(mmw4f_surveyed_s2 mmw4f 2)
 
-  set(deps edgeloc_nodelets pose_checker_node perception_checker_node)
+  set(deps edgeloc_nodelets pose_checker_node)
   add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_short)
   # The 14.5 m rectangle with a person (thesis Fig. 17), started at its known pose.
