@@ -202,6 +202,8 @@ if(CATKIN_ENABLE_TESTING)
   # Issue 18: package.xml, install_deps.sh and the documented commands against what is used.
   include(test/deps/deps.cmake)
   include(test/trajectories/trajectories.cmake)
+  # Last: slots and order of every test for the side-by-side run (scripts/run_tests.sh).
+  include(test/schedule.cmake)
 endif()
 # Hardening (issue 13): the libFuzzer targets, built by `make -C build-fuzz fuzzers` (see the
 # EDGELOC_FUZZ option above and scripts/fuzz.sh). The parameter fuzzer compiles the two

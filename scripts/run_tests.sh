@@ -13,6 +13,9 @@ export ROS_MASTER_URI=http://localhost:${PORT}
 export EDGELOC_DATA_DIR=${EDGELOC_DATA_DIR:-$(cd "$(dirname "$0")/.." && pwd)/../shared/data}
 rm -rf "${BUILD}/test_results"
 make -C "${BUILD}" -j"${JOBS}" tests
-# run_tests keeps going when a test fails; failures are counted from the XML below.
-make -C "${BUILD}" -j1 run_tests || true
+# Every run_tests target, run by ctest side by side: two slots a core, a computing test takes
+# two, a real-time rostest one (their slots and order: test/schedule.cmake). ctest runs the same
+# commands as `make run_tests` (catkin registers each with it) and keeps going when a test
+# fails; failures are counted from the XML below.
+(cd "${BUILD}" && ctest -j"$((2 * JOBS))" --output-on-failure) || true
 /usr/bin/python3 "$(dirname "$0")/test_summary.py" "${BUILD}/test_results"

@@ -5,6 +5,21 @@ file(MAKE_DIRECTORY ${EDGELOC_TEST_BAGS})
 set(EDGELOC_SIM ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/simulate)
 set(EDGELOC_BAG_TARGETS)
 
+# edgeloc_rostest(<name> <file.test> [ARGS args...] [DEPENDENCIES targets...]): add_rostest
+# with a result name of its own (rostest-<name>.xml, ctest _ctest_edgeloc_rostest_<name>).
+# add_rostest names the rostest wrapper result after the .test file and its arguments up to their
+# first dot (a path in the arguments), so every registration of one .test file shared one
+# rostest-*.xml, which run_tests.py deletes before each run: a test node that crashed or timed
+# out left no failure behind once the next registration of its file had run, and run side by
+# side (scripts/run_tests.sh) they would write one file at once.
+function(edgeloc_rostest name file)
+  cmake_parse_arguments(_rt "" "" "ARGS;DEPENDENCIES" ${ARGN})
+  string(REPLACE ";" " " _rt_args "${_rt_ARGS}")
+  set(cmd "${PYTHON_EXECUTABLE} /usr/bin/rostest --pkgdir=${PROJECT_SOURCE_DIR} --package=${PROJECT_NAME} --results-filename ${name}.xml --results-base-dir \"${CATKIN_TEST_RESULTS_DIR}\" ${CMAKE_CURRENT_SOURCE_DIR}/${file} ${_rt_args}")
+  catkin_run_tests_target(rostest ${name} rostest-${name}.xml COMMAND ${cmd}
+    DEPENDENCIES ${_rt_DEPENDENCIES})
+endfunction()
+
 # edgeloc_test_bag(<name> <site> <scenario> [extra simulate args...])
 function(edgeloc_test_bag name site scenario)
   set(bag ${EDGELOC_TEST_BAGS}/${name}.bag)
@@ -50,17 +65,17 @@ if(TARGET simulate)
   edgeloc_surveyed_map(mmw4f_surveyed_s2 mmw4f 2)
 
   set(deps edgeloc_nodelets pose_checker_node)
-  add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
+  edgeloc_rostest(stack_short test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_short)
   # The 14.5 m rectangle with a person (thesis Fig. 17), started at its known pose.
-  add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_rectangle.bag
+  edgeloc_rostest(stack_rectangle test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_rectangle.bag
     label:=rectangle initial_x:=11.1 initial_y:=0.65 max_position_error:=0.15 max_heading_error:=0.07
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_rectangle)
-  add_rostest(test/rostest/stack_global.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_unknown_start.bag label:=unknown_start
+  edgeloc_rostest(stack_unknown_start test/rostest/stack_global.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_unknown_start.bag label:=unknown_start
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_unknown_start)
   # Unknown start mid-corridor with a full head sweep at a standstill: the first committed pose
   # (3.4 s into the sweep offline) and every one after it must be right.
-  add_rostest(test/rostest/stack_global.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_unknown_start_sweep.bag
+  edgeloc_rostest(stack_unknown_start_sweep test/rostest/stack_global.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_unknown_start_sweep.bag
     label:=unknown_start_sweep settle_time:=0.0
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_unknown_start_sweep)
   # The kidnapping (maps/mmw4f/scenarios/kidnap.yaml): carried 2 m along the corridor without
@@ -68,41 +83,41 @@ if(TARGET simulate)
   # after that must be right again (the localizer needs 1.8 s offline: ambiguous, with a covering
   # covariance, from 0.4 s; the switch must survive a map error, which takes a few views; the live
   # stack may drop frames: 3 s; see docs/localization.md).
-  add_rostest(test/rostest/stack_global.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_kidnap.bag
+  edgeloc_rostest(stack_kidnap test/rostest/stack_global.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_kidnap.bag
     label:=kidnap excuse_start:=36.0 excuse_duration:=3.0
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_kidnap)
   # The demo's 23 m hallway out and back with three people, odometry drifting 1.2 m: every pose
   # within 8 cm and 2 deg (issue targets) and its covariance.
-  add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_hallway_people.bag
+  edgeloc_rostest(stack_hallway_people test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_hallway_people.bag
     label:=hallway_people max_position_error:=0.08 check_perception:=false
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_hallway_people)
 
   # The realistic short run through the nodelets: image_proc rectifies the distorted raw images
   # as on the robot; every pose within 5 cm and its covariance (the heading carries the 0.3 deg
   # head yaw error of the calibration).
-  add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short_realistic.bag
+  edgeloc_rostest(stack_short_realistic test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short_realistic.bag
     label:=short_realistic max_position_error:=0.05 check_perception:=false
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_short_realistic)
 
   # The mapping run in the nodelet stack (issue 16, launch/mapping.launch): the short run through
   # EdgeStereo and the Mapping nodelet, ~save_map before and after it.
-  add_rostest(test/rostest/mapping.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
+  edgeloc_rostest(mapping test/rostest/mapping.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
     map_out:=${EDGELOC_TEST_BAGS}/mmw4f_short_learned.yaml
     DEPENDENCIES edgeloc_nodelets mapping_checker_node edgeloc_bag_mmw4f_short)
 
   # Live tuning (issue 18): max_depth changed with dynamic_reconfigure during the short run.
-  add_rostest(test/rostest/live_tuning.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
+  edgeloc_rostest(live_tuning test/rostest/live_tuning.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_short.bag
     DEPENDENCIES edgeloc_nodelets live_tuning_node edgeloc_bag_mmw4f_short)
 
   # The rectangle through the nodelets on a surveyed map (issue "Localization integrity"): every
   # pose within 15 cm and its own covariance.
-  add_rostest(test/rostest/stack_surveyed.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_rectangle.bag
+  edgeloc_rostest(stack_surveyed test/rostest/stack_surveyed.test ARGS bag:=${EDGELOC_TEST_BAGS}/mmw4f_rectangle.bag
     map:=${EDGELOC_TEST_MAPS}/mmw4f_surveyed_s1.yaml
     DEPENDENCIES ${deps} edgeloc_bag_mmw4f_rectangle edgeloc_map_mmw4f_surveyed_s1)
 
   # The second site through the nodelets: office_l's short run (known start), every pose and its
   # covariance (its perception figures are in docs/benchmarks.md; 85 % precision there).
-  add_rostest(test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/office_l_short.bag
+  edgeloc_rostest(stack_office_short test/rostest/stack_short.test ARGS bag:=${EDGELOC_TEST_BAGS}/office_l_short.bag
     label:=office_short map:=${CMAKE_CURRENT_SOURCE_DIR}/maps/office_l/map.yaml initial_x:=1.0
     initial_y:=0.9 check_perception:=false
     DEPENDENCIES ${deps} edgeloc_bag_office_l_short)
@@ -129,7 +144,7 @@ if(TARGET simulate)
   endfunction()
   # edgeloc_fault_test(<fault>): stack_fault.test picks the fault's settings.
   function(edgeloc_fault_test fault)
-    add_rostest(test/rostest/stack_fault.test ARGS bag:=${EDGELOC_TEST_BAGS}/fault_${fault}.bag
+    edgeloc_rostest(fault_${fault} test/rostest/stack_fault.test ARGS bag:=${EDGELOC_TEST_BAGS}/fault_${fault}.bag
       fault:=${fault} DEPENDENCIES ${deps} edgeloc_bag_fault_${fault})
   endfunction()
   # Cameras start 20 s after odometry while the robot drives 2.9 m (the issue's 3.1 m off with
@@ -156,11 +171,11 @@ if(TARGET simulate)
 
   # The Localization nodelet passes max_building_size to its map loader: a 600 m map loads
   # with max_building_size 1000 (no bag; a few seconds).
-  add_rostest(test/rostest/map_size.test DEPENDENCIES edgeloc_nodelets)
+  edgeloc_rostest(map_size test/rostest/map_size.test DEPENDENCIES edgeloc_nodelets)
 
   # Live tuning of the Localization nodelet (issue 18): covariance_floor_xy changed with
   # dynamic_reconfigure while it tracks synthetic mature maps (no bag; about 10 s).
-  add_rostest(test/rostest/live_tuning_localization.test
+  edgeloc_rostest(live_tuning_localization test/rostest/live_tuning_localization.test
     DEPENDENCIES edgeloc_nodelets localization_tuning_node)
 
   # The offline runner (localize_bag, the nodelets' core objects) on the same bags, checked by
@@ -174,7 +189,7 @@ if(TARGET simulate)
     # run_tests.py runs each COMMAND word through the shell: one string.
     string(REPLACE ";" " " args "${loc_args};${ARGN}")
     catkin_run_tests_target(offline ${name} ${xml}
-      COMMAND "${src}/scripts/offline_check.sh ${EDGELOC_BIN} ${EDGELOC_TEST_BAGS}/${bag}.bag ${EDGELOC_TEST_BAGS}/${bag}_offline_result.bag ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/${xml} offline_${name} ${args}"
+      COMMAND "${src}/scripts/offline_check.sh ${EDGELOC_BIN} ${EDGELOC_TEST_BAGS}/${bag}.bag ${EDGELOC_TEST_BAGS}/offline_${name}_result.bag ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/${xml} offline_${name} ${args}"
       DEPENDENCIES localize_bag check_poses edgeloc_bag_${bag})
   endfunction()
   edgeloc_offline_test(short mmw4f_short --initial 1.0,1.0,0
