@@ -158,28 +158,16 @@ if(CATKIN_ENABLE_TESTING)
   set(EDGELOC_TEST_DEFS EDGELOC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     EDGELOC_DATA_DIR_DEFAULT="${EDGELOC_DATA_DIR}")
 
-  # The test executables precompile the headers they all parse (gtest, Eigen, OpenCV core, MRPT's
-  # grid maps under the core headers, roscpp on the ROS side): one header per group, compiled
-  # once by the group's first target and reused by the others (their flags are the same; were
-  # they not, gcc would parse the headers as usual). About 3.5 s of CPU less per test file.
-  option(EDGELOC_TEST_PCH "Precompiled headers for the test executables" ON)
-  set(EDGELOC_TEST_PCH_CORE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>
+  # The core tests precompile the headers they all parse (gtest, Eigen, OpenCV core, MRPT's grid
+  # maps under the core headers, STL): compiled once by the first core test and reused by the
+  # others (their flags are the same; were they not, gcc would parse the headers as usual).
+  # About 3 s of CPU less per test file. Not for the ROS tests and rostest nodes: with roscpp
+  # in it the header took 30 s to build and saved 0 to 2.5 s a file.
+  option(EDGELOC_TEST_PCH "Precompiled headers for the core test executables" ON)
+  set(EDGELOC_TEST_PCH_HEADERS <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>
     <mrpt/maps/COccupancyGridMap2D.h> <algorithm> <cmath> <filesystem> <fstream> <functional>
     <limits> <map> <memory> <random> <sstream> <string> <vector>)
-  set(EDGELOC_TEST_PCH_ROS ${EDGELOC_TEST_PCH_CORE} <ros/ros.h>)
-  # edgeloc_test_pch(<target> <CORE|ROS>): the group's header, made by its first target.
-  function(edgeloc_test_pch target group)
-    if(NOT EDGELOC_TEST_PCH)
-      return()
-    endif()
-    get_property(first GLOBAL PROPERTY EDGELOC_TEST_PCH_FIRST_${group})
-    if(first)
-      target_precompile_headers(${target} REUSE_FROM ${first})
-    else()
-      target_precompile_headers(${target} PRIVATE ${EDGELOC_TEST_PCH_${group}})
-      set_property(GLOBAL PROPERTY EDGELOC_TEST_PCH_FIRST_${group} ${target})
-    endif()
-  endfunction()
+  set(EDGELOC_TEST_PCH_FIRST)
 
   file(GLOB EDGELOC_CORE_TESTS CONFIGURE_DEPENDS test/core/*_test.cpp)
   foreach(src ${EDGELOC_CORE_TESTS})
@@ -187,7 +175,12 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} edgeloc_core ${EDGELOC_SIM_LIB} edgeloc_cli gtest_main)
     target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
-    edgeloc_test_pch(${name} CORE)
+    if(EDGELOC_TEST_PCH AND EDGELOC_TEST_PCH_FIRST)
+      target_precompile_headers(${name} REUSE_FROM ${EDGELOC_TEST_PCH_FIRST})
+    elseif(EDGELOC_TEST_PCH)
+      target_precompile_headers(${name} PRIVATE ${EDGELOC_TEST_PCH_HEADERS})
+      set(EDGELOC_TEST_PCH_FIRST ${name})
+    endif()
   endforeach()
   # stereo_pair_test runs the edge_stereo_pair tool itself.
   if(TARGET stereo_pair_test)
@@ -202,7 +195,6 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB} gtest_main)
     target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
-    edgeloc_test_pch(${name} ROS)
   endforeach()
 
   # rostest gtest nodes (test/rostest/<x>_node.cpp) and the .test files that use them.
@@ -214,7 +206,6 @@ if(CATKIN_ENABLE_TESTING)
     target_include_directories(${name} PRIVATE ${GTEST_INCLUDE_DIRS})
     target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB} ${GTEST_LIBRARIES})
     target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
-    edgeloc_test_pch(${name} ROS)
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
     add_dependencies(tests ${name})
   endforeach()
