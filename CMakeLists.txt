@@ -158,12 +158,29 @@ if(CATKIN_ENABLE_TESTING)
   set(EDGELOC_TEST_DEFS EDGELOC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     EDGELOC_DATA_DIR_DEFAULT="${EDGELOC_DATA_DIR}")
 
+  # The core tests precompile the headers they all parse (gtest, Eigen, OpenCV core, MRPT's grid
+  # maps under the core headers, STL): compiled once by the first core test and reused by the
+  # others (their flags are the same; were they not, gcc would parse the headers as usual).
+  # About 3 s of CPU less per test file. Not for the ROS tests and rostest nodes: with roscpp
+  # in it the header took 30 s to build and saved 0 to 2.5 s a file.
+  option(EDGELOC_TEST_PCH "Precompiled headers for the core test executables" ON)
+  set(EDGELOC_TEST_PCH_HEADERS <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>
+    <mrpt/maps/COccupancyGridMap2D.h> <algorithm> <cmath> <filesystem> <fstream> <functional>
+    <limits> <map> <memory> <random> <sstream> <string> <vector>)
+  set(EDGELOC_TEST_PCH_FIRST)
+
   file(GLOB EDGELOC_CORE_TESTS CONFIGURE_DEPENDS test/core/*_test.cpp)
   foreach(src ${EDGELOC_CORE_TESTS})
     get_filename_component(name ${src} NAME_WE)
     catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} edgeloc_core ${EDGELOC_SIM_LIB} edgeloc_cli gtest_main)
     target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
+    if(EDGELOC_TEST_PCH AND EDGELOC_TEST_PCH_FIRST)
+      target_precompile_headers(${name} REUSE_FROM ${EDGELOC_TEST_PCH_FIRST})
+    elseif(EDGELOC_TEST_PCH)
+      target_precompile_headers(${name} PRIVATE ${EDGELOC_TEST_PCH_HEADERS})
+      set(EDGELOC_TEST_PCH_FIRST ${name})
+    endif()
   endforeach()
   # stereo_pair_test runs the edge_stereo_pair tool itself.
   if(TARGET stereo_pair_test)
@@ -202,6 +219,8 @@ if(CATKIN_ENABLE_TESTING)
   # Issue 18: package.xml, install_deps.sh and the documented commands against what is used.
   include(test/deps/deps.cmake)
   include(test/trajectories/trajectories.cmake)
+  # Last: slots and order of every test for the side-by-side run (scripts/run_tests.sh).
+  include(test/schedule.cmake)
 endif()
 # Hardening (issue 13): the libFuzzer targets, built by `make -C build-fuzz fuzzers` (see the
 # EDGELOC_FUZZ option above and scripts/fuzz.sh). The parameter fuzzer compiles the two
