@@ -243,26 +243,25 @@ struct GreyTarget {
                             kDepthStencilAttachment = 0x821A, kComplete = 0x8CD5,
                             kFramebufferBinding = 0x8CA6, kRed = 0x1903, kUnsignedByte = 0x1401,
                             kPackAlignment = 0x0D05;
+  template <class F>
+  static void load(F& f, const char* name) {
+    f = reinterpret_cast<F>(glEntry(name));
+  }
   /// In the current context; false when the framebuffer is incomplete.
   bool create(int width, int height) {
-    genFramebuffers = reinterpret_cast<decltype(genFramebuffers)>(glEntry("glGenFramebuffers"));
-    bindFramebuffer = reinterpret_cast<decltype(bindFramebuffer)>(glEntry("glBindFramebuffer"));
-    genRenderbuffers = reinterpret_cast<decltype(genRenderbuffers)>(glEntry("glGenRenderbuffers"));
-    bindRenderbuffer = reinterpret_cast<decltype(bindRenderbuffer)>(glEntry("glBindRenderbuffer"));
-    renderbufferStorage =
-        reinterpret_cast<decltype(renderbufferStorage)>(glEntry("glRenderbufferStorage"));
-    framebufferRenderbuffer =
-        reinterpret_cast<decltype(framebufferRenderbuffer)>(glEntry("glFramebufferRenderbuffer"));
-    checkFramebufferStatus =
-        reinterpret_cast<decltype(checkFramebufferStatus)>(glEntry("glCheckFramebufferStatus"));
-    getIntegerv = reinterpret_cast<decltype(getIntegerv)>(glEntry("glGetIntegerv"));
-    viewport = reinterpret_cast<decltype(viewport)>(glEntry("glViewport"));
-    pixelStorei = reinterpret_cast<decltype(pixelStorei)>(glEntry("glPixelStorei"));
-    readPixels = reinterpret_cast<decltype(readPixels)>(glEntry("glReadPixels"));
-    deleteFramebuffers =
-        reinterpret_cast<decltype(deleteFramebuffers)>(glEntry("glDeleteFramebuffers"));
-    deleteRenderbuffers =
-        reinterpret_cast<decltype(deleteRenderbuffers)>(glEntry("glDeleteRenderbuffers"));
+    load(genFramebuffers, "glGenFramebuffers");
+    load(bindFramebuffer, "glBindFramebuffer");
+    load(genRenderbuffers, "glGenRenderbuffers");
+    load(bindRenderbuffer, "glBindRenderbuffer");
+    load(renderbufferStorage, "glRenderbufferStorage");
+    load(framebufferRenderbuffer, "glFramebufferRenderbuffer");
+    load(checkFramebufferStatus, "glCheckFramebufferStatus");
+    load(getIntegerv, "glGetIntegerv");
+    load(viewport, "glViewport");
+    load(pixelStorei, "glPixelStorei");
+    load(readPixels, "glReadPixels");
+    load(deleteFramebuffers, "glDeleteFramebuffers");
+    load(deleteRenderbuffers, "glDeleteRenderbuffers");
     w = width;
     h = height;
     int old = 0;

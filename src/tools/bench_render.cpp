@@ -29,6 +29,7 @@
 #include "edgeloc/sim/scenario.h"
 #include "edgeloc/sim/world_scene.h"
 #include "edgeloc/tools/cli.h"
+#include "edgeloc/tools/site_paths.h"
 
 using namespace edgeloc;
 namespace fs = std::filesystem;
@@ -101,10 +102,7 @@ int main(int argc, char** argv) {
     return p.fail(e.what());
   }
   try {
-    if (calib_dir.empty())
-      calib_dir =
-          (fs::absolute(world_path).parent_path().parent_path().parent_path() / "calib" / "b21")
-              .string();
+    if (calib_dir.empty()) calib_dir = tools::defaultCalibDir(world_path);
     const World world = loadWorldYaml(world_path);
     const sim::Scenario sc = sim::loadScenarioYaml(scenario_path);
     const CameraInfo left = loadCameraInfoYaml(calib_dir + "/left.yaml");

@@ -35,6 +35,7 @@
 #include "edgeloc/ros/msg_conversions.h"
 #include "edgeloc/tools/cli.h"
 #include "edgeloc/tools/joint_track.h"
+#include "edgeloc/tools/site_paths.h"
 
 using namespace edgeloc;
 namespace fs = std::filesystem;
@@ -82,9 +83,8 @@ bool parse(edgeloc::cli::Parser& p, int argc, char** argv, Args* a) {
   if (!p.parse(argc, argv)) return false;
   if (a->bag.empty() || a->world.empty())
     throw std::invalid_argument("--bag and --world are required");
-  if (a->calib.empty()) {  // <repo>/maps/<site>/world.yaml -> <repo>/calib/b21, as simulate does
-    a->calib = (fs::absolute(a->world).parent_path().parent_path().parent_path() / "calib" / "b21")
-                   .string();
+  if (a->calib.empty()) {
+    a->calib = tools::defaultCalibDir(a->world);
     std::error_code ec;
     const std::string pkg = packageDir(argv[0]);
     if (!fs::exists(a->calib + "/head.yaml", ec) && !pkg.empty()) a->calib = pkg + "/calib/b21";

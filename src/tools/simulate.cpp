@@ -33,6 +33,7 @@
 #include "edgeloc/sim/scenario.h"
 #include "edgeloc/sim/simulator.h"
 #include "edgeloc/tools/cli.h"
+#include "edgeloc/tools/site_paths.h"
 
 namespace fs = std::filesystem;
 using namespace edgeloc;
@@ -211,10 +212,7 @@ int main(int argc, char** argv) {
     return p.fail(e.what());
   }
   try {
-    if (calib_dir.empty())
-      calib_dir =
-          (fs::absolute(world_path).parent_path().parent_path().parent_path() / "calib" / "b21")
-              .string();
+    if (calib_dir.empty()) calib_dir = tools::defaultCalibDir(world_path);
     const World world = loadWorldYaml(world_path);
     sim::Scenario sc = sim::loadScenarioYaml(scenario_path);
     if (seed >= 0) sc.seed = static_cast<uint64_t>(seed);
