@@ -219,8 +219,7 @@ Localizer::Step Localizer::refineEdges(PlaceHypothesis& h, const MatureMap& m, b
   const bool ok = seen && headingUsable(m.heading, pred.theta, &heading, pvar);
   s.heading_refused = seen && !ok;
   if (s.heading_refused) {
-    s.heading_disagreement = angleDiff(heading, pred.theta);
-    h.unresolved_heading = s.heading_disagreement;
+    h.unresolved_heading = angleDiff(heading, pred.theta);
   } else if (ok) {
     h.unresolved_heading = 0.0;  // a heading within the gate: used below
   }
@@ -252,8 +251,7 @@ Localizer::Step Localizer::refineEdges(PlaceHypothesis& h, const MatureMap& m, b
     h.heading_refused_in_row = 0;
   }
   s.reg = registerNear(m, h.track.pose(), gate_heading ? h.track.covariance()(2, 2) : -1.0);
-  s.good = s.reg.score >= opt_.lost_score && s.reg.peak_sharpness >= opt_.lost_sharpness &&
-           !s.reg.at_window_edge;
+  s.good = goodRegistration(s.reg);
   if (!s.good) return s;
   if (!opt_.fuse_odometry) {
     h.track.reset(s.reg.pose, s.reg.covariance, h.track.odom());
@@ -263,6 +261,10 @@ Localizer::Step Localizer::refineEdges(PlaceHypothesis& h, const MatureMap& m, b
     s.good = false;
   }
   return s;
+}
+
+bool Localizer::goodRegistration(const RegistrationResult& r) const {
+  return r.score >= opt_.lost_score && r.peak_sharpness >= opt_.lost_sharpness && !r.at_window_edge;
 }
 
 bool Localizer::headingReset(PlaceHypothesis& h, const MatureMap& m, double heading, double hvar) {
@@ -284,9 +286,7 @@ bool Localizer::headingReset(PlaceHypothesis& h, const MatureMap& m, double head
   // Corroborated by the view's vertical edges, heading free: a registration that the
   // vanishing point did not steer must land on the same heading.
   const RegistrationResult free = registrar_->register3D(m.points, pred);
-  const bool good = free.score >= opt_.lost_score && free.peak_sharpness >= opt_.lost_sharpness &&
-                    !free.at_window_edge;
-  if (!good) return false;
+  if (!goodRegistration(free)) return false;
   const double tol = 3.0 * std::sqrt(hvar + std::max(free.covariance(2, 2), 0.0));
   if (!(std::abs(angleDiff(free.pose.theta, heading)) <= tol)) {
     // The edges side with the prediction: the vanishing point is the one off (clutter at

@@ -249,9 +249,8 @@ class Localizer {
     bool good = false;        ///< a good registration was used
     bool outlier = false;     ///< good but gated out against the prediction
     bool heading_only = false, heading_refused = false;
-    bool heading_outlier = false;       ///< heading-only update gated out
-    bool heading_reset = false;         ///< the tracker's heading widened (heading_reset_after)
-    double heading_disagreement = 0.0;  ///< a refused heading's innovation [rad]
+    bool heading_outlier = false;  ///< heading-only update gated out
+    bool heading_reset = false;    ///< the tracker's heading widened (heading_reset_after)
     double innovation = 0.0;
     int walls_used = 0;   ///< wall faces whose measurement updated the tracker
     int walls_gated = 0;  ///< wall faces gated out against the prediction
@@ -272,6 +271,8 @@ class Localizer {
   /// The registration (or the heading alone) and then the walls (updateWalls).
   Step refine(PlaceHypothesis& h, const MatureMap& m, bool gate_heading, double independence);
   Step refineEdges(PlaceHypothesis& h, const MatureMap& m, bool gate_heading, double independence);
+  /// Scored above lost_score, a peak sharper than lost_sharpness, not at the window's edge.
+  bool goodRegistration(const RegistrationResult& r) const;
   /// One more vanishing-point heading refused for h (`heading`, variance `hvar`): after
   /// heading_reset_after consistent refusals corroborated by a registration with the heading
   /// free, h's heading variance is widened to cover them (true: the heading is then used).
