@@ -81,6 +81,46 @@ catkin_package(
   CATKIN_DEPENDS ${EDGELOC_ROS_DEPS} message_runtime)
 
 # ---------------------------------------------------------------------------------------------
+# Precompiled headers (make test's time, issue 14): most of a clean build's CPU is gcc parsing the
+# same external headers (ROS, rosbag, OpenCV, Eigen, MRPT, yaml-cpp) in every file, 10-12 s of a
+# 20-30 s file. Each set below is compiled once, by the first target that asks for it, and
+# reused by the others of the same kind (a shared library's -fPIC and an executable's -fPIE
+# cannot share one). Only external headers: a change to an edgeloc header rebuilds no more than
+# before. The files still include what they use (EDGELOC_PCH=OFF builds them without).
+option(EDGELOC_PCH "Precompiled external headers for every target" ON)
+set(EDGELOC_PCH_STD <algorithm> <cmath> <cstdio> <filesystem> <fstream> <functional> <iomanip>
+  <limits> <map> <memory> <random> <set> <sstream> <stdexcept> <string> <vector>)
+set(EDGELOC_PCH_CORE ${EDGELOC_PCH_STD} <Eigen/Core> <Eigen/Geometry> <Eigen/LU> <Eigen/Eigenvalues>
+  <opencv2/core.hpp> <opencv2/imgproc.hpp> <yaml-cpp/yaml.h> <mrpt/maps/COccupancyGridMap2D.h>)
+set(EDGELOC_PCH_ROS ${EDGELOC_PCH_CORE} <ros/ros.h> <rosbag/bag.h> <rosbag/view.h>
+  <sensor_msgs/Image.h> <sensor_msgs/CameraInfo.h> <sensor_msgs/JointState.h>
+  <geometry_msgs/PoseStamped.h> <geometry_msgs/PoseWithCovarianceStamped.h>
+  <geometry_msgs/TransformStamped.h> <nav_msgs/Odometry.h> <nav_msgs/OccupancyGrid.h>
+  <tf2_msgs/TFMessage.h> <tf2/buffer_core.h> <tf2_ros/buffer.h> <visualization_msgs/MarkerArray.h>
+  <diagnostic_msgs/DiagnosticArray.h>)
+set(EDGELOC_PCH_NODELET ${EDGELOC_PCH_ROS} <nodelet/nodelet.h> <pluginlib/class_list_macros.hpp>
+  <tf2_ros/transform_listener.h> <tf2_ros/message_filter.h> <message_filters/subscriber.h>
+  <image_transport/image_transport.h> <cv_bridge/cv_bridge.h>)
+# edgeloc_pch(<target> <set> <kind>): the target uses the precompiled header of <set> built for
+# targets of <kind> (lib or exe), building it if it is the first.
+# A shared library's <target>_EXPORTS define (unused here) would make gcc refuse another
+# library's header ("not used because `edgeloc_core_EXPORTS' not defined"): libraries get none.
+function(edgeloc_pch target set kind)
+  if(NOT EDGELOC_PCH)
+    return()
+  endif()
+  if(kind STREQUAL "lib")
+    set_target_properties(${target} PROPERTIES DEFINE_SYMBOL "")
+  endif()
+  get_property(first GLOBAL PROPERTY EDGELOC_PCH_FIRST_${set}_${kind})
+  if(first)
+    target_precompile_headers(${target} REUSE_FROM ${first})
+  else()
+    target_precompile_headers(${target} PRIVATE ${EDGELOC_PCH_${set}})
+    set_property(GLOBAL PROPERTY EDGELOC_PCH_FIRST_${set}_${kind} ${target})
+  endif()
+endfunction()
+# ---------------------------------------------------------------------------------------------
 # ROS-free core. No catkin include directory or library is given to these targets: a ROS header
 # in core code is caught by test/core/ros_free_test.cpp, and nothing ROS is ever linked.
 file(GLOB_RECURSE EDGELOC_CORE_SRCS CONFIGURE_DEPENDS src/core/*.cpp)
@@ -88,11 +128,13 @@ add_library(edgeloc_core SHARED ${EDGELOC_CORE_SRCS})
 target_include_directories(edgeloc_core PUBLIC include ${OpenCV_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
 target_link_libraries(edgeloc_core PUBLIC ${OpenCV_LIBS} Eigen3::Eigen yaml-cpp mrpt::maps
   ${VISP_LIBRARIES} Threads::Threads)
+edgeloc_pch(edgeloc_core CORE lib)
 
 file(GLOB EDGELOC_SIM_SRCS CONFIGURE_DEPENDS src/sim/*.cpp)
 if(EDGELOC_SIM_SRCS)
   add_library(edgeloc_sim SHARED ${EDGELOC_SIM_SRCS})
   target_link_libraries(edgeloc_sim PUBLIC edgeloc_core mrpt::opengl)
+  edgeloc_pch(edgeloc_sim CORE lib)
   set(EDGELOC_SIM_LIB edgeloc_sim)
 endif()
 
@@ -103,11 +145,13 @@ add_library(edgeloc_ros SHARED ${EDGELOC_ROS_SRCS})
 target_include_directories(edgeloc_ros PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/include)
 target_link_libraries(edgeloc_ros PUBLIC edgeloc_core ${catkin_LIBRARIES} mrpt::ros1bridge)
 add_dependencies(edgeloc_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+edgeloc_pch(edgeloc_ros NODELET lib)
 
 file(GLOB EDGELOC_NODELET_SRCS CONFIGURE_DEPENDS src/nodelets/*.cpp)
 if(EDGELOC_NODELET_SRCS)
   add_library(edgeloc_nodelets SHARED ${EDGELOC_NODELET_SRCS})
   target_link_libraries(edgeloc_nodelets PUBLIC edgeloc_ros)
+  edgeloc_pch(edgeloc_nodelets NODELET lib)
 endif()
 
 # The tools' one command-line parser and their --json output, errors included
@@ -126,6 +170,7 @@ foreach(src ${EDGELOC_TOOL_SRCS})
   add_executable(${name} ${src})
   target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB} edgeloc_cli)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
+  edgeloc_pch(${name} ROS exe)
 endforeach()
 
 # ---------------------------------------------------------------------------------------------
@@ -133,6 +178,7 @@ endforeach()
 # and localize_bag as subprocesses and scores their result bags with core/integrity_metrics.
 add_executable(bench_integrity src/tools/bench_integrity.cpp)
 target_link_libraries(bench_integrity edgeloc_ros ${EDGELOC_SIM_LIB} edgeloc_cli)
+edgeloc_pch(bench_integrity ROS exe)
 set_target_properties(bench_integrity PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
 # ---------------------------------------------------------------------------------------------
 # edge_stereo_pair: the EdgeStereo step on one pair of image files (issue 15). ROS-free.
@@ -195,6 +241,7 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB} gtest_main)
     target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
+    edgeloc_pch(${name} ROS exe)
   endforeach()
 
   # rostest gtest nodes (test/rostest/<x>_node.cpp) and the .test files that use them.
@@ -208,6 +255,7 @@ if(CATKIN_ENABLE_TESTING)
     target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
     add_dependencies(tests ${name})
+    edgeloc_pch(${name} ROS exe)
   endforeach()
   include(test/rostest/rostests.cmake OPTIONAL)
 endif()
@@ -222,6 +270,19 @@ if(CATKIN_ENABLE_TESTING)
   # Last: slots and order of every test for the side-by-side run (scripts/run_tests.sh).
   include(test/schedule.cmake)
 endif()
+# Release builds the ROS-free core and the simulator at -O3 (CMake's Release), where the time
+# of a run goes: at -O2 everywhere a hallway replay took 6 % more CPU (localize_bag, 17.4 ->
+# 18.6 s). Everything else (the ROS shells, the tools' main files, the tests) is built at -O2,
+# which takes 10-25 % less compile time there (a nodelet file 33 -> 26 s) and runs no
+# measurably slower (docs/benchmarks.md, "make test").
+get_property(_edgeloc_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
+foreach(_t ${_edgeloc_targets})
+  get_target_property(_type ${_t} TYPE)
+  if(_type MATCHES "^(EXECUTABLE|SHARED_LIBRARY|STATIC_LIBRARY)$" AND
+     NOT _t MATCHES "^edgeloc_(core|sim)$")
+    target_compile_options(${_t} PRIVATE $<$<CONFIG:Release>:-O2>)
+  endif()
+endforeach()
 # Hardening (issue 13): the libFuzzer targets, built by `make -C build-fuzz fuzzers` (see the
 # EDGELOC_FUZZ option above and scripts/fuzz.sh). The parameter fuzzer compiles the two
 # parameter-loading sources itself rather than all of edgeloc_ros.
