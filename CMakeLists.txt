@@ -5,7 +5,8 @@ project(edgeloc CXX)
 # (edgeloc_core, edgeloc_sim); the ROS side (edgeloc_ros, edgeloc_nodelets, tools) are thin shells.
 #
 # Source files are picked up by directory convention so that each component lives in its own files:
-#   src/core/**.cpp        -> edgeloc_core       (OpenCV, Eigen, MRPT, ViSP, yaml-cpp; never ROS)
+#   src/core/**.cpp        -> edgeloc_core       (OpenCV, Eigen, MRPT, yaml-cpp; never ROS)
+#   src/core/calibration/  -> edgeloc_calib      (core + ViSP; calibration/cli.cpp is in the core)
 #   src/sim/*.cpp          -> edgeloc_sim        (core + MRPT opengl; never ROS)
 #   src/ros/*.cpp          -> edgeloc_ros        (conversions, parameter loading, bag I/O)
 #   src/nodelets/*.cpp     -> edgeloc_nodelets   (thin nodelet shells)
@@ -77,7 +78,7 @@ generate_dynamic_reconfigure_options(${EDGELOC_CFGS})
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES edgeloc_core edgeloc_ros
+  LIBRARIES edgeloc_core edgeloc_calib edgeloc_ros
   CATKIN_DEPENDS ${EDGELOC_ROS_DEPS} message_runtime)
 
 # ---------------------------------------------------------------------------------------------
@@ -124,11 +125,32 @@ endfunction()
 # ROS-free core. No catkin include directory or library is given to these targets: a ROS header
 # in core code is caught by test/core/ros_free_test.cpp, and nothing ROS is ever linked.
 file(GLOB_RECURSE EDGELOC_CORE_SRCS CONFIGURE_DEPENDS src/core/*.cpp)
+# The calibration suite (src/core/calibration, ViSP's hand-eye and pose estimation) is a library
+# of its own, edgeloc_calib, linked by the calibration tools and tests only: ViSP and what it
+# loads cost every process that links it 0.2 s of CPU at start-up (measured: an empty main()
+# linked to visp_core/vision/io), and nothing but calibration uses it. Its command-line helpers
+# (calibration/cli.cpp) are used across the core and stay in it.
+file(GLOB EDGELOC_CALIB_SRCS CONFIGURE_DEPENDS src/core/calibration/*.cpp)
+list(REMOVE_ITEM EDGELOC_CALIB_SRCS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/calibration/cli.cpp)
+list(REMOVE_ITEM EDGELOC_CORE_SRCS ${EDGELOC_CALIB_SRCS})
 add_library(edgeloc_core SHARED ${EDGELOC_CORE_SRCS})
-target_include_directories(edgeloc_core PUBLIC include ${OpenCV_INCLUDE_DIRS} ${VISP_INCLUDE_DIRS})
+target_include_directories(edgeloc_core PUBLIC include ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(edgeloc_core PUBLIC ${OpenCV_LIBS} Eigen3::Eigen yaml-cpp mrpt::maps
-  ${VISP_LIBRARIES} Threads::Threads)
+  Threads::Threads)
 edgeloc_pch(edgeloc_core CORE lib)
+add_library(edgeloc_calib SHARED ${EDGELOC_CALIB_SRCS})
+target_include_directories(edgeloc_calib PUBLIC ${VISP_INCLUDE_DIRS})
+target_link_libraries(edgeloc_calib PUBLIC edgeloc_core ${VISP_LIBRARIES})
+edgeloc_pch(edgeloc_calib CORE lib)
+# edgeloc_uses_calib(<source> <var>): whether the file includes a calibration header (cli.h aside).
+function(edgeloc_uses_calib src var)
+  file(READ ${src} _text)
+  if(_text MATCHES "edgeloc/core/calibration/(benchmark|intrinsics|pattern|stereo|wheel_eye)\\.h")
+    set(${var} TRUE PARENT_SCOPE)
+  else()
+    set(${var} FALSE PARENT_SCOPE)
+  endif()
+endfunction()
 
 file(GLOB EDGELOC_SIM_SRCS CONFIGURE_DEPENDS src/sim/*.cpp)
 if(EDGELOC_SIM_SRCS)
@@ -169,6 +191,10 @@ foreach(src ${EDGELOC_TOOL_SRCS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB} edgeloc_cli)
+  edgeloc_uses_calib(${src} _calib)
+  if(_calib)
+    target_link_libraries(${name} edgeloc_calib)
+  endif()
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
   edgeloc_pch(${name} ROS exe)
 endforeach()
@@ -220,6 +246,10 @@ if(CATKIN_ENABLE_TESTING)
     get_filename_component(name ${src} NAME_WE)
     catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} edgeloc_core ${EDGELOC_SIM_LIB} edgeloc_cli gtest_main)
+    edgeloc_uses_calib(${src} _calib)
+    if(_calib)
+      target_link_libraries(${name} edgeloc_calib)
+    endif()
     target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
     if(EDGELOC_TEST_PCH AND EDGELOC_TEST_PCH_FIRST)
       target_precompile_headers(${name} REUSE_FROM ${EDGELOC_TEST_PCH_FIRST})
@@ -270,7 +300,7 @@ if(CATKIN_ENABLE_TESTING)
   # Last: slots and order of every test for the side-by-side run (scripts/run_tests.sh).
   include(test/schedule.cmake)
 endif()
-# Release builds the ROS-free core and the simulator at -O3 (CMake's Release), where the time
+# Release builds the ROS-free core, the calibration and the simulator at -O3 (CMake's Release), where the time
 # of a run goes: at -O2 everywhere a hallway replay took 6 % more CPU (localize_bag, 17.4 ->
 # 18.6 s). Everything else (the ROS shells, the tools' main files, the tests) is built at -O2,
 # which takes 10-25 % less compile time there (a nodelet file 33 -> 26 s) and runs no
@@ -279,7 +309,7 @@ get_property(_edgeloc_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
 foreach(_t ${_edgeloc_targets})
   get_target_property(_type ${_t} TYPE)
   if(_type MATCHES "^(EXECUTABLE|SHARED_LIBRARY|STATIC_LIBRARY)$" AND
-     NOT _t MATCHES "^edgeloc_(core|sim)$")
+     NOT _t MATCHES "^edgeloc_(core|calib|sim)$")
     target_compile_options(${_t} PRIVATE $<$<CONFIG:Release>:-O2>)
   endif()
 endforeach()
