@@ -99,6 +99,9 @@ set(EDGELOC_PCH_ROS ${EDGELOC_PCH_CORE} <ros/ros.h> <rosbag/bag.h> <rosbag/view.
   <geometry_msgs/TransformStamped.h> <nav_msgs/Odometry.h> <nav_msgs/OccupancyGrid.h>
   <tf2_msgs/TFMessage.h> <tf2/buffer_core.h> <tf2_ros/buffer.h> <visualization_msgs/MarkerArray.h>
   <diagnostic_msgs/DiagnosticArray.h>)
+set(EDGELOC_PCH_TEST <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>
+  <mrpt/maps/COccupancyGridMap2D.h> <algorithm> <cmath> <filesystem> <fstream> <functional>
+  <limits> <map> <memory> <random> <sstream> <string> <vector>)
 set(EDGELOC_PCH_NODELET ${EDGELOC_PCH_ROS} <nodelet/nodelet.h> <pluginlib/class_list_macros.hpp>
   <tf2_ros/transform_listener.h> <tf2_ros/message_filter.h> <message_filters/subscriber.h>
   <image_transport/image_transport.h> <cv_bridge/cv_bridge.h>)
@@ -142,13 +145,12 @@ add_library(edgeloc_calib SHARED ${EDGELOC_CALIB_SRCS})
 target_include_directories(edgeloc_calib PUBLIC ${VISP_INCLUDE_DIRS})
 target_link_libraries(edgeloc_calib PUBLIC edgeloc_core ${VISP_LIBRARIES})
 edgeloc_pch(edgeloc_calib CORE lib)
-# edgeloc_uses_calib(<source> <var>): whether the file includes a calibration header (cli.h aside).
-function(edgeloc_uses_calib src var)
+# edgeloc_link_calib(<target> <source>): links edgeloc_calib when the file includes a calibration
+# header (cli.h aside).
+function(edgeloc_link_calib target src)
   file(READ ${src} _text)
   if(_text MATCHES "edgeloc/core/calibration/(benchmark|intrinsics|pattern|stereo|wheel_eye)\\.h")
-    set(${var} TRUE PARENT_SCOPE)
-  else()
-    set(${var} FALSE PARENT_SCOPE)
+    target_link_libraries(${target} edgeloc_calib)
   endif()
 endfunction()
 
@@ -191,10 +193,7 @@ foreach(src ${EDGELOC_TOOL_SRCS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB} edgeloc_cli)
-  edgeloc_uses_calib(${src} _calib)
-  if(_calib)
-    target_link_libraries(${name} edgeloc_calib)
-  endif()
+  edgeloc_link_calib(${name} ${src})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
   edgeloc_pch(${name} ROS exe)
 endforeach()
@@ -230,33 +229,18 @@ if(CATKIN_ENABLE_TESTING)
   set(EDGELOC_TEST_DEFS EDGELOC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     EDGELOC_DATA_DIR_DEFAULT="${EDGELOC_DATA_DIR}")
 
-  # The core tests precompile the headers they all parse (gtest, Eigen, OpenCV core, MRPT's grid
-  # maps under the core headers, STL): compiled once by the first core test and reused by the
-  # others (their flags are the same; were they not, gcc would parse the headers as usual).
-  # About 3 s of CPU less per test file. Not for the ROS tests and rostest nodes: with roscpp
-  # in it the header took 30 s to build and saved 0 to 2.5 s a file.
-  option(EDGELOC_TEST_PCH "Precompiled headers for the core test executables" ON)
-  set(EDGELOC_TEST_PCH_HEADERS <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <opencv2/core.hpp>
-    <mrpt/maps/COccupancyGridMap2D.h> <algorithm> <cmath> <filesystem> <fstream> <functional>
-    <limits> <map> <memory> <random> <sstream> <string> <vector>)
-  set(EDGELOC_TEST_PCH_FIRST)
+  # The core tests share the TEST header set of edgeloc_pch (gtest, Eigen, OpenCV core, MRPT's
+  # grid maps under the core headers, STL): about 3 s of CPU less per test file. The ROS tests
+  # and rostest nodes use the tools' ROS set.
 
   file(GLOB EDGELOC_CORE_TESTS CONFIGURE_DEPENDS test/core/*_test.cpp)
   foreach(src ${EDGELOC_CORE_TESTS})
     get_filename_component(name ${src} NAME_WE)
     catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} edgeloc_core ${EDGELOC_SIM_LIB} edgeloc_cli gtest_main)
-    edgeloc_uses_calib(${src} _calib)
-    if(_calib)
-      target_link_libraries(${name} edgeloc_calib)
-    endif()
+    edgeloc_link_calib(${name} ${src})
     target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
-    if(EDGELOC_TEST_PCH AND EDGELOC_TEST_PCH_FIRST)
-      target_precompile_headers(${name} REUSE_FROM ${EDGELOC_TEST_PCH_FIRST})
-    elseif(EDGELOC_TEST_PCH)
-      target_precompile_headers(${name} PRIVATE ${EDGELOC_TEST_PCH_HEADERS})
-      set(EDGELOC_TEST_PCH_FIRST ${name})
-    endif()
+    edgeloc_pch(${name} TEST exe)
   endforeach()
   # stereo_pair_test runs the edge_stereo_pair tool itself.
   if(TARGET stereo_pair_test)
@@ -300,11 +284,11 @@ if(CATKIN_ENABLE_TESTING)
   # Last: slots and order of every test for the side-by-side run (scripts/run_tests.sh).
   include(test/schedule.cmake)
 endif()
-# Release builds the ROS-free core, the calibration and the simulator at -O3 (CMake's Release), where the time
-# of a run goes: at -O2 everywhere a hallway replay took 6 % more CPU (localize_bag, 17.4 ->
-# 18.6 s). Everything else (the ROS shells, the tools' main files, the tests) is built at -O2,
-# which takes 10-25 % less compile time there (a nodelet file 33 -> 26 s) and runs no
-# measurably slower (docs/benchmarks.md, "make test").
+# Release builds the ROS-free core, the calibration and the simulator at -O3 (CMake's Release),
+# where the time of a run goes: at -O2 everywhere a hallway replay took 6 % more CPU
+# (localize_bag, 17.4 -> 18.6 s). Everything else (the ROS shells, the tools' main files, the
+# tests) is built at -O2, which takes 10-25 % less compile time there (a nodelet file 33 -> 26 s)
+# (docs/benchmarks.md, "`make test` time").
 get_property(_edgeloc_targets DIRECTORY PROPERTY BUILDSYSTEM_TARGETS)
 foreach(_t ${_edgeloc_targets})
   get_target_property(_type ${_t} TYPE)

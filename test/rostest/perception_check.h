@@ -35,6 +35,17 @@ namespace edgeloc_test {
 /// check() runs the gtest assertions on what arrived once the bag has ended.
 class PerceptionCheck {
  public:
+  /// A subscription whose callback `f(const M&)` runs under the check's mutex.
+  template <class M, class F>
+  ros::Subscriber keep(ros::NodeHandle& nh, const std::string& topic, uint32_t queue, F f) {
+    return nh.subscribe<M>(topic, queue,
+                           boost::function<void(const typename M::ConstPtr&)>(
+                               [this, f](const typename M::ConstPtr& m) {
+                                 std::lock_guard<std::mutex> l(mutex);
+                                 f(*m);
+                               }));
+  }
+
   explicit PerceptionCheck(const ros::NodeHandle& pnh) : truth(edgeloc::PoseCheckOptions{}) {
     ros::NodeHandle nh;
     pnh.getParam("map_file", map_file);
@@ -49,47 +60,25 @@ class PerceptionCheck {
     pnh.param("min_true_recall", min_true_recall, min_true_recall);
     pnh.param("calib_dir", calib_dir, calib_dir);
     pnh.param("maps_dir", maps_dir, maps_dir);
-    s1 = nh.subscribe<geometry_msgs::PoseStamped>(
-        "/ground_truth/pose", 500,
-        boost::function<void(const geometry_msgs::PoseStamped::ConstPtr&)>(
-            [this](const geometry_msgs::PoseStamped::ConstPtr& m) {
-              std::lock_guard<std::mutex> l(mutex);
-              truth.addTruth(m->header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(m->pose));
-              ++n_truth;
-              last_truth = ros::WallTime::now();
-            }));
-    s2 = nh.subscribe<edgeloc::HeadingObservation>(
-        "/edgeloc/heading", 500,
-        boost::function<void(const edgeloc::HeadingObservation::ConstPtr&)>(
-            [this](const edgeloc::HeadingObservation::ConstPtr& m) {
-              std::lock_guard<std::mutex> l(mutex);
-              headings.push_back(*m);
-            }));
-    s3 = nh.subscribe<edgeloc::LocalEdgeMap>(
-        "/edgeloc/local_map", 500,
-        boost::function<void(const edgeloc::LocalEdgeMap::ConstPtr&)>(
-            [this](const edgeloc::LocalEdgeMap::ConstPtr& m) {
-              std::lock_guard<std::mutex> l(mutex);
-              locals.push_back(*m);
-            }));
-    s4 = nh.subscribe<std_msgs::String>("/ground_truth/world", 1,
-                                        boost::function<void(const std_msgs::String::ConstPtr&)>(
-                                            [this](const std_msgs::String::ConstPtr& m) {
-                                              std::lock_guard<std::mutex> l(mutex);
-                                              world_msg = m->data;
-                                            }));
-    s5 = nh.subscribe<sensor_msgs::JointState>(
-        "/ptu/state", 500,
-        boost::function<void(const sensor_msgs::JointState::ConstPtr&)>(
-            [this](const sensor_msgs::JointState::ConstPtr& m) {
-              std::lock_guard<std::mutex> l(mutex);
-              double pan = 0, tilt = 0;
-              for (size_t i = 0; i < m->name.size() && i < m->position.size(); ++i) {
-                if (m->name[i] == "ptu_pan") pan = m->position[i];
-                if (m->name[i] == "ptu_tilt") tilt = m->position[i];
-              }
-              joints.push_back({m->header.stamp.toSec(), pan, tilt});
-            }));
+    s1 = keep<geometry_msgs::PoseStamped>(nh, "/ground_truth/pose", 500, [this](const auto& m) {
+      truth.addTruth(m.header.stamp.toSec(), edgeloc::ros_conv::pose2FromPose(m.pose));
+      ++n_truth;
+      last_truth = ros::WallTime::now();
+    });
+    s2 = keep<edgeloc::HeadingObservation>(nh, "/edgeloc/heading", 500,
+                                           [this](const auto& m) { headings.push_back(m); });
+    s3 = keep<edgeloc::LocalEdgeMap>(nh, "/edgeloc/local_map", 500,
+                                     [this](const auto& m) { locals.push_back(m); });
+    s4 = keep<std_msgs::String>(nh, "/ground_truth/world", 1,
+                                [this](const auto& m) { world_msg = m.data; });
+    s5 = keep<sensor_msgs::JointState>(nh, "/ptu/state", 500, [this](const auto& m) {
+      double pan = 0, tilt = 0;
+      for (size_t i = 0; i < m.name.size() && i < m.position.size(); ++i) {
+        if (m.name[i] == "ptu_pan") pan = m.position[i];
+        if (m.name[i] == "ptu_tilt") tilt = m.position[i];
+      }
+      joints.push_back({m.header.stamp.toSec(), pan, tilt});
+    });
     start = ros::WallTime::now();
   }
 
