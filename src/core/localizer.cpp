@@ -186,7 +186,27 @@ Localizer::Step Localizer::refine(PlaceHypothesis& h, const MatureMap& m, bool g
                                   double independence) {
   Step s = refineEdges(h, m, gate_heading, independence);
   updateWalls(h, m, independence, &s);
+  settleUnresolved(h, s);
   return s;
+}
+
+void Localizer::settleUnresolved(PlaceHypothesis& h, const Step& s) const {
+  // A registration that was used measured the position: whichever heading was right, the
+  // place is where the edges put it.
+  if (s.good) h.unresolved_offset.setZero();
+  const bool heading_used = (s.good && s.reg.heading_fixed) || s.heading_only;
+  if (h.unresolved_heading == 0.0 || !s.heading_seen || s.heading_refused || !heading_used) return;
+  // A heading within the gate resolves the question only if it is nearer the prediction than
+  // the refused alternative: a weak vanishing point (few lines, a wide variance) near the
+  // alternative passes the gate too, and then the bump is still unresolved.
+  const double nu = angleDiff(s.heading, s.predicted_heading);
+  if (std::abs(nu) <= std::abs(angleDiff(nu, h.unresolved_nearest))) {
+    h.clearUnresolved();
+  } else {
+    h.unresolved_heading = angleDiff(s.heading, h.track.pose().theta);
+    if (std::abs(h.unresolved_heading) < std::abs(h.unresolved_nearest))
+      h.unresolved_nearest = h.unresolved_heading;
+  }
 }
 
 void Localizer::updateWalls(PlaceHypothesis& h, const MatureMap& m, double independence, Step* s) {
@@ -218,10 +238,17 @@ Localizer::Step Localizer::refineEdges(PlaceHypothesis& h, const MatureMap& m, b
   const bool seen = headingUsable(m.heading, pred.theta, &heading);
   const bool ok = seen && headingUsable(m.heading, pred.theta, &heading, pvar);
   s.heading_refused = seen && !ok;
+  s.heading_seen = seen;
+  s.heading = heading;
+  s.predicted_heading = pred.theta;
   if (s.heading_refused) {
-    h.unresolved_heading = angleDiff(heading, pred.theta);
-  } else if (ok) {
-    h.unresolved_heading = 0.0;  // a heading within the gate: used below
+    // The published pose covers the newest refused heading; whether a heading used resolves
+    // the question is judged against the one nearest the prediction of those refused since it
+    // opened: a wild one (clutter 20 deg off) must not hide a bump's 5 deg (settleUnresolved).
+    const double nu = angleDiff(heading, pred.theta);
+    h.unresolved_heading = nu;
+    if (h.unresolved_nearest == 0.0 || std::abs(nu) < std::abs(h.unresolved_nearest))
+      h.unresolved_nearest = nu;
   }
   const double hvar = std::max(m.heading.variance, opt_.min_heading_std * opt_.min_heading_std);
   if (m.points.size() < opt_.min_points) {
@@ -249,6 +276,16 @@ Localizer::Step Localizer::refineEdges(PlaceHypothesis& h, const MatureMap& m, b
     ++diag_.heading_resets;
   } else if (!s.heading_refused) {
     h.heading_refused_in_row = 0;
+  }
+  if (opt_.fuse_odometry && h.unresolved_offset.squaredNorm() > 0.0) {
+    // The edges are back after a stretch driven on an unresolved heading: the position the
+    // other heading gives is as possible as the tracked one, so the tracker's position covers
+    // it from now on, and a registration there is an observation, not an outlier. The heading
+    // stays as it is: the vanishing point alone does not decide it (headingReset does).
+    Eigen::Matrix3d c = h.track.covariance();
+    c.topLeftCorner<2, 2>() += h.unresolved_offset * h.unresolved_offset.transpose();
+    h.track.reset(h.track.pose(), c, h.track.odom());
+    h.unresolved_offset.setZero();
   }
   s.reg = registerNear(m, h.track.pose(), gate_heading ? h.track.covariance()(2, 2) : -1.0);
   s.good = goodRegistration(s.reg);
@@ -293,7 +330,7 @@ bool Localizer::headingReset(PlaceHypothesis& h, const MatureMap& m, double head
     // another angle), and the published heading need not cover it any more.
     const double tol_pred =
         3.0 * std::sqrt(h.track.covariance()(2, 2) + std::max(free.covariance(2, 2), 0.0));
-    if (std::abs(angleDiff(free.pose.theta, pred.theta)) <= tol_pred) h.unresolved_heading = 0.0;
+    if (std::abs(angleDiff(free.pose.theta, pred.theta)) <= tol_pred) h.clearUnresolved();
     return false;
   }
   // The prediction's heading is not believed: its variance covers the disagreement.
@@ -301,7 +338,7 @@ bool Localizer::headingReset(PlaceHypothesis& h, const MatureMap& m, double head
   c(2, 2) += nu * nu;
   h.track.reset(pred, c, h.track.odom());
   h.heading_refused_in_row = 0;
-  h.unresolved_heading = 0.0;
+  h.clearUnresolved();
   return true;
 }
 
@@ -316,6 +353,11 @@ Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool g
     PlaceHypothesis& h = bank_.hypotheses()[i];
     const Eigen::Vector2d from = h.track.pose().translation();
     h.track.predict(odom, opt_.tracker);
+    // The unresolved alternative drives the same odometry on its own heading.
+    if (h.unresolved_heading != 0.0)
+      h.unresolved_offset += (Eigen::Rotation2Dd(h.unresolved_heading).toRotationMatrix() -
+                              Eigen::Matrix2d::Identity()) *
+                             (h.track.pose().translation() - from);
     // Odometry moves every place alike; a place that it drives through a wall is no place.
     if (h.id != committed_ && !model_->motionAllowed(from, h.track.pose().translation())) {
       h.log_weight = -std::numeric_limits<double>::infinity();
@@ -625,10 +667,11 @@ void Localizer::publish(const PlaceHypothesis& h, const Step& s, const Pose2& od
   r.covariance(2, 2) += opt_.covariance_floor_theta * opt_.covariance_floor_theta;
   // A vanishing-point heading the gate refused is either wrong (clutter at another angle) or
   // right with the prediction off (an odometry bump, until heading_reset_after): until a
-  // heading is used again, or the edges side with the prediction, the filter cannot tell, and
-  // the published heading covers both, through a blind stretch too (no edges, no vanishing
-  // point: nothing resolves it).
-  r.covariance(2, 2) += h.unresolved_heading * h.unresolved_heading;
+  // heading used sides with the prediction, or the edges do, the filter cannot tell, and the
+  // published pose covers both, through a blind stretch too (no edges, no vanishing point:
+  // nothing resolves it): the heading, and the position the other heading drove to since.
+  const Eigen::Vector3d alt(h.unresolved_offset.x(), h.unresolved_offset.y(), h.unresolved_heading);
+  r.covariance += alt * alt.transpose();
   state_ = rv.rivals > 0 ? LocalizerState::Ambiguous : LocalizerState::Tracking;
   r.state = state_;
   r.ambiguous = rv.rivals > 0;

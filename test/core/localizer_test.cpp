@@ -300,6 +300,61 @@ TEST(Localizer, RefusedHeadingStaysCoveredThroughABlindStretch) {
   EXPECT_LT(std::sqrt(r.covariance(2, 2)), deg2rad(1.5));
 }
 
+TEST(Localizer, WeakHeadingNearTheRefusedOneLeavesTheBumpCoveredInPositionToo) {
+  // A 5 deg bump in a stretch without vertical edges: the vanishing point is refused, then a
+  // weak one (few lines, 2 deg) near the refused heading passes the gate on its wide variance.
+  // It sides with the bump, not with the prediction (nor with the clutter refused between them,
+  // 10 deg the other way), so the question stays open. And driving
+  // 3 m on a heading 5 deg off moves the base 26 cm across the corridor: every published
+  // position and heading stays within 3 sigma of the truth until the edges return.
+  const GlobalMap map = synthetic::corridor(20.0, 2.4, 35);
+  std::mt19937 rng(17);
+  const auto vo = cleanView();
+  Pose2 truth(3.0, 1.2, 0.0), odom;
+  Localizer loc(map);
+  loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
+  double stamp = 1.0;
+  const auto step = [&] {
+    truth = truth * Pose2(0.05, 0.0, 0.0);
+    odom = odom * Pose2(0.05, 0.0, 0.0);
+    stamp += 0.1;
+  };
+  const auto covered = [&](const LocalizationResult& r, const std::string& what) {
+    ASSERT_TRUE(r.pose_valid) << what << " " << r.message;
+    const Eigen::Vector2d e = r.pose.translation() - truth.translation();
+    const double d2 = e.dot(r.covariance.topLeftCorner<2, 2>().inverse() * e);
+    EXPECT_LT(std::sqrt(d2), 3.0) << what << ": " << e.transpose() << " " << r.message;
+    EXPECT_LT(std::abs(angleDiff(r.pose.theta, truth.theta)), 3.0 * std::sqrt(r.covariance(2, 2)))
+        << what << " " << r.message;
+  };
+  for (int k = 0; k < 5; ++k, step()) loc.update(mature(map, truth, stamp, rng, true, vo), odom);
+  odom = odom * Pose2(0.0, 0.0, deg2rad(5.0));
+  double worst = 0.0;
+  for (int k = 0; k < 60; ++k, step()) {
+    MatureMap m;
+    m.stamp = stamp;
+    if (k == 0) synthetic::addHeading(m, truth, 0.0);
+    if (k == 2) synthetic::addHeading(m, truth, deg2rad(15.0));  // clutter, refused too
+    if (k == 3) synthetic::addHeading(m, truth, 0.0, deg2rad(2.0));
+    const auto r = loc.update(m, odom);
+    covered(r, "blind " + std::to_string(k));
+    worst = std::max(worst, err(r.pose, truth));
+  }
+  EXPECT_GT(worst, 0.2);  // the case is what it claims: the drift is far beyond the floor
+  // The edges return: the pose is recovered and the published covariance tight again.
+  LocalizationResult r;
+  Pose2 at;
+  for (int k = 0; k < 10; ++k, step()) {
+    r = loc.update(mature(map, truth, stamp, rng, true, vo), odom);
+    covered(r, "view " + std::to_string(k));
+    at = truth;
+  }
+  EXPECT_LT(err(r.pose, at), 0.05) << r.message;
+  EXPECT_LT(std::abs(angleDiff(r.pose.theta, at.theta)), deg2rad(1.0)) << r.message;
+  EXPECT_LT(std::sqrt(r.covariance(0, 0) + r.covariance(1, 1)), 0.1);
+  EXPECT_LT(std::sqrt(r.covariance(2, 2)), deg2rad(1.5));
+  EXPECT_EQ(loc.diagnostics().kidnaps, 0u);
+}
 TEST(Localizer, SymmetricCorridorStaysAmbiguous) {
   const GlobalMap map = synthetic::corridor(12.0, 2.4, 8, true);
   Localizer loc(map);

@@ -91,10 +91,21 @@ struct PlaceHypothesis {
   /// innovations (heading - predicted) [rad] (LocalizerOptions::heading_reset_after).
   unsigned heading_refused_in_row = 0;
   double refused_lo = 0.0, refused_hi = 0.0;
-  /// The last refused vanishing-point heading's innovation, until a heading is used again or
-  /// the heading-free registration sides with the prediction [rad]: added to the published
-  /// heading variance.
+  /// The alternative a refused vanishing-point heading stands for (an odometry bump the
+  /// prediction missed): the newest refused heading relative to the tracked one [rad], until a
+  /// heading used sides with the prediction or the heading-free registration does, and the
+  /// position that heading would have driven the place to since, relative to the tracked
+  /// position [m], until a registration measures the position. Both go into the published
+  /// covariance as one rank-one spread (Localizer::publish). unresolved_nearest: of the
+  /// headings refused since the question opened, the one nearest the prediction [rad], which a
+  /// heading used must be nearer the prediction than to resolve it.
   double unresolved_heading = 0.0;
+  double unresolved_nearest = 0.0;
+  Eigen::Vector2d unresolved_offset = Eigen::Vector2d::Zero();
+  void clearUnresolved() {
+    unresolved_heading = unresolved_nearest = 0.0;
+    unresolved_offset.setZero();
+  }
   ViewEvaluation last;  ///< the last view's evaluation
   /// Per map edge (index): the evidence-weighted penalty of its expected, unmatched sightings,
   /// -sum w log(1 - p_d) [nats] >= 0: what the place would regain were that edge spurious.

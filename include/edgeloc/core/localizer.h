@@ -249,8 +249,11 @@ class Localizer {
     bool good = false;        ///< a good registration was used
     bool outlier = false;     ///< good but gated out against the prediction
     bool heading_only = false, heading_refused = false;
-    bool heading_outlier = false;  ///< heading-only update gated out
-    bool heading_reset = false;    ///< the tracker's heading widened (heading_reset_after)
+    bool heading_outlier = false;    ///< heading-only update gated out
+    bool heading_reset = false;      ///< the tracker's heading widened (heading_reset_after)
+    bool heading_seen = false;       ///< a vanishing-point heading resolved near the prediction
+    double heading = 0.0;            ///< that heading [rad]
+    double predicted_heading = 0.0;  ///< the tracker's heading before this cycle's updates [rad]
     double innovation = 0.0;
     int walls_used = 0;   ///< wall faces whose measurement updated the tracker
     int walls_gated = 0;  ///< wall faces gated out against the prediction
@@ -271,6 +274,10 @@ class Localizer {
   /// The registration (or the heading alone) and then the walls (updateWalls).
   Step refine(PlaceHypothesis& h, const MatureMap& m, bool gate_heading, double independence);
   Step refineEdges(PlaceHypothesis& h, const MatureMap& m, bool gate_heading, double independence);
+  /// After a cycle's updates: whether the heading used resolves h's unresolved heading (it
+  /// sides with the prediction) or not (it sides with the refused one), and a registration
+  /// used ends the alternative's position drift.
+  void settleUnresolved(PlaceHypothesis& h, const Step& s) const;
   /// Scored above lost_score, a peak sharper than lost_sharpness, not at the window's edge.
   bool goodRegistration(const RegistrationResult& r) const;
   /// One more vanishing-point heading refused for h (`heading`, variance `hvar`): after
