@@ -50,6 +50,13 @@ heading_reset_after: 3       # refused vanishing-point headings in a row that ag
                              # other and with a heading-free registration: the tracker's
                              # heading is widened and the heading used (an odometry bump); 0: off
 heading_reset_spread: 0.0262 # [rad] (1.5 deg) their innovations' max - min, at most
+# The odometry's scale (true m per odometry m), learnt online from the registered displacement on
+# straight stretches against the odometry's; the prediction drives with it.
+odometry_scale_estimation: true
+odometry_scale_min_stretch: 1.0     # [m] a stretch counts from this much odometry travel
+odometry_scale_max_turn: 0.0873     # [rad] (5 deg) the odometry turned this much: a new stretch
+odometry_scale_prior_length: 3.0    # [m] the prior (scale 1) weighs as one stretch this long
+odometry_scale_max_correction: 0.05 # |scale - 1| at most; a stretch beyond it is not used
 
 # Observation model (include/edgeloc/core/observation_model.h, docs/localization.md): the
 # log-likelihood of a mature map at a pose, with the map's own errors and negative evidence.

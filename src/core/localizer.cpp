@@ -21,6 +21,7 @@ void LocalizerOptions::validate() const {
   model.validate();
   tracker.validate();
   hypotheses.validate();
+  odometry_scale.validate();
   auto fin = [](double v, const char* f, bool positive) {
     if (!std::isfinite(v) || (positive ? !(v > 0.0) : !(v >= 0.0)))
       throw std::invalid_argument(std::string("LocalizerOptions.") + f + " must be " +
@@ -88,7 +89,10 @@ const char* toString(LocalizerState s) {
 }
 
 Localizer::Localizer(const GlobalMap& map, const LocalizerOptions& opt)
-    : opt_(opt), changes_(map, opt.changes), bank_(opt.hypotheses) {
+    : opt_(opt),
+      changes_(map, opt.changes),
+      bank_(opt.hypotheses),
+      odometry_scale_(opt.odometry_scale) {
   opt_.validate();
   map_ = std::make_shared<const GlobalMap>(map);
   scorer_ = std::make_shared<const FastScorer>(*map_, opt_.score);
@@ -116,6 +120,7 @@ void Localizer::setInitialPose(const Pose2& p, const Eigen::Matrix3d& cov) {
   initial_cov_ = cov;
   initial_pending_ = true;
   initial_has_odom_ = false;
+  odometry_scale_.breakStretch();
   bank_.clear();
   committed_ = 0;
   outliers_in_row_ = 0;
@@ -131,6 +136,7 @@ void Localizer::setInitialPose(const Pose2& p, const Eigen::Matrix3d& cov, const
 
 void Localizer::enterSearch(LocalizerState s) {
   state_ = s;
+  odometry_scale_.breakStretch();
   sweep_valid_ = false;
   merging_ = false;
   searched_points_ = 0;
@@ -352,7 +358,7 @@ Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool g
   for (std::size_t i = 0; i < bank_.size(); ++i) {
     PlaceHypothesis& h = bank_.hypotheses()[i];
     const Eigen::Vector2d from = h.track.pose().translation();
-    h.track.predict(odom, opt_.tracker);
+    h.track.predict(odom, opt_.tracker, odometry_scale_.scale());
     // The unresolved alternative drives the same odometry on its own heading.
     if (h.unresolved_heading != 0.0)
       h.unresolved_offset += (Eigen::Rotation2Dd(h.unresolved_heading).toRotationMatrix() -
@@ -679,6 +685,7 @@ void Localizer::publish(const PlaceHypothesis& h, const Step& s, const Pose2& od
   r.posterior = rv.posterior;
   r.rival_posterior = rv.rival_posterior;
   r.rival_distance = rv.rival_distance;
+  r.odometry_scale = odometry_scale_.scale();
   r.hypotheses = static_cast<int>(bank_.size());
   r.view = h.last;
   r.score = s.reg.score;
@@ -791,6 +798,7 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
          << w.age << " views); switched to it";
       r.message = os.str();
       r.kidnap_detected = r.recovered = true;
+      odometry_scale_.breakStretch();
       ++diag_.kidnaps;
       ++diag_.lost_events;
       ++diag_.recoveries;
@@ -834,6 +842,8 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
                   ? "no usable vertical edges; heading disagrees with odometry: odometry only"
                   : "no usable vertical edges: odometry only";
   publish(h, s, odom, r);
+  // The odometry scale learns from the registrations the tracker used, on an unrivalled place.
+  if (state_ == LocalizerState::Tracking && s.good) odometry_scale_.addFix(s.reg.pose, odom);
   if (state_ == LocalizerState::Tracking && s.good && opt_.detect_changes &&
       s.reg.score >= opt_.change_min_score)
     changes_.update(m.points, s.reg.pose);
@@ -1062,6 +1072,10 @@ void Localizer::setOptions(const LocalizerOptions& opt) {
         {EDGELOC_F(changes, unexplained_gate), EDGELOC_F(changes, association_gate),
          EDGELOC_F(changes, min_observations), EDGELOC_F(changes, promote_after),
          EDGELOC_F(changes, forget_after)});
+  fixed("the estimate is learnt under it",
+        {EDGELOC_F(odometry_scale, enabled), EDGELOC_F(odometry_scale, min_stretch),
+         EDGELOC_F(odometry_scale, max_turn), EDGELOC_F(odometry_scale, prior_length),
+         EDGELOC_F(odometry_scale, max_correction)});
   fixed("the free-space grid is built from it",
         {EDGELOC_F(model, robot_radius), EDGELOC_F(model, door_close_radius),
          EDGELOC_F(model, free_space_resolution)});

@@ -30,9 +30,20 @@ void PoseTracker::reset(const Pose2& pose, const Eigen::Matrix3d& cov, const Pos
   *this = PoseTracker(pose, cov, odom);
 }
 
-Eigen::Matrix3d PoseTracker::predictedCovariance(const Pose2& odom,
-                                                 const PoseTrackerOptions& o) const {
-  const Pose2 delta = odom_.inverse() * odom;
+namespace {
+Pose2 scaledDelta(const Pose2& from, const Pose2& to, double scale) {
+  const Pose2 d = from.inverse() * to;
+  return Pose2(d.x * scale, d.y * scale, d.theta);
+}
+}  // namespace
+
+Pose2 PoseTracker::predictedPose(const Pose2& odom, double scale) const {
+  return pose_ * scaledDelta(odom_, odom, scale);
+}
+
+Eigen::Matrix3d PoseTracker::predictedCovariance(const Pose2& odom, const PoseTrackerOptions& o,
+                                                 double scale) const {
+  const Pose2 delta = scaledDelta(odom_, odom, scale);
   const double dist = std::hypot(delta.x, delta.y);
   const double c = std::cos(pose_.theta), s = std::sin(pose_.theta);
   const double dx = c * delta.x - s * delta.y, dy = s * delta.x + c * delta.y;
@@ -47,9 +58,9 @@ Eigen::Matrix3d PoseTracker::predictedCovariance(const Pose2& odom,
   return J * cov_ * J.transpose() + q;
 }
 
-void PoseTracker::predict(const Pose2& odom, const PoseTrackerOptions& o) {
-  cov_ = predictedCovariance(odom, o);
-  pose_ = predictedPose(odom);
+void PoseTracker::predict(const Pose2& odom, const PoseTrackerOptions& o, double scale) {
+  cov_ = predictedCovariance(odom, o, scale);
+  pose_ = predictedPose(odom, scale);
   odom_ = odom;
 }
 

@@ -477,6 +477,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
     kv("posterior", std::to_string(last_result_.posterior));
     kv("rival_posterior", std::to_string(last_result_.rival_posterior));
     kv("rival_distance_m", std::to_string(last_result_.rival_distance));
+    kv("odometry_scale", std::to_string(last_result_.odometry_scale));
     kv("ambiguous_cycles", std::to_string(d.ambiguous_cycles));
     kv("places_added", std::to_string(d.places_added));
     kv("impossible_places", std::to_string(d.impossible));

@@ -140,6 +140,11 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p, const LocalizerOptions& st
   p.get("max_outliers_in_row", o.max_outliers_in_row);
   p.get("heading_reset_after", o.heading_reset_after);
   p.get("heading_reset_spread", o.heading_reset_spread);
+  p.get("odometry_scale_estimation", o.odometry_scale.enabled);
+  p.get("odometry_scale_min_stretch", o.odometry_scale.min_stretch);
+  p.get("odometry_scale_max_turn", o.odometry_scale.max_turn);
+  p.get("odometry_scale_prior_length", o.odometry_scale.prior_length);
+  p.get("odometry_scale_max_correction", o.odometry_scale.max_correction);
   p.get("research_growth", o.research_growth);
   p.get("sweep_merge", o.sweep_merge);
   p.get("sweep_max_travel", o.sweep_max_travel);

@@ -522,7 +522,8 @@ int main(int argc, char** argv) {
             {"hypotheses", std::to_string(res.hypotheses)},
             {"posterior", std::to_string(res.posterior)},
             {"rival_posterior", std::to_string(res.rival_posterior)},
-            {"rival_distance", std::to_string(res.rival_distance)}}) {
+            {"rival_distance", std::to_string(res.rival_distance)},
+            {"odometry_scale", std::to_string(res.odometry_scale)}}) {
         kv.key = k;
         kv.value = v;
         s.values.push_back(kv);
@@ -736,12 +737,14 @@ int main(int argc, char** argv) {
           "\"fusion_ms_median\": %.3f, \"localization_ms_median\": %.3f, \"lost_events\": %llu, "
           "\"global_searches\": %llu, \"outliers\": %llu, \"kidnaps\": %llu, \"time_jumps\": %ld, "
           "\"out_of_order\": %ld, \"invalid_poses\": %ld, \"dropped_transforms\": %ld, "
-          "\"wrong_type_messages\": %zu, ",
+          "\"wrong_type_messages\": %zu, \"odometry_scale\": %.5f, "
+          "\"odometry_scale_support_m\": %.2f, ",
           frames, skipped, poses, duration, wall, duration / std::max(wall, 1e-9), median(t_perc),
           median(t_fuse), median(t_loc), static_cast<unsigned long long>(d.lost_events),
           static_cast<unsigned long long>(d.global_searches),
           static_cast<unsigned long long>(d.outliers), static_cast<unsigned long long>(d.kidnaps),
-          time_jumps, out_of_order, invalid_poses, bad_transforms, in.wrongTypeCount());
+          time_jumps, out_of_order, invalid_poses, bad_transforms, in.wrongTypeCount(),
+          localizer.odometryScale().scale(), localizer.odometryScale().support());
       std::string j = std::string(buf) + "\"problems\": " + probs;
       if (!error.empty()) j += ", \"error\": " + jsonString("localize_bag: " + error);
       jout.print(j + "}");
@@ -755,6 +758,10 @@ int main(int argc, char** argv) {
       std::printf("  final state %s; lost events %llu, global searches %llu, time jumps %ld\n",
                   toString(localizer.state()), static_cast<unsigned long long>(d.lost_events),
                   static_cast<unsigned long long>(d.global_searches), time_jumps);
+      std::printf(
+          "  odometry scale %.4f (true m per odometry m, learnt on %.1f m of straight "
+          "travel)\n",
+          localizer.odometryScale().scale(), localizer.odometryScale().support());
     }
     return error.empty() ? 0 : 1;
   } catch (const std::exception& e) {

@@ -809,3 +809,42 @@ TEST(Localizer, WallJunctionsHoldTheAcrossCorridorPositionWithoutVerticalEdges) 
   EXPECT_LT(with_sigmas, 3.0);  // and the covariance says so
   EXPECT_GT(without_err, 0.2);  // on odometry alone it drifts with the slip (24 cm)
 }
+
+namespace {
+// Mean along-track error (estimate ahead of the truth > 0) over the last half of a 12 m drive
+// whose odometry reports 2 % more than the base drove, and the scale the localizer ended with.
+std::pair<double, double> alongTrackOnOverReportingOdometry(bool estimate) {
+  const GlobalMap map = synthetic::corridor(20.0, 2.4, 36);
+  LocalizerOptions o;
+  o.odometry_scale.enabled = estimate;
+  Localizer loc(map, o);
+  std::mt19937 rng(19);
+  const auto vo = cleanView();
+  Pose2 truth(2.0, 1.2, 0.0), odom;
+  loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
+  double sum = 0.0;
+  int n = 0;
+  for (int k = 0; k < 240; ++k) {
+    const auto r = loc.update(mature(map, truth, 1.0 + 0.1 * k, rng, true, vo), odom);
+    if (k >= 120 && r.pose_valid) {
+      sum += r.pose.x - truth.x;
+      ++n;
+    }
+    truth = truth * Pose2(0.05, 0.0, 0.0);
+    odom = odom * Pose2(0.05 * 1.02, 0.0, 0.0);
+  }
+  return {n > 0 ? sum / n : 1e9, loc.odometryScale().scale()};
+}
+}  // namespace
+
+TEST(Localizer, OdometryScaleLearntAndTheAlongTrackLeadRemoved) {
+  // The prediction runs 2 % ahead each cycle and the registrations, weighted down for repeating
+  // the last view's edges, pull it back only partly: the estimate leads the truth. With the
+  // scale learnt from the registered displacement the lead goes.
+  const auto [off, scale_off] = alongTrackOnOverReportingOdometry(false);
+  const auto [on, scale_on] = alongTrackOnOverReportingOdometry(true);
+  EXPECT_DOUBLE_EQ(scale_off, 1.0);
+  EXPECT_NEAR(scale_on, 1.0 / 1.02, 0.004);
+  EXPECT_GT(off, 0.005) << "the case shows the lead it is about";
+  EXPECT_LT(std::abs(on), 0.5 * off) << on << " against " << off;
+}

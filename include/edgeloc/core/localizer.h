@@ -28,6 +28,7 @@
 #include "edgeloc/core/local_map.h"
 #include "edgeloc/core/map_changes.h"
 #include "edgeloc/core/observation_model.h"
+#include "edgeloc/core/odometry_scale.h"
 #include "edgeloc/core/pose_tracker.h"
 #include "edgeloc/core/registration.h"
 #include "edgeloc/core/retroactive.h"
@@ -43,6 +44,7 @@ struct LocalizerOptions {
   ObservationModelOptions model;
   PoseTrackerOptions tracker;
   HypothesisBankOptions hypotheses;
+  OdometryScaleOptions odometry_scale;    ///< the online odometry scale (odometry_scale.h)
   double map_axis_offset = 0.0;           ///< map Manhattan axes = map x/y axes + this [rad]
   bool global_on_start = true;            ///< no initial pose: search globally on first update
   unsigned min_points = 3;                ///< fewer points: heading-only correction or odometry
@@ -162,6 +164,7 @@ struct LocalizationResult {
   double posterior = 0.0;        ///< of the published (or best) hypothesis
   double rival_posterior = 0.0;  ///< of the most probable other place
   double rival_distance = 0.0;   ///< its distance from the published pose [m]
+  double odometry_scale = 1.0;   ///< true metres per odometry metre the prediction uses
   ViewEvaluation view;           ///< the observation model at the published pose
   int iterations = 0;            ///< hill-climbing moves
   bool heading_used = false;     ///< the vanishing-point heading fixed theta (2D search)
@@ -210,6 +213,8 @@ class Localizer {
 
   LocalizerState state() const { return state_; }
   const LocalizerDiagnostics& diagnostics() const { return diag_; }
+  /// The odometry scale the prediction uses, and the straight travel it was learnt on [m].
+  const OdometryScaleEstimator& odometryScale() const { return odometry_scale_; }
   const MapChangeDetector& mapChanges() const { return changes_; }
   GlobalMap withChanges() const { return changes_.withChanges(); }
   const RetroactiveCorrection& correction() const { return correction_; }
@@ -338,6 +343,7 @@ class Localizer {
   MapChangeDetector changes_;
   RetroactiveCorrection correction_;
   HypothesisBank bank_;
+  OdometryScaleEstimator odometry_scale_;
   LocalizerState state_ = LocalizerState::WaitingForInitialPose;
   LocalizerDiagnostics diag_;
   std::uint32_t committed_ = 0;                   ///< id of the committed hypothesis (0: none)

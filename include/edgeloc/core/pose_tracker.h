@@ -40,12 +40,14 @@ class PoseTracker {
   /// A hypothesis at `pose` with covariance `cov` (x, y, theta), valid at odometry `odom`.
   PoseTracker(const Pose2& pose, const Eigen::Matrix3d& cov, const Pose2& odom);
 
-  /// The covariance moved to odometry `odom` (motion noise added), without changing the state.
-  Eigen::Matrix3d predictedCovariance(const Pose2& odom, const PoseTrackerOptions& o) const;
-  /// The pose at odometry `odom`.
-  Pose2 predictedPose(const Pose2& odom) const { return pose_ * (odom_.inverse() * odom); }
-  /// Moves the state to odometry `odom`.
-  void predict(const Pose2& odom, const PoseTrackerOptions& o);
+  /// The covariance moved to odometry `odom` (motion noise added), without changing the state;
+  /// `scale`: true metres per odometry metre of the translation (OdometryScaleEstimator).
+  Eigen::Matrix3d predictedCovariance(const Pose2& odom, const PoseTrackerOptions& o,
+                                      double scale = 1.0) const;
+  /// The pose at odometry `odom`, the odometry's translation times `scale`.
+  Pose2 predictedPose(const Pose2& odom, double scale = 1.0) const;
+  /// Moves the state to odometry `odom` (its translation times `scale`).
+  void predict(const Pose2& odom, const PoseTrackerOptions& o, double scale = 1.0);
   /// Kalman update with a measured pose and its covariance (x, y inflated by
   /// measurement_correlation). False (state unchanged) when the innovation is beyond the gate or
   /// not finite; `innovation` gets its squared Mahalanobis length.
