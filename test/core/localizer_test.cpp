@@ -265,38 +265,53 @@ TEST(Localizer, OdometryBumpHeadingRecoveredAndCovered) {
   EXPECT_GE(loc.diagnostics().headings_refused, 4u);
 }
 
+namespace {
+// A place tracked from `start` in a 20 m corridor, driven 5 cm a cycle at 10 Hz.
+struct CorridorDrive {
+  GlobalMap map = synthetic::corridor(20.0, 2.4, 35);
+  std::mt19937 rng;
+  synthetic::ViewOptions vo = cleanView();
+  Pose2 truth, odom;
+  double stamp = 1.0;
+  Localizer loc{map};
+  CorridorDrive(const Pose2& start, unsigned seed) : rng(seed), truth(start) {
+    loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
+  }
+  void step() {
+    truth = truth * Pose2(0.05, 0.0, 0.0);
+    odom = odom * Pose2(0.05, 0.0, 0.0);
+    stamp += 0.1;
+  }
+  /// A full view (edges and the vanishing point) at the truth.
+  LocalizationResult view() { return loc.update(mature(map, truth, stamp, rng, true, vo), odom); }
+  /// A view without edges, with the vanishing point at the truth + `bias` of std `std` if
+  /// `heading`.
+  LocalizationResult blind(bool heading, double bias = 0.0, double std = deg2rad(0.5)) {
+    MatureMap m;
+    m.stamp = stamp;
+    if (heading) synthetic::addHeading(m, truth, bias, std);
+    return loc.update(m, odom);
+  }
+};
+}  // namespace
+
 TEST(Localizer, RefusedHeadingStaysCoveredThroughABlindStretch) {
   // A bump where the view has too few vertical edges: the vanishing point is refused once, then
   // neither edges nor a heading are seen for a while. Nothing can resolve the disagreement, so
   // every published heading keeps covering it until a view does.
-  const GlobalMap map = synthetic::corridor(20.0, 2.4, 35);
-  std::mt19937 rng(13);
-  const auto vo = cleanView();
-  Pose2 truth(4.0, 1.2, 0.0), odom;
-  Localizer loc(map);
-  loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
-  double stamp = 1.0;
-  const auto step = [&] {
-    truth = truth * Pose2(0.05, 0.0, 0.0);
-    odom = odom * Pose2(0.05, 0.0, 0.0);
-    stamp += 0.1;
-  };
-  for (int k = 0; k < 5; ++k, step()) loc.update(mature(map, truth, stamp, rng, true, vo), odom);
-  odom = odom * Pose2(0.0, 0.0, deg2rad(5.0));
-  for (int k = 0; k < 12; ++k, step()) {
-    MatureMap m;
-    m.stamp = stamp;
-    if (k == 0) synthetic::addHeading(m, truth, 0.0);  // the corridor's lines, no edges
-    const auto r = loc.update(m, odom);
+  CorridorDrive d(Pose2(4.0, 1.2, 0.0), 13);
+  for (int k = 0; k < 5; ++k, d.step()) d.view();
+  d.odom = d.odom * Pose2(0.0, 0.0, deg2rad(5.0));
+  for (int k = 0; k < 12; ++k, d.step()) {
+    const auto r = d.blind(k == 0);  // the corridor's lines once, no edges
     ASSERT_TRUE(r.pose_valid) << k << " " << r.message;
-    EXPECT_LT(std::abs(angleDiff(r.pose.theta, truth.theta)), 3.0 * std::sqrt(r.covariance(2, 2)))
+    EXPECT_LT(std::abs(angleDiff(r.pose.theta, d.truth.theta)), 3.0 * std::sqrt(r.covariance(2, 2)))
         << k << " " << r.message;
   }
   // The view returns: the heading is recovered and the published heading tight again.
   LocalizationResult r;
-  for (int k = 0; k < 8; ++k, step())
-    r = loc.update(mature(map, truth, stamp, rng, true, vo), odom);
-  EXPECT_LT(std::abs(angleDiff(r.pose.theta, truth.theta)), deg2rad(1.0)) << r.message;
+  for (int k = 0; k < 8; ++k, d.step()) r = d.view();
+  EXPECT_LT(std::abs(angleDiff(r.pose.theta, d.truth.theta)), deg2rad(1.0)) << r.message;
   EXPECT_LT(std::sqrt(r.covariance(2, 2)), deg2rad(1.5));
 }
 
@@ -304,57 +319,50 @@ TEST(Localizer, WeakHeadingNearTheRefusedOneLeavesTheBumpCoveredInPositionToo) {
   // A 5 deg bump in a stretch without vertical edges: the vanishing point is refused, then a
   // weak one (few lines, 2 deg) near the refused heading passes the gate on its wide variance.
   // It sides with the bump, not with the prediction (nor with the clutter refused between them,
-  // 10 deg the other way), so the question stays open. And driving
-  // 3 m on a heading 5 deg off moves the base 26 cm across the corridor: every published
-  // position and heading stays within 3 sigma of the truth until the edges return.
-  const GlobalMap map = synthetic::corridor(20.0, 2.4, 35);
-  std::mt19937 rng(17);
-  const auto vo = cleanView();
-  Pose2 truth(3.0, 1.2, 0.0), odom;
-  Localizer loc(map);
-  loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
-  double stamp = 1.0;
-  const auto step = [&] {
-    truth = truth * Pose2(0.05, 0.0, 0.0);
-    odom = odom * Pose2(0.05, 0.0, 0.0);
-    stamp += 0.1;
-  };
+  // 10 deg the other way), so the question stays open. And driving 3 m on a heading 5 deg off
+  // moves the base 26 cm across the corridor: every published position and heading stays
+  // within 3 sigma of the truth until the edges return.
+  CorridorDrive d(Pose2(3.0, 1.2, 0.0), 17);
   const auto covered = [&](const LocalizationResult& r, const std::string& what) {
     ASSERT_TRUE(r.pose_valid) << what << " " << r.message;
-    const Eigen::Vector2d e = r.pose.translation() - truth.translation();
+    const Eigen::Vector2d e = r.pose.translation() - d.truth.translation();
     const double d2 = e.dot(r.covariance.topLeftCorner<2, 2>().inverse() * e);
     EXPECT_LT(std::sqrt(d2), 3.0) << what << ": " << e.transpose() << " " << r.message;
-    EXPECT_LT(std::abs(angleDiff(r.pose.theta, truth.theta)), 3.0 * std::sqrt(r.covariance(2, 2)))
+    EXPECT_LT(std::abs(angleDiff(r.pose.theta, d.truth.theta)), 3.0 * std::sqrt(r.covariance(2, 2)))
         << what << " " << r.message;
   };
-  for (int k = 0; k < 5; ++k, step()) loc.update(mature(map, truth, stamp, rng, true, vo), odom);
-  odom = odom * Pose2(0.0, 0.0, deg2rad(5.0));
+  for (int k = 0; k < 5; ++k, d.step()) d.view();
+  d.odom = d.odom * Pose2(0.0, 0.0, deg2rad(5.0));
   double worst = 0.0;
-  for (int k = 0; k < 60; ++k, step()) {
-    MatureMap m;
-    m.stamp = stamp;
-    if (k == 0) synthetic::addHeading(m, truth, 0.0);
-    if (k == 2) synthetic::addHeading(m, truth, deg2rad(15.0));  // clutter, refused too
-    if (k == 3) synthetic::addHeading(m, truth, 0.0, deg2rad(2.0));
-    const auto r = loc.update(m, odom);
+  for (int k = 0; k < 60; ++k, d.step()) {
+    LocalizationResult r;
+    if (k == 0)
+      r = d.blind(true);
+    else if (k == 2)
+      r = d.blind(true, deg2rad(15.0));  // clutter, refused too
+    else if (k == 3)
+      r = d.blind(true, 0.0, deg2rad(2.0));
+    else
+      r = d.blind(false);
     covered(r, "blind " + std::to_string(k));
-    worst = std::max(worst, err(r.pose, truth));
+    worst = std::max(worst, err(r.pose, d.truth));
   }
   EXPECT_GT(worst, 0.2);  // the case is what it claims: the drift is far beyond the floor
   // The edges return: the pose is recovered and the published covariance tight again.
   LocalizationResult r;
   Pose2 at;
-  for (int k = 0; k < 10; ++k, step()) {
-    r = loc.update(mature(map, truth, stamp, rng, true, vo), odom);
+  for (int k = 0; k < 10; ++k, d.step()) {
+    r = d.view();
     covered(r, "view " + std::to_string(k));
-    at = truth;
+    at = d.truth;
   }
   EXPECT_LT(err(r.pose, at), 0.05) << r.message;
   EXPECT_LT(std::abs(angleDiff(r.pose.theta, at.theta)), deg2rad(1.0)) << r.message;
   EXPECT_LT(std::sqrt(r.covariance(0, 0) + r.covariance(1, 1)), 0.1);
   EXPECT_LT(std::sqrt(r.covariance(2, 2)), deg2rad(1.5));
-  EXPECT_EQ(loc.diagnostics().kidnaps, 0u);
+  EXPECT_EQ(d.loc.diagnostics().kidnaps, 0u);
 }
+
 TEST(Localizer, SymmetricCorridorStaysAmbiguous) {
   const GlobalMap map = synthetic::corridor(12.0, 2.4, 8, true);
   Localizer loc(map);
