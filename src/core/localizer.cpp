@@ -355,10 +355,11 @@ Localizer::Step Localizer::advance(const MatureMap& m, const Pose2& odom, bool g
   // depends on what the places explain of it (viewChange).
   std::vector<ViewEvaluation> evs(bank_.size());
   std::vector<char> gone(bank_.size(), 0);
+  const double scale = odometry_scale_.scale();
   for (std::size_t i = 0; i < bank_.size(); ++i) {
     PlaceHypothesis& h = bank_.hypotheses()[i];
     const Eigen::Vector2d from = h.track.pose().translation();
-    h.track.predict(odom, opt_.tracker, odometry_scale_.scale());
+    h.track.predict(odom, opt_.tracker, scale);
     // The unresolved alternative drives the same odometry on its own heading.
     if (h.unresolved_heading != 0.0)
       h.unresolved_offset += (Eigen::Rotation2Dd(h.unresolved_heading).toRotationMatrix() -

@@ -29,7 +29,7 @@ OdometryScaleEstimator::OdometryScaleEstimator(const OdometryScaleOptions& o) : 
 void OdometryScaleEstimator::addFix(const Pose2& registered, const Pose2& odom) {
   if (!opt_.enabled) return;
   if (!open_ || std::abs(angleDiff(odom.theta, start_odom_.theta)) > opt_.max_turn) {
-    closeStretch();
+    breakStretch();
     open_ = true;
     start_registered_ = registered;
     start_odom_ = odom;
@@ -43,7 +43,7 @@ void OdometryScaleEstimator::addFix(const Pose2& registered, const Pose2& odom) 
   open_registered_ = d_reg;
 }
 
-void OdometryScaleEstimator::closeStretch() {
+void OdometryScaleEstimator::breakStretch() {
   sum_or_ += open_odom_ * open_registered_;
   sum_oo_ += open_odom_ * open_odom_;
   travel_ += open_odom_;
@@ -51,12 +51,7 @@ void OdometryScaleEstimator::closeStretch() {
   open_ = false;
 }
 
-void OdometryScaleEstimator::breakStretch() { closeStretch(); }
-
-void OdometryScaleEstimator::reset() { *this = OdometryScaleEstimator(opt_); }
-
 double OdometryScaleEstimator::scale() const {
-  if (!opt_.enabled) return 1.0;
   const double w0 = opt_.prior_length * opt_.prior_length;
   const double num = w0 + sum_or_ + open_odom_ * open_registered_;
   const double den = w0 + sum_oo_ + open_odom_ * open_odom_;

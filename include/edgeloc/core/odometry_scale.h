@@ -38,17 +38,15 @@ class OdometryScaleEstimator {
   /// The open stretch ends without counting beyond its last fix (a kidnap, a switch of place,
   /// a new initial pose, a time jump): the next fix starts a new one.
   void breakStretch();
-  /// Forgets everything (back to the prior).
-  void reset();
 
-  /// True metres per odometry metre, within 1 +- max_correction; 1 when disabled.
+  /// True metres per odometry metre, within 1 +- max_correction; 1 when disabled (nothing is
+  /// learnt).
   double scale() const;
   /// Odometry travel [m] that the estimate rests on (the stretches so far, the open one too).
   double support() const;
   const OdometryScaleOptions& options() const { return opt_; }
 
  private:
-  void closeStretch();
   OdometryScaleOptions opt_;
   bool open_ = false;
   Pose2 start_registered_, start_odom_;
