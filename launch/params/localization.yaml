@@ -57,6 +57,14 @@ odometry_scale_min_stretch: 1.0     # [m] a stretch counts from this much odomet
 odometry_scale_max_turn: 0.0873     # [rad] (5 deg) the odometry turned this much: a new stretch
 odometry_scale_prior_length: 3.0    # [m] the prior (scale 1) weighs as one stretch this long
 odometry_scale_max_correction: 0.05 # |scale - 1| at most; a stretch beyond it is not used
+# The tracked heading's offset against the course over ground on straight stretches (a head yaw
+# calibration error, the filter's own lean), learnt online and removed from the published heading.
+heading_offset_estimation: true
+heading_offset_min_stretch: 1.0      # [m] a stretch counts from this much odometry travel
+heading_offset_max_turn: 0.0873      # [rad] (5 deg) the odometry turned this much: a new stretch
+heading_offset_max_turn_step: 0.0087 # [rad] (0.5 deg) turned since the last fix: the stretch ends
+heading_offset_prior_length: 3.0     # [m] the prior (offset 0) weighs as one stretch this long
+heading_offset_max: 0.0524           # [rad] (3 deg) at most; a stretch beyond it is not used
 
 # Observation model (include/edgeloc/core/observation_model.h, docs/localization.md): the
 # log-likelihood of a mature map at a pose, with the map's own errors and negative evidence.

@@ -22,6 +22,7 @@ void LocalizerOptions::validate() const {
   tracker.validate();
   hypotheses.validate();
   odometry_scale.validate();
+  heading_offset.validate();
   auto fin = [](double v, const char* f, bool positive) {
     if (!std::isfinite(v) || (positive ? !(v > 0.0) : !(v >= 0.0)))
       throw std::invalid_argument(std::string("LocalizerOptions.") + f + " must be " +
@@ -92,7 +93,8 @@ Localizer::Localizer(const GlobalMap& map, const LocalizerOptions& opt)
     : opt_(opt),
       changes_(map, opt.changes),
       bank_(opt.hypotheses),
-      odometry_scale_(opt.odometry_scale) {
+      odometry_scale_(opt.odometry_scale),
+      heading_offset_(opt.heading_offset) {
   opt_.validate();
   map_ = std::make_shared<const GlobalMap>(map);
   scorer_ = std::make_shared<const FastScorer>(*map_, opt_.score);
@@ -114,6 +116,14 @@ void checkPose(const Pose2& p, const Eigen::Matrix3d& cov, const char* what) {
 }
 }  // namespace
 
+Pose2 Localizer::toBase(const Pose2& tracked) const {
+  return Pose2(tracked.x, tracked.y, wrapAngle(tracked.theta - heading_offset_.offset()));
+}
+
+Pose2 Localizer::fromBase(const Pose2& base) const {
+  return Pose2(base.x, base.y, wrapAngle(base.theta + heading_offset_.offset()));
+}
+
 void Localizer::setInitialPose(const Pose2& p, const Eigen::Matrix3d& cov) {
   checkPose(p, cov, "Localizer::setInitialPose");
   initial_pose_ = p;
@@ -121,6 +131,7 @@ void Localizer::setInitialPose(const Pose2& p, const Eigen::Matrix3d& cov) {
   initial_pending_ = true;
   initial_has_odom_ = false;
   odometry_scale_.breakStretch();
+  heading_offset_.breakStretch();
   bank_.clear();
   committed_ = 0;
   outliers_in_row_ = 0;
@@ -137,6 +148,7 @@ void Localizer::setInitialPose(const Pose2& p, const Eigen::Matrix3d& cov, const
 void Localizer::enterSearch(LocalizerState s) {
   state_ = s;
   odometry_scale_.breakStretch();
+  heading_offset_.breakStretch();
   sweep_valid_ = false;
   merging_ = false;
   searched_points_ = 0;
@@ -628,8 +640,8 @@ void Localizer::rememberView(const MatureMap& m, const Pose2& odom) {
 SearchRegion Localizer::initialRegion(const Pose2& odom) const {
   const double radius = std::max(opt_.lost_search_radius,
                                  3.0 * std::sqrt(std::max(initial_cov_(0, 0), initial_cov_(1, 1))));
-  const Pose2 p =
-      initial_has_odom_ ? initial_pose_ * (initial_odom_.inverse() * odom) : initial_pose_;
+  const Pose2 p = fromBase(initial_has_odom_ ? initial_pose_ * (initial_odom_.inverse() * odom)
+                                             : initial_pose_);
   return SearchRegion::around(p, radius, opt_.lost_search_angle);
 }
 
@@ -665,7 +677,7 @@ bool Localizer::holdLookalikes(int index, const MatureMap& view, const Pose2& od
 void Localizer::publish(const PlaceHypothesis& h, const Step& s, const Pose2& odom,
                         LocalizationResult& r) {
   const Rivalry rv = bank_.rivalry(h.id, opt_.ambiguous_posterior);
-  r.pose = h.track.pose();
+  r.pose = toBase(h.track.pose());
   r.covariance = rv.rivals > 0 ? rv.covariance : h.track.covariance();
   // The published covariance adds the systematic error no filtering removes (the same edges
   // seen with the same range bias cycle after cycle); the filter keeps its own.
@@ -687,6 +699,7 @@ void Localizer::publish(const PlaceHypothesis& h, const Step& s, const Pose2& od
   r.rival_posterior = rv.rival_posterior;
   r.rival_distance = rv.rival_distance;
   r.odometry_scale = odometry_scale_.scale();
+  r.heading_offset = heading_offset_.offset();
   r.hypotheses = static_cast<int>(bank_.size());
   r.view = h.last;
   r.score = s.reg.score;
@@ -800,6 +813,7 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
       r.message = os.str();
       r.kidnap_detected = r.recovered = true;
       odometry_scale_.breakStretch();
+      heading_offset_.breakStretch();
       ++diag_.kidnaps;
       ++diag_.lost_events;
       ++diag_.recoveries;
@@ -843,8 +857,12 @@ void Localizer::onTracking(const MatureMap& m, const Pose2& odom, LocalizationRe
                   ? "no usable vertical edges; heading disagrees with odometry: odometry only"
                   : "no usable vertical edges: odometry only";
   publish(h, s, odom, r);
-  // The odometry scale learns from the registrations the tracker used, on an unrivalled place.
-  if (state_ == LocalizerState::Tracking && s.good) odometry_scale_.addFix(s.reg.pose, odom);
+  // The odometry scale and the heading offset learn from the registrations the tracker used, on
+  // an unrivalled place: the registered position, and the heading as tracked (before the offset).
+  if (state_ == LocalizerState::Tracking && s.good) {
+    odometry_scale_.addFix(s.reg.pose, odom);
+    heading_offset_.addFix(Pose2(s.reg.pose.x, s.reg.pose.y, h.track.pose().theta), odom);
+  }
   if (state_ == LocalizerState::Tracking && s.good && opt_.detect_changes &&
       s.reg.score >= opt_.change_min_score)
     changes_.update(m.points, s.reg.pose);
@@ -924,7 +942,7 @@ void Localizer::onSearching(const MatureMap& mature, const Pose2& odom, Localiza
     if (r.ambiguous) ++diag_.ambiguous_cycles;
     const int best = bank_.best();
     if (best >= 0) {
-      r.pose = bank_.hypotheses()[best].track.pose();
+      r.pose = toBase(bank_.hypotheses()[best].track.pose());
       r.posterior = bank_.posterior(best);
     }
     if (r.message.empty())
@@ -994,8 +1012,8 @@ LocalizationResult Localizer::step(const MatureMap& m, const Pose2& odom, Locali
     initial_pending_ = false;
     bank_.clear();
     committed_ = 0;
-    const Pose2 p =
-        initial_has_odom_ ? initial_pose_ * (initial_odom_.inverse() * odom) : initial_pose_;
+    const Pose2 p = fromBase(initial_has_odom_ ? initial_pose_ * (initial_odom_.inverse() * odom)
+                                               : initial_pose_);
     initial_wide_ =
         std::sqrt(std::max(initial_cov_(0, 0), initial_cov_(1, 1))) > opt_.initial_pose_search_std;
     if (initial_wide_) {
@@ -1076,7 +1094,10 @@ void Localizer::setOptions(const LocalizerOptions& opt) {
   fixed("the estimate is learnt under it",
         {EDGELOC_F(odometry_scale, enabled), EDGELOC_F(odometry_scale, min_stretch),
          EDGELOC_F(odometry_scale, max_turn), EDGELOC_F(odometry_scale, prior_length),
-         EDGELOC_F(odometry_scale, max_correction)});
+         EDGELOC_F(odometry_scale, max_correction), EDGELOC_F(heading_offset, enabled),
+         EDGELOC_F(heading_offset, min_stretch), EDGELOC_F(heading_offset, max_turn),
+         EDGELOC_F(heading_offset, max_turn_step), EDGELOC_F(heading_offset, prior_length),
+         EDGELOC_F(heading_offset, max_offset)});
   fixed("the free-space grid is built from it",
         {EDGELOC_F(model, robot_radius), EDGELOC_F(model, door_close_radius),
          EDGELOC_F(model, free_space_resolution)});

@@ -478,6 +478,7 @@ class LocalizationNodelet : public nodelet::Nodelet {
     kv("rival_posterior", std::to_string(last_result_.rival_posterior));
     kv("rival_distance_m", std::to_string(last_result_.rival_distance));
     kv("odometry_scale", std::to_string(last_result_.odometry_scale));
+    kv("heading_offset_deg", std::to_string(rad2deg(last_result_.heading_offset)));
     kv("ambiguous_cycles", std::to_string(d.ambiguous_cycles));
     kv("places_added", std::to_string(d.places_added));
     kv("impossible_places", std::to_string(d.impossible));

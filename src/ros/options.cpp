@@ -145,6 +145,12 @@ LocalizerOptions loadLocalizerOptions(ParamReader& p, const LocalizerOptions& st
   p.get("odometry_scale_max_turn", o.odometry_scale.max_turn);
   p.get("odometry_scale_prior_length", o.odometry_scale.prior_length);
   p.get("odometry_scale_max_correction", o.odometry_scale.max_correction);
+  p.get("heading_offset_estimation", o.heading_offset.enabled);
+  p.get("heading_offset_min_stretch", o.heading_offset.min_stretch);
+  p.get("heading_offset_max_turn", o.heading_offset.max_turn);
+  p.get("heading_offset_max_turn_step", o.heading_offset.max_turn_step);
+  p.get("heading_offset_prior_length", o.heading_offset.prior_length);
+  p.get("heading_offset_max", o.heading_offset.max_offset);
   p.get("research_growth", o.research_growth);
   p.get("sweep_merge", o.sweep_merge);
   p.get("sweep_max_travel", o.sweep_max_travel);

@@ -523,7 +523,8 @@ int main(int argc, char** argv) {
             {"posterior", std::to_string(res.posterior)},
             {"rival_posterior", std::to_string(res.rival_posterior)},
             {"rival_distance", std::to_string(res.rival_distance)},
-            {"odometry_scale", std::to_string(res.odometry_scale)}}) {
+            {"odometry_scale", std::to_string(res.odometry_scale)},
+            {"heading_offset_deg", std::to_string(rad2deg(res.heading_offset))}}) {
         kv.key = k;
         kv.value = v;
         s.values.push_back(kv);
@@ -738,13 +739,14 @@ int main(int argc, char** argv) {
           "\"global_searches\": %llu, \"outliers\": %llu, \"kidnaps\": %llu, \"time_jumps\": %ld, "
           "\"out_of_order\": %ld, \"invalid_poses\": %ld, \"dropped_transforms\": %ld, "
           "\"wrong_type_messages\": %zu, \"odometry_scale\": %.5f, "
-          "\"odometry_scale_support_m\": %.2f, ",
+          "\"odometry_scale_support_m\": %.2f, \"heading_offset_deg\": %.4f, ",
           frames, skipped, poses, duration, wall, duration / std::max(wall, 1e-9), median(t_perc),
           median(t_fuse), median(t_loc), static_cast<unsigned long long>(d.lost_events),
           static_cast<unsigned long long>(d.global_searches),
           static_cast<unsigned long long>(d.outliers), static_cast<unsigned long long>(d.kidnaps),
           time_jumps, out_of_order, invalid_poses, bad_transforms, in.wrongTypeCount(),
-          localizer.odometryScale().scale(), localizer.odometryScale().support());
+          localizer.odometryScale().scale(), localizer.odometryScale().support(),
+          rad2deg(localizer.headingOffset().offset()));
       std::string j = std::string(buf) + "\"problems\": " + probs;
       if (!error.empty()) j += ", \"error\": " + jsonString("localize_bag: " + error);
       jout.print(j + "}");
@@ -759,9 +761,10 @@ int main(int argc, char** argv) {
                   toString(localizer.state()), static_cast<unsigned long long>(d.lost_events),
                   static_cast<unsigned long long>(d.global_searches), time_jumps);
       std::printf(
-          "  odometry scale %.4f (true m per odometry m, learnt on %.1f m of straight "
-          "travel)\n",
-          localizer.odometryScale().scale(), localizer.odometryScale().support());
+          "  odometry scale %.4f (true m per odometry m, learnt on %.1f m of straight travel), "
+          "heading offset %.3f deg (on %.1f m)\n",
+          localizer.odometryScale().scale(), localizer.odometryScale().support(),
+          rad2deg(localizer.headingOffset().offset()), localizer.headingOffset().support());
     }
     return error.empty() ? 0 : 1;
   } catch (const std::exception& e) {

@@ -819,29 +819,43 @@ TEST(Localizer, WallJunctionsHoldTheAcrossCorridorPositionWithoutVerticalEdges) 
 }
 
 namespace {
-// Mean along-track error (estimate ahead of the truth > 0) over the last half of a 12 m drive
-// whose odometry reports 2 % more than the base drove, and the scale the localizer ended with.
-std::pair<double, double> alongTrackOnOverReportingOdometry(bool estimate) {
+// A 12 m drive along a corridor in 5 cm steps, from a known pose: the odometry reports
+// (1 + odom_over) times the distance, and the cameras see the base turned by camera_yaw (a head
+// yaw calibration error: the vanishing point and the edges alike). `each(k, result, truth)` sees
+// every cycle; returns the odometry scale and the heading offset the localizer ended with.
+template <class Each>
+std::pair<double, double> corridorDrive(const LocalizerOptions& o, double odom_over,
+                                        double camera_yaw, unsigned seed, Each&& each) {
   const GlobalMap map = synthetic::corridor(20.0, 2.4, 36);
-  LocalizerOptions o;
-  o.odometry_scale.enabled = estimate;
   Localizer loc(map, o);
-  std::mt19937 rng(19);
+  std::mt19937 rng(seed);
   const auto vo = cleanView();
   Pose2 truth(2.0, 1.2, 0.0), odom;
   loc.setInitialPose(truth, Eigen::Matrix3d::Identity() * 1e-4, odom);
+  for (int k = 0; k < 240; ++k) {
+    const Pose2 seen(truth.x, truth.y, truth.theta + camera_yaw);
+    each(k, loc.update(mature(map, seen, 1.0 + 0.1 * k, rng, true, vo), odom), truth);
+    truth = truth * Pose2(0.05, 0.0, 0.0);
+    odom = odom * Pose2(0.05 * (1.0 + odom_over), 0.0, 0.0);
+  }
+  return {loc.odometryScale().scale(), loc.headingOffset().offset()};
+}
+
+// Mean along-track error (estimate ahead of the truth > 0) over the last half of the drive with
+// an odometry that reports 2 % more than the base drove, and the scale the localizer ended with.
+std::pair<double, double> alongTrackOnOverReportingOdometry(bool estimate) {
+  LocalizerOptions o;
+  o.odometry_scale.enabled = estimate;
   double sum = 0.0;
   int n = 0;
-  for (int k = 0; k < 240; ++k) {
-    const auto r = loc.update(mature(map, truth, 1.0 + 0.1 * k, rng, true, vo), odom);
-    if (k >= 120 && r.pose_valid) {
-      sum += r.pose.x - truth.x;
-      ++n;
-    }
-    truth = truth * Pose2(0.05, 0.0, 0.0);
-    odom = odom * Pose2(0.05 * 1.02, 0.0, 0.0);
-  }
-  return {n > 0 ? sum / n : 1e9, loc.odometryScale().scale()};
+  const auto end =
+      corridorDrive(o, 0.02, 0.0, 19, [&](int k, const LocalizationResult& r, const Pose2& truth) {
+        if (k >= 120 && r.pose_valid) {
+          sum += r.pose.x - truth.x;
+          ++n;
+        }
+      });
+  return {n > 0 ? sum / n : 1e9, end.first};
 }
 }  // namespace
 
@@ -855,4 +869,51 @@ TEST(Localizer, OdometryScaleLearntAndTheAlongTrackLeadRemoved) {
   EXPECT_NEAR(scale_on, 1.0 / 1.02, 0.004);
   EXPECT_GT(off, 0.005) << "the case shows the lead it is about";
   EXPECT_LT(std::abs(on), 0.5 * off) << on << " against " << off;
+}
+
+namespace {
+// Mean signed heading error [rad] over the last half of the drive with the cameras turned by
+// `yaw`, and the offset the localizer ended with; the worst heading error in its own sigmas too.
+struct HeadingRun {
+  double mean = 0.0, offset = 0.0, worst_sigmas = 0.0;
+};
+HeadingRun headingOnMiscalibratedHead(bool estimate, double yaw) {
+  LocalizerOptions o;
+  o.heading_offset.enabled = estimate;
+  HeadingRun out;
+  int n = 0;
+  const auto end =
+      corridorDrive(o, 0.0, yaw, 23, [&](int k, const LocalizationResult& r, const Pose2& truth) {
+        if (k >= 120 && r.pose_valid) {
+          const double e = angleDiff(r.pose.theta, truth.theta);
+          out.mean += e;
+          out.worst_sigmas =
+              std::max(out.worst_sigmas, std::abs(e) / std::sqrt(r.covariance(2, 2)));
+          ++n;
+        }
+      });
+  out.mean = n > 0 ? out.mean / n : 1e9;
+  out.offset = end.second;
+  return out;
+}
+}  // namespace
+
+TEST(Localizer, HeadsYawCalibrationErrorLearntFromTheCourseAndRemovedFromThePublishedHeading) {
+  // The cameras see the base 0.6 deg turned: the vanishing point and the edges agree with each
+  // other, the registrations place the base right, and the published heading is off by the
+  // whole offset. The course over ground shows it.
+  const double yaw = deg2rad(0.6);
+  const HeadingRun off = headingOnMiscalibratedHead(false, yaw);
+  const HeadingRun on = headingOnMiscalibratedHead(true, yaw);
+  EXPECT_DOUBLE_EQ(off.offset, 0.0);
+  // The tracked heading ends beyond the vanishing point's 0.6 deg (0.9 deg here): the prediction
+  // drives the odometry on the turned heading, and the registrations (1 cm steps) that pull the
+  // position back each cycle lean the filter's heading further. The offset learnt is the tracked
+  // heading's against the course, so it covers both.
+  EXPECT_GT(off.mean, 0.8 * yaw) << "the case shows the offset it is about";
+  // One 12 m stretch against the 3 m prior: 144 / 153 of the offset, and 1 cm of registration
+  // noise at 12 m.
+  EXPECT_NEAR(on.offset, off.mean * 144.0 / 153.0, 0.2 * off.mean);
+  EXPECT_LT(std::abs(on.mean), 0.3 * std::abs(off.mean)) << on.mean << " against " << off.mean;
+  EXPECT_LT(on.worst_sigmas, 3.0);
 }

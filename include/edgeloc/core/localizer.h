@@ -24,6 +24,7 @@
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/core/global_map.h"
 #include "edgeloc/core/global_search.h"
+#include "edgeloc/core/heading_offset.h"
 #include "edgeloc/core/hypotheses.h"
 #include "edgeloc/core/local_map.h"
 #include "edgeloc/core/map_changes.h"
@@ -45,6 +46,7 @@ struct LocalizerOptions {
   PoseTrackerOptions tracker;
   HypothesisBankOptions hypotheses;
   OdometryScaleOptions odometry_scale;    ///< the online odometry scale (odometry_scale.h)
+  HeadingOffsetOptions heading_offset;    ///< the published heading's offset (heading_offset.h)
   double map_axis_offset = 0.0;           ///< map Manhattan axes = map x/y axes + this [rad]
   bool global_on_start = true;            ///< no initial pose: search globally on first update
   unsigned min_points = 3;                ///< fewer points: heading-only correction or odometry
@@ -165,6 +167,7 @@ struct LocalizationResult {
   double rival_posterior = 0.0;  ///< of the most probable other place
   double rival_distance = 0.0;   ///< its distance from the published pose [m]
   double odometry_scale = 1.0;   ///< true metres per odometry metre the prediction uses
+  double heading_offset = 0.0;   ///< removed from the tracked heading to publish it [rad]
   ViewEvaluation view;           ///< the observation model at the published pose
   int iterations = 0;            ///< hill-climbing moves
   bool heading_used = false;     ///< the vanishing-point heading fixed theta (2D search)
@@ -215,6 +218,7 @@ class Localizer {
   const LocalizerDiagnostics& diagnostics() const { return diag_; }
   /// The odometry scale the prediction uses, and the straight travel it was learnt on [m].
   const OdometryScaleEstimator& odometryScale() const { return odometry_scale_; }
+  const HeadingOffsetEstimator& headingOffset() const { return heading_offset_; }
   const MapChangeDetector& mapChanges() const { return changes_; }
   GlobalMap withChanges() const { return changes_.withChanges(); }
   const RetroactiveCorrection& correction() const { return correction_; }
@@ -247,6 +251,12 @@ class Localizer {
                                     const HeadingObs& heading, bool wide = false) const;
 
  private:
+  /// The places are tracked with the heading the cameras see (a head yaw calibration error
+  /// included, so that the vanishing point and the edges agree with the state); a pose goes out
+  /// with the heading offset learnt so far removed (toBase, OdometryScaleEstimator) and comes in
+  /// with it added (fromBase).
+  Pose2 toBase(const Pose2& tracked) const;
+  Pose2 fromBase(const Pose2& base) const;
   /// What one cycle did to one hypothesis.
   struct Step {
     RegistrationResult reg;
@@ -344,6 +354,7 @@ class Localizer {
   RetroactiveCorrection correction_;
   HypothesisBank bank_;
   OdometryScaleEstimator odometry_scale_;
+  HeadingOffsetEstimator heading_offset_;
   LocalizerState state_ = LocalizerState::WaitingForInitialPose;
   LocalizerDiagnostics diag_;
   std::uint32_t committed_ = 0;                   ///< id of the committed hypothesis (0: none)
