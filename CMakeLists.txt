@@ -22,6 +22,18 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 add_compile_options(-Wall -Wextra)
+# Links with binutils' ld.gold instead of ld.bfd (make test's time, issue 14): a tool's link
+# against ROS, OpenCV and MRPT takes 0.14 s of CPU instead of 0.8 s, and make test links about
+# 85 executables and libraries (docs/benchmarks.md, "`make test` time"). gold comes with
+# binutils (build-essential); EDGELOC_GOLD=OFF links with the compiler's default linker.
+option(EDGELOC_GOLD "Link with ld.gold when the compiler is gcc and gold is there" ON)
+if(EDGELOC_GOLD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=gold EDGELOC_HAVE_GOLD)
+  if(EDGELOC_HAVE_GOLD)
+    add_link_options(-fuse-ld=gold)
+  endif()
+endif()
 
 # ---------------------------------------------------------------------------------------------
 # Hardening (issue 13): AddressSanitizer + UndefinedBehaviorSanitizer over every target of this
