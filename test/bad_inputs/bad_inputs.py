@@ -673,6 +673,10 @@ def main():
     # calib_benchmark on a copy of the data whose left03.jpg is warped (barrel): the board is
     # found, the image is rejected as an outlier, and the "all 13 images" RMS misses its target.
     # It exited 1 with --json printing the figures and no "error", and said nothing on stderr.
+    # Only the first 6 pairs (left03 among them) are given (make test's time, issue 14): the
+    # outcome is the one of all 13 pairs (left03 found and rejected, the other targets met, "1 of
+    # 10 targets missed") in 4 s of CPU instead of 35 s; the tool's row keeps its name "all 13
+    # images" whatever the number of images.
     if os.path.isdir(st) and all(os.path.isdir(os.path.join(data, "calib", d))
                                  for d in ("visp_circles", "visp_eye_in_hand", "visp_grid36")):
         import cv2
@@ -681,7 +685,10 @@ def main():
         os.makedirs(os.path.join(cbd, "opencv_chessboard_stereo"))
         for d in ("visp_circles", "visp_eye_in_hand", "visp_grid36"):
             os.symlink(os.path.join(data, "calib", d), os.path.join(cbd, d))
+        pairs = {f"{side}0{i}.jpg" for side in ("left", "right") for i in range(1, 7)}
         for f in os.listdir(st):
+            if f.endswith(".jpg") and f not in pairs:
+                continue
             dst = os.path.join(cbd, "opencv_chessboard_stereo", f)
             if f != "left03.jpg":
                 os.symlink(os.path.join(st, f), dst)
