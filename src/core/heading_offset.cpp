@@ -54,7 +54,7 @@ void HeadingOffsetEstimator::addFix(const Pose2& registered, const Pose2& odom) 
   const Eigen::Vector2d dv_odom = odom.translation() - start_odom_.translation();
   const Eigen::Vector2d dv_reg = registered.translation() - start_registered_.translation();
   const double length = dv_odom.norm();
-  if (length < opt_.min_stretch || !(rho_travel_ > 0.0)) return;
+  if (length < opt_.min_stretch) return;  // the travel since the start is at least the length
   // The displacements' rotation odom -> map (the truth's), against the headings'.
   const double course =
       angleDiff(std::atan2(dv_reg.y(), dv_reg.x()), std::atan2(dv_odom.y(), dv_odom.x()));

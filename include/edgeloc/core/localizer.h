@@ -253,7 +253,7 @@ class Localizer {
  private:
   /// The places are tracked with the heading the cameras see (a head yaw calibration error
   /// included, so that the vanishing point and the edges agree with the state); a pose goes out
-  /// with the heading offset learnt so far removed (toBase, OdometryScaleEstimator) and comes in
+  /// with the heading offset learnt so far removed (toBase, HeadingOffsetEstimator) and comes in
   /// with it added (fromBase).
   Pose2 toBase(const Pose2& tracked) const;
   Pose2 fromBase(const Pose2& base) const;
