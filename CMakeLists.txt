@@ -12,8 +12,10 @@ project(edgeloc CXX)
 #   src/nodelets/*.cpp     -> edgeloc_nodelets   (thin nodelet shells)
 #   src/tools/<name>.cpp   -> executable <name>  (linked to all of the above)
 #   src/tools/common/*.cpp -> edgeloc_cli        (the tools' argument parser and --json output; never ROS)
-#   test/core/<x>_test.cpp -> gtest, linked to edgeloc_core, edgeloc_sim, edgeloc_cli (no ROS)
-#   test/ros/<x>_test.cpp  -> gtest, linked to the ROS side
+#   test/core/<x>_test.cpp -> gtest programs calibration_tests (calibration_*), sim_tests (sim_*)
+#                             and core_tests (the others), linked to edgeloc_core, edgeloc_sim,
+#                             edgeloc_cli (no ROS)
+#   test/ros/<x>_test.cpp  -> gtest program ros_tests, linked to the ROS side
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -136,6 +138,30 @@ function(edgeloc_pch target set kind)
     set_property(GLOBAL PROPERTY EDGELOC_PCH_FIRST_${set}_${kind} ${target})
   endif()
 endfunction()
+# Unity builds (make test's time, issue 14): a library's or test program's files are compiled in
+# batches, each batch in one compiler run, which then does the work on the headers and templates
+# they share once (docs/benchmarks.md, "`make test` time"). The files of one target share an
+# anonymous namespace in a batch, so their file-local helpers need names of their own.
+# EDGELOC_UNITY=OFF compiles every file on its own (a change to one file then recompiles that
+# file only, not its batch).
+option(EDGELOC_UNITY "Compile the libraries and test programs in unity batches" ON)
+set(EDGELOC_UNITY_BATCH 20 CACHE STRING "Source files per unity batch of a library")
+set(EDGELOC_UNITY_TEST_BATCH 20 CACHE STRING "Test files per unity batch of a test program")
+# edgeloc_unity(<target> [<batch size>])
+function(edgeloc_unity target)
+  set(batch ${EDGELOC_UNITY_BATCH})
+  if(ARGC GREATER 1)
+    set(batch ${ARGV1})
+  endif()
+  if(EDGELOC_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+    # gcc takes a file a batch includes for a header, and a class of it with a member of a
+    # file-local type (renderer.cpp's Impl) for one that other files could see.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+    endif()
+  endif()
+endfunction()
 # ---------------------------------------------------------------------------------------------
 # ROS-free core. No catkin include directory or library is given to these targets: a ROS header
 # in core code is caught by test/core/ros_free_test.cpp, and nothing ROS is ever linked.
@@ -153,10 +179,12 @@ target_include_directories(edgeloc_core PUBLIC include ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(edgeloc_core PUBLIC ${OpenCV_LIBS} Eigen3::Eigen yaml-cpp mrpt::maps
   Threads::Threads)
 edgeloc_pch(edgeloc_core CORE lib)
+edgeloc_unity(edgeloc_core)
 add_library(edgeloc_calib SHARED ${EDGELOC_CALIB_SRCS})
 target_include_directories(edgeloc_calib PUBLIC ${VISP_INCLUDE_DIRS})
 target_link_libraries(edgeloc_calib PUBLIC edgeloc_core ${VISP_LIBRARIES})
 edgeloc_pch(edgeloc_calib CORE lib)
+edgeloc_unity(edgeloc_calib)
 # edgeloc_link_calib(<target> <source>): links edgeloc_calib when the file includes a calibration
 # header (cli.h aside).
 function(edgeloc_link_calib target src)
@@ -171,6 +199,7 @@ if(EDGELOC_SIM_SRCS)
   add_library(edgeloc_sim SHARED ${EDGELOC_SIM_SRCS})
   target_link_libraries(edgeloc_sim PUBLIC edgeloc_core mrpt::opengl)
   edgeloc_pch(edgeloc_sim CORE lib)
+  edgeloc_unity(edgeloc_sim)
   set(EDGELOC_SIM_LIB edgeloc_sim)
 endif()
 
@@ -182,12 +211,14 @@ target_include_directories(edgeloc_ros PUBLIC ${catkin_INCLUDE_DIRS} ${CATKIN_DE
 target_link_libraries(edgeloc_ros PUBLIC edgeloc_core ${catkin_LIBRARIES} mrpt::ros1bridge)
 add_dependencies(edgeloc_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 edgeloc_pch(edgeloc_ros NODELET lib)
+edgeloc_unity(edgeloc_ros)
 
 file(GLOB EDGELOC_NODELET_SRCS CONFIGURE_DEPENDS src/nodelets/*.cpp)
 if(EDGELOC_NODELET_SRCS)
   add_library(edgeloc_nodelets SHARED ${EDGELOC_NODELET_SRCS})
   target_link_libraries(edgeloc_nodelets PUBLIC edgeloc_ros)
   edgeloc_pch(edgeloc_nodelets NODELET lib)
+  edgeloc_unity(edgeloc_nodelets)
 endif()
 
 # The tools' one command-line parser and their --json output, errors included
@@ -245,30 +276,43 @@ if(CATKIN_ENABLE_TESTING)
   # grid maps under the core headers, STL): about 3 s of CPU less per test file. The ROS tests
   # and rostest nodes use the tools' ROS set.
 
-  file(GLOB EDGELOC_CORE_TESTS CONFIGURE_DEPENDS test/core/*_test.cpp)
-  foreach(src ${EDGELOC_CORE_TESTS})
-    get_filename_component(name ${src} NAME_WE)
-    catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${name} edgeloc_core ${EDGELOC_SIM_LIB} edgeloc_cli gtest_main)
-    edgeloc_link_calib(${name} ${src})
+  # Each area's test files (test/core/calibration_*, test/core/sim_*, the other test/core files,
+  # test/ros) make one gtest program, compiled in unity batches (edgeloc_unity): what several
+  # files use is in test/core/test_util.h and sim_test_camera.h.
+  add_custom_target(edgeloc_gtests)
+  # edgeloc_test_program(<name> <pch set> LIBS <libraries...> SOURCES <files...>): one gtest
+  # program of the given files (none: no program).
+  function(edgeloc_test_program name pch)
+    cmake_parse_arguments(_tp "" "" "LIBS;SOURCES" ${ARGN})
+    if(NOT _tp_SOURCES)
+      return()
+    endif()
+    catkin_add_gtest(${name} ${_tp_SOURCES} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${name} ${_tp_LIBS} gtest_main)
     target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
-    edgeloc_pch(${name} TEST exe)
-  endforeach()
-  # stereo_pair_test runs the edge_stereo_pair tool itself.
-  if(TARGET stereo_pair_test)
-    add_dependencies(stereo_pair_test edge_stereo_pair)
-    target_compile_definitions(stereo_pair_test PRIVATE
+    edgeloc_pch(${name} ${pch} exe)
+    foreach(src ${_tp_SOURCES})
+      edgeloc_link_calib(${name} ${src})
+    endforeach()
+    edgeloc_unity(${name} ${EDGELOC_UNITY_TEST_BATCH})
+    add_dependencies(edgeloc_gtests ${name})
+  endfunction()
+  set(_core_libs edgeloc_core ${EDGELOC_SIM_LIB} edgeloc_cli)
+  file(GLOB _tests CONFIGURE_DEPENDS test/core/calibration_*_test.cpp)
+  edgeloc_test_program(calibration_tests TEST LIBS ${_core_libs} SOURCES ${_tests})
+  file(GLOB _tests CONFIGURE_DEPENDS test/core/sim_*_test.cpp)
+  edgeloc_test_program(sim_tests TEST LIBS ${_core_libs} SOURCES ${_tests})
+  file(GLOB _tests CONFIGURE_DEPENDS test/core/*_test.cpp)
+  list(FILTER _tests EXCLUDE REGEX "/(calibration|sim)_[^/]*$")
+  edgeloc_test_program(core_tests TEST LIBS ${_core_libs} SOURCES ${_tests})
+  file(GLOB _tests CONFIGURE_DEPENDS test/ros/*_test.cpp)
+  edgeloc_test_program(ros_tests ROS LIBS edgeloc_ros ${EDGELOC_SIM_LIB} SOURCES ${_tests})
+  # stereo_pair_test.cpp runs the edge_stereo_pair tool itself.
+  if(TARGET core_tests)
+    add_dependencies(core_tests edge_stereo_pair)
+    target_compile_definitions(core_tests PRIVATE
       EDGELOC_TOOL_DIR="${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}")
   endif()
-
-  file(GLOB EDGELOC_ROS_TESTS CONFIGURE_DEPENDS test/ros/*_test.cpp)
-  foreach(src ${EDGELOC_ROS_TESTS})
-    get_filename_component(name ${src} NAME_WE)
-    catkin_add_gtest(${name} ${src} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${name} edgeloc_ros ${EDGELOC_SIM_LIB} gtest_main)
-    target_compile_definitions(${name} PRIVATE ${EDGELOC_TEST_DEFS})
-    edgeloc_pch(${name} ROS exe)
-  endforeach()
 
   # rostest gtest nodes (test/rostest/<x>_node.cpp) and the .test files that use them.
   find_package(rostest REQUIRED)

@@ -24,13 +24,13 @@ start=$(date +%s)
 cmake -S . -B "${BUILD}" -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DEDGELOC_SANITIZE=ON -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 \
   > /dev/null
-# The gtests, the offline tools, the four bags the offline tests replay and their surveyed maps.
-mapfile -t gtests < <(ls test/core/*_test.cpp test/ros/*_test.cpp | xargs -n1 basename | sed 's/\.cpp$//')
+# The gtest programs (edgeloc_gtests), the offline tools, the four bags the offline tests replay
+# and their surveyed maps.
 bags=(edgeloc_bag_mmw4f_short edgeloc_bag_mmw4f_hallway_people edgeloc_bag_office_l_short
   edgeloc_bag_mmw4f_kidnap)
 # The surveyed test maps of the offline tests on perturbed maps (make_map).
 maps=(edgeloc_map_mmw4f_surveyed_s1 edgeloc_map_mmw4f_surveyed_s2)
-make -C "${BUILD}" -j"${JOBS}" "${gtests[@]}" localize_bag check_poses simulate make_map
+make -C "${BUILD}" -j"${JOBS}" edgeloc_gtests localize_bag check_poses simulate make_map
 # BAGS_FROM=DIR: take the bags from another build's test_bags (rendered by an uninstrumented
 # simulate from the same sources) instead of rendering them under the sanitizers; they are
 # touched so that make sees them up to date.

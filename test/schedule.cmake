@@ -23,11 +23,10 @@ set(_edgeloc_cost
   rostest_stack_office_short 22 rostest_live_tuning 13 rostest_live_tuning_localization 5
   rostest_map_size 3
   # computing tests
-  bad_inputs_suite 118 deps_check 33 gtest_calibration_stereo_test 17 offline_hallway_people 15
-  offline_hallway_surveyed_s1 15 offline_hallway_surveyed_s2 15 offline_mapping 14
-  gtest_tiled_grid_test 11 gtest_calibration_intrinsics_test 10 gtest_stereo_pair_test 9
-  offline_kidnap 6 offline_short 4 offline_short_realistic 4 roslaunch-check_launch 3
-  offline_office_short 3)
+  bad_inputs_suite 118 deps_check 33 gtest_core_tests 25 gtest_calibration_tests 24
+  offline_hallway_people 15 offline_hallway_surveyed_s1 15 offline_hallway_surveyed_s2 15
+  offline_mapping 14 gtest_sim_tests 9 offline_kidnap 6 offline_short 4 offline_short_realistic 4
+  roslaunch-check_launch 3 offline_office_short 3 gtest_ros_tests 3)
 foreach(_t ${_edgeloc_tests})
   string(REGEX REPLACE "^_ctest_${PROJECT_NAME}_" "" _short "${_t}")
   if(_short MATCHES "^rostest_")

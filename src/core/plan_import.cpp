@@ -20,14 +20,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "edgeloc/core/geometry.h"
 #include "edgeloc/core/wall_grid.h"
 #include "edgeloc/core/yaml_strict.h"
 
 namespace edgeloc {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string num(double v) {
   std::ostringstream os;

@@ -13,16 +13,14 @@
 #include <random>
 
 #include "edgeloc/core/calibration/intrinsics.h"
+#include "test_util.h"
 
 using namespace edgeloc;
 using namespace edgeloc::calib;
 
 namespace {
 
-std::string dataDir() {
-  const char* env = std::getenv("EDGELOC_DATA_DIR");
-  return env && *env ? env : EDGELOC_DATA_DIR_DEFAULT;
-}
+using edgeloc::test::dataDir;
 
 bool haveData(const std::string& sub) {
   struct stat st;

@@ -14,16 +14,14 @@
 
 #include "edgeloc/core/calibration/benchmark.h"
 #include "edgeloc/core/geometry.h"
+#include "test_util.h"
 
 using namespace edgeloc;
 using namespace edgeloc::calib;
 
 namespace {
 
-std::string dataDir() {
-  const char* env = std::getenv("EDGELOC_DATA_DIR");
-  return env && *env ? env : EDGELOC_DATA_DIR_DEFAULT;
-}
+using edgeloc::test::dataDir;
 
 std::string tempDir() {
   char tmpl[] = "/tmp/edgeloc_wheel_eye_XXXXXX";

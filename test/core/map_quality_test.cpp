@@ -9,12 +9,13 @@
 
 #include "edgeloc/core/map_quality.h"
 #include "edgeloc/core/map_source.h"
+#include "test_util.h"
 
 using namespace edgeloc;
 
 namespace {
 
-const double kInf = std::numeric_limits<double>::infinity();
+using edgeloc::test::kInf;
 
 MapEdge edge(double x, double y) {
   MapEdge e;

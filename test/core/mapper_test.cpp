@@ -37,7 +37,7 @@ std::vector<Eigen::Vector2d> trueEdges(int doors = 10) {
   return e;
 }
 
-struct Drive {
+struct MappingDrive {
   double scale_error = 0.02;    // odometry reads 2 % too far
   double heading_bias = 0.004;  // [rad/m]
   double length = 12.0;         // [m]
@@ -57,7 +57,7 @@ struct SimRun {
 // Frames every 5 cm along y = 1 from x = 0.5; the camera 0.1 m ahead of base_link looking
 // forward (+-0.5 rad, 0.5-4.5 m); each edge detected with probability 0.8, with a stereo-like
 // covariance (range std 0.4 % of r^2, bearing std 1.5 mrad).
-SimRun simulate(const Drive& d) {
+SimRun simulate(const MappingDrive& d) {
   SimRun run;
   std::mt19937 rng(d.seed);
   std::normal_distribution<double> n01(0.0, 1.0);
@@ -136,7 +136,7 @@ Mapper runMapper(const SimRun& run, const MapperOptions& o = MapperOptions(),
 }  // namespace
 
 TEST(Mapper, LearnsTheEdgesAndThePathFromADriftingOdometry) {
-  const SimRun run = simulate(Drive());
+  const SimRun run = simulate(MappingDrive());
   const Mapper m = runMapper(run);
   const auto edges = trueEdges();
   // Every accepted edge is a true one, within 3 sigma of its own covariance (edges seen only from
@@ -180,7 +180,7 @@ TEST(Mapper, LearnsTheEdgesAndThePathFromADriftingOdometry) {
 }
 
 TEST(Mapper, AWalkingPersonAndOneOffClutterStayOutOfTheMap) {
-  const SimRun run = simulate(Drive());
+  const SimRun run = simulate(MappingDrive());
   const Mapper m = runMapper(run);
   for (const LearnedEdge& e : m.edges()) {
     if (!e.accepted) continue;
@@ -193,7 +193,7 @@ TEST(Mapper, AWalkingPersonAndOneOffClutterStayOutOfTheMap) {
 
 TEST(Mapper, WithoutTheScaleUnknownTheAlongTrackErrorStays) {
   // The same drive with the scale held at 1: the path is worse (what the scale unknown buys).
-  const SimRun run = simulate(Drive());
+  const SimRun run = simulate(MappingDrive());
   MapperOptions fixed;
   fixed.odom_scale_sigma = 0.0;
   const Mapper a = runMapper(run), b = runMapper(run, fixed);
@@ -212,7 +212,7 @@ TEST(Mapper, WithoutTheScaleUnknownTheAlongTrackErrorStays) {
 TEST(Mapper, WallsHoldTheLateralPositionWithoutEdges) {
   // No edges at all, a heading that drifts (no vanishing point): the walls' junction lines keep
   // the robot in the middle of the corridor; the odometry bends 0.1 rad over the drive.
-  Drive d;
+  MappingDrive d;
   d.person = d.clutter = false;
   d.heading_bias = 0.01;
   SimRun run = simulate(d);
@@ -257,7 +257,7 @@ TEST(Mapper, WallsHoldTheLateralPositionWithoutEdges) {
 TEST(Mapper, FinishDuringTheRunKeepsTheResult) {
   // The Mapping nodelet solves every few keyframes for rviz (finish() during the run): the map
   // at the end is as good as from one finish() at the end.
-  const SimRun run = simulate(Drive());
+  const SimRun run = simulate(MappingDrive());
   const Mapper once = runMapper(run);
   Mapper m(corridorPlan());
   m.setStart(Pose2(0.5, 1.0, 0.0), Eigen::Vector3d(1e-4, 1e-4, 1e-5).asDiagonal(), run.odom[0]);
@@ -287,7 +287,7 @@ TEST(Mapper, ALongCorridorKeepsItsEdges) {
   // 70 m without an end wall in view, a loop or an edge seen from both ends: the path's drift
   // since the start grows (the marginals say so), the edges' own precision does not, and the far
   // half of the corridor is learned as well as the near one.
-  Drive d;
+  MappingDrive d;
   d.length = 70.0;
   d.doors = 52;
   const SimRun run = simulate(d);

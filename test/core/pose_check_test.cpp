@@ -4,10 +4,14 @@
 #include <limits>
 
 #include "edgeloc/core/pose_check.h"
+#include "test_util.h"
 
 using namespace edgeloc;
 
 namespace {
+
+using edgeloc::test::kInf;
+
 PoseChecker makeRun(const PoseCheckOptions& o, double offset_at_5s, double cov_sigma) {
   PoseChecker c(o);
   for (int i = 0; i <= 100; ++i) c.addTruth(i * 0.1, Pose2(0.15 * i * 0.1, 0.0, 0.0));
@@ -99,7 +103,6 @@ PoseCheckResult runWithBadPose(const Pose2& bad, const Eigen::Matrix3d& cov,
 }
 const Eigen::Matrix3d kCov = Eigen::Matrix3d::Identity() * 0.02 * 0.02;
 const double kNan = std::numeric_limits<double>::quiet_NaN();
-const double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
 TEST(PoseCheck, NonFinitePositionFails) {

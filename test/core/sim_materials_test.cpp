@@ -25,13 +25,6 @@ using namespace edgeloc::sim;
 
 namespace {
 
-RenderOptions optionsFor(const CameraInfo& c) {
-  RenderOptions ro;
-  ro.width = c.width;
-  ro.height = c.height;
-  return ro;
-}
-
 std::string replaceAll(std::string s, const std::string& from, const std::string& to) {
   for (size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
     s.replace(p, from.size(), to);

@@ -27,13 +27,6 @@ Eigen::Vector2d project(const CameraInfo& c, const Eigen::Isometry3d& map_T_opt,
                          c.K(1, 1) * q.y() / q.z() + c.K(1, 2));
 }
 
-RenderOptions optionsFor(const CameraInfo& c) {
-  RenderOptions ro;
-  ro.width = c.width;
-  ro.height = c.height;
-  return ro;
-}
-
 double patchMean(const cv::Mat& img, const Eigen::Vector2d& px, int half = 3) {
   const int c = static_cast<int>(std::round(px.x())), r = static_cast<int>(std::round(px.y()));
   return cv::mean(img(cv::Rect(c - half, r - half, 2 * half + 1, 2 * half + 1)))[0];

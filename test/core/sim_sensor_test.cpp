@@ -338,8 +338,12 @@ TEST(SimSensor, SimulatorDropsImagesAndAppliesBumps) {
   for (int k = 0; k < 12; ++k) {
     const SimFrame f = s.frame(0.1 * k);
     for (const cv::Mat* m : {&f.left, &f.right}) (m->empty() ? empty : full) += 1;
-    if (k == 4) EXPECT_NEAR(f.state.odom.theta, 0.0, 1e-9);         // t = 0.4 s
-    if (k == 5) EXPECT_NEAR(f.state.odom.theta, deg2rad(3), 1e-9);  // the bump at 0.5 s
+    if (k == 4) {
+      EXPECT_NEAR(f.state.odom.theta, 0.0, 1e-9);  // t = 0.4 s
+    }
+    if (k == 5) {
+      EXPECT_NEAR(f.state.odom.theta, deg2rad(3), 1e-9);  // the bump at 0.5 s
+    }
   }
   EXPECT_GT(empty, 3);
   EXPECT_GT(full, 3);

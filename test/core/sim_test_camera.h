@@ -1,6 +1,6 @@
 // What the simulator's tests share: the ideal pinhole they render with (square pixels, principal
 // point at the centre, no distortion), a camera pose looking along a heading, and the error
-// message of a malformed scenario.
+// message of a malformed scenario, render options of the camera's size.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -35,6 +35,14 @@ inline Eigen::Isometry3d opticalPose(double x, double y, double z, double yaw) {
   T.linear() = R;
   T.translation() = Eigen::Vector3d(x, y, z);
   return T;
+}
+
+/// Render options of the camera's size (the defaults otherwise).
+inline RenderOptions optionsFor(const CameraInfo& c) {
+  RenderOptions ro;
+  ro.width = c.width;
+  ro.height = c.height;
+  return ro;
 }
 
 /// The message parseScenarioYaml throws for `text` ("" when it parses).

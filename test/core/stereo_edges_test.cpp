@@ -9,7 +9,7 @@ using namespace edgeloc;
 
 namespace {
 
-StereoModel model() {
+StereoModel edgesModel() {
   StereoModel m;
   m.fx = m.fy = 500;
   m.cx = 319.5;
@@ -53,7 +53,7 @@ TEST(StereoEdges, OptionsValidateNamesField) {
 }
 
 TEST(StereoEdges, MatchesAndTriangulatesKnownEdges) {
-  const StereoModel m = model();
+  const StereoModel m = edgesModel();
   // Three edges at 1.5, 2.5 and 3.5 m with different contrasts and signs.
   std::vector<Segment> L, R;
   const double xs[3] = {-0.6, 0.1, 0.7}, zs[3] = {1.5, 2.5, 3.5};
@@ -80,7 +80,7 @@ TEST(StereoEdges, MatchesAndTriangulatesKnownEdges) {
 }
 
 TEST(StereoEdges, DropsWrongSignAmbiguousAndOutOfRange) {
-  const StereoModel m = model();
+  const StereoModel m = edgesModel();
   StereoMatchOptions o;
   // Wrong contrast sign: no match.
   auto p = edgePair(m, 0.0, 2.0, -0.3, 0.4, 50, 1);
@@ -112,7 +112,7 @@ TEST(StereoEdges, DropsWrongSignAmbiguousAndOutOfRange) {
 }
 
 TEST(StereoEdges, FloorPointsInBaseLinkWithScore) {
-  const StereoModel m = model();
+  const StereoModel m = edgesModel();
   // Level camera 1.2 m above the floor, looking along base x, 0.1 m left of the centre.
   Eigen::Matrix3d R_base_opt;
   R_base_opt << 0, 0, 1, -1, 0, 0, 0, -1, 0;
@@ -151,7 +151,7 @@ TEST(StereoEdges, FloorPointsInBaseLinkWithScore) {
 }
 
 TEST(StereoEdges, PiecesOfOneEdgeAreMergedIntoOnePoint) {
-  const StereoModel m = model();
+  const StereoModel m = edgesModel();
   Eigen::Matrix3d R_base_opt;
   R_base_opt << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();

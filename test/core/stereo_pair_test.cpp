@@ -24,16 +24,15 @@
 
 #include "edgeloc/core/geometry.h"
 #include "edgeloc/core/synthetic_corridor.h"
+#include "test_util.h"
 
 using namespace edgeloc;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string dataDir() {
-  const char* env = std::getenv("EDGELOC_DATA_DIR");
-  return env && *env ? env : EDGELOC_DATA_DIR_DEFAULT;
-}
+using edgeloc::test::dataDir;
+
 std::string roomDir() { return dataDir() + "/real_stereo/rtabmap_room"; }
 std::string tool() { return std::string(EDGELOC_TOOL_DIR) + "/edge_stereo_pair"; }
 

@@ -13,10 +13,13 @@
 #include <random>
 
 #include "edgeloc/core/geometry.h"
+#include "test_util.h"
 
 using namespace edgeloc;
 
 namespace {
+
+using edgeloc::test::dataDir;
 
 const Intrinsics kK{500, 500, 319.5, 239.5};
 
@@ -67,11 +70,6 @@ Eigen::Matrix3d baseToCamera(double pan, double tilt, double roll) {
   body_to_opt << 0, -1, 0, 0, 0, -1, 1, 0, 0;
   const Eigen::Matrix3d R_base_body = rotationRPY(roll, tilt, pan);
   return R_base_body * body_to_opt.transpose();  // optical -> base
-}
-
-std::string dataDir() {
-  const char* env = std::getenv("EDGELOC_DATA_DIR");
-  return env ? env : EDGELOC_DATA_DIR_DEFAULT;
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ using namespace edgeloc;
 
 namespace {
 
-StereoModel model() {
+StereoModel wallsModel() {
   StereoModel m;
   m.fx = m.fy = 420;
   m.cx = 319.5;
@@ -49,7 +49,7 @@ Segment segmentOf(const StereoModel& m, const Eigen::Isometry3d& T, const Eigen:
 }
 
 struct Scene {
-  StereoModel m = model();
+  StereoModel m = wallsModel();
   HeadGeometry head = nominalB21Head();
   Eigen::Isometry3d L, R;
   Scene(double pan, double tilt)
