@@ -9,11 +9,19 @@ if [ "$mode" = "--fix" ]; then
   clang-format -i "${files[@]}"
   exit 0
 fi
-bad=()
-for f in "${files[@]}"; do
-  [ -f "$f" ] || continue
-  if ! clang-format --dry-run -Werror "$f" >/dev/null 2>&1; then bad+=("$f"); fi
-done
+existing=()
+for f in "${files[@]}"; do [ -f "$f" ] && existing+=("$f"); done
+# One clang-format for all files (a start each took most of the time): --dry-run -Werror reports
+# "<file>:<line>:<col>: error: code should be clang-formatted" for every difference.
+rc=0
+report=$(clang-format --dry-run -Werror "${existing[@]}" 2>&1 >/dev/null) || rc=$?
+mapfile -t bad < <(printf '%s\n' "$report" |
+  sed -n 's/^\(.*\):[0-9][0-9]*:[0-9][0-9]*: error: code should be clang-formatted.*/\1/p' | sort -u)
+if [ "$rc" -ne 0 ] && [ ${#bad[@]} -eq 0 ]; then
+  echo "format-check: clang-format failed (exit ${rc}; is it installed? make deps):"
+  printf '%s\n' "$report" | head -20
+  exit 1
+fi
 if [ ${#bad[@]} -gt 0 ]; then
   echo "format-check: these files differ from .clang-format (run 'make format'):"
   printf '  %s\n' "${bad[@]}"

@@ -99,16 +99,35 @@ def xml_text(s):
     return "".join(ch for ch in s if ch in "\t\n\r" or ord(ch) >= 0x20)
 
 
+# Runs of a command that the suite needs both to build cases and as a case of its own (a tool's
+# --help): command -> (exit status, stdout, stderr, seconds), so that it runs once.
+_RUNS = {}
+
+
+def run_once(cmd, timeout=60):
+    key = tuple(cmd)
+    if key not in _RUNS:
+        t0 = time.time()
+        p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=timeout)
+        _RUNS[key] = (p.returncode, p.stdout.decode(errors="replace"),
+                      p.stderr.decode(errors="replace"), time.time() - t0)
+    return _RUNS[key]
+
+
 def run_case(c):
     t0 = time.time()
-    try:
-        p = subprocess.run(c.cmd, cwd=c.cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           timeout=c.timeout)
-    except subprocess.TimeoutExpired:
-        return f"hang: no exit after {c.timeout} s", "", "", time.time() - t0, None
-    out = p.stdout.decode(errors="replace")
-    err = p.stderr.decode(errors="replace")
-    rc = p.returncode
+    if c.cwd is None and tuple(c.cmd) in _RUNS:
+        rc, out, err, dt = _RUNS[tuple(c.cmd)]
+        t0 -= dt
+    else:
+        try:
+            p = subprocess.run(c.cmd, cwd=c.cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               timeout=c.timeout)
+        except subprocess.TimeoutExpired:
+            return f"hang: no exit after {c.timeout} s", "", "", time.time() - t0, None
+        out = p.stdout.decode(errors="replace")
+        err = p.stderr.decode(errors="replace")
+        rc = p.returncode
     problems = []
     if rc < 0 or rc in CRASH_CODES:
         problems.append(f"crashed: exit status {rc}")
@@ -970,13 +989,10 @@ def main():
     cases.append(Case("vp_ground_truth_image_without_name",
                       [tool("vp_benchmark"), "--yud", J("yud_no_name"), "--json"],
                       ["yud_no_name/ground_truth.yaml", "name"], rc=1, json_mode=True))
-    json_tools = []  # the tools whose --help offers --json
+    json_tools = []  # the tools whose --help offers --json (the run is case cli_<tool>_help's)
     for src in sorted(os.listdir(os.path.join(S, "src", "tools"))):
-        if src.endswith(".cpp"):
-            h = subprocess.run([tool(src[:-4]), "--help"], stdout=subprocess.PIPE,
-                               stderr=subprocess.DEVNULL, timeout=60)
-            if "--json" in h.stdout.decode(errors="replace"):
-                json_tools.append(src[:-4])
+        if src.endswith(".cpp") and "--json" in run_once([tool(src[:-4]), "--help"])[1]:
+            json_tools.append(src[:-4])
     for t in json_tools:
         cases.append(Case(f"cli_{t}_unknown_option_json", [tool(t), "--no-such-option", "--json"],
                           [f"{t}: unknown option '--no-such-option' (see {t} --help)"], rc=2,

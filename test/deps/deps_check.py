@@ -11,9 +11,8 @@
                       its Debian package is in scripts/install_deps.sh, and its --help (or a dry
                       form) runs; `rosrun edgeloc X` names a tool or script that exists and whose
                       --help exits 0; `roslaunch edgeloc X.launch` names a launch file that exists
-  cli_<tool>          every tool of src/tools (with --bin) answers --help with a usage text on
-                      stdout and exit 0, and an unknown option with exit 2, nothing on stdout and
-                      "<tool>: unknown option '--no-such-option' (see <tool> --help)" on stderr
+(Every tool's --help and an unknown option are the bad-input suite's cases cli_<tool>_help and
+cli_<tool>_unknown_option, test/bad_inputs/bad_inputs.py.)
 
 usage: deps_check.py --src DIR [--bin DIR] [--xml FILE] [--evo-venv DIR]
 One JUnit testcase per check (scripts/test_summary.py counts them).
@@ -222,6 +221,10 @@ def check_command(name, src, bin_dir, evo_venv, pkgs, env):
             cmd = [os.path.join(bin_dir, exe), "--help"]
             if not os.path.exists(cmd[0]):
                 return [f"{exe}: no such tool in {bin_dir}"]
+            if exe.endswith("_tests"):  # a gtest program (CMakeLists.txt): it lists its tests
+                rc, out = run([cmd[0], "--gtest_list_tests"], env)
+                return [] if rc == 0 and "." in out else [
+                    f"{cmd[0]} --gtest_list_tests exited {rc}: {out[-300:]}"]
         rc, out = run(cmd, env)
         if rc != 0 or "usage" not in out.lower():
             return [f"{' '.join(cmd)} exited {rc} (want 0 and a usage text): {out[-300:]}"]
@@ -250,28 +253,6 @@ def check_command(name, src, bin_dir, evo_venv, pkgs, env):
         rc, out = run(dry, env)
         if rc != 0:
             errors.append(f"{' '.join(dry)} exited {rc} (install {pkg}): {out[-300:]}")
-    return errors
-
-
-def check_cli(tool, bin_dir, env):
-    exe = os.path.join(bin_dir, tool)
-    if not os.path.exists(exe):
-        return [f"{exe}: not built"]
-    errors = []
-    p = subprocess.run([exe, "--help"], capture_output=True, timeout=60, stdin=subprocess.DEVNULL,
-                       env=env)
-    if p.returncode != 0 or "usage" not in p.stdout.decode(errors="replace").lower():
-        errors.append(f"{tool} --help: exit {p.returncode}, want 0 and a usage text on stdout")
-    p = subprocess.run([exe, "--no-such-option"], capture_output=True, timeout=60,
-                       stdin=subprocess.DEVNULL, env=env)
-    want = f"{tool}: unknown option '--no-such-option' (see {tool} --help)"
-    err = p.stderr.decode(errors="replace")
-    if p.returncode != 2:
-        errors.append(f"{tool} --no-such-option: exit {p.returncode}, want 2 (bad arguments)")
-    if p.stdout:
-        errors.append(f"{tool} --no-such-option printed on stdout: {p.stdout[:200]!r}")
-    if want not in err:
-        errors.append(f"{tool} --no-such-option: stderr {err[-300:]!r}, want '{want}'")
     return errors
 
 
@@ -305,9 +286,6 @@ def main():
     for name in sorted(found):
         errs = check_command(name, a.src, a.bin, a.evo_venv, pkgs, env)
         cases.append(("command_" + re.sub(r"\W", "_", name), errs))
-    if a.bin:
-        for tool in sorted(tools):
-            cases.append(("cli_" + tool, check_cli(tool, a.bin, env)))
     failed = skipped = 0
     xml = []
     for case, errs in cases:
