@@ -43,6 +43,10 @@
 namespace fs = std::filesystem;
 using namespace edgeloc;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_bench_integrity {
+
 namespace {
 
 struct Cell {
@@ -316,7 +320,7 @@ void printRow(const std::string& name, const std::string& cell, const IntegrityA
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   Args a;
   edgeloc::cli::Parser p("bench_integrity", kUsage);
   try {
@@ -642,3 +646,5 @@ int main(int argc, char** argv) {
     return p.error(edgeloc::cli::kExitFailed, e.what());
   }
 }
+
+}  // namespace edgeloc_tool_bench_integrity

@@ -24,6 +24,10 @@
 using namespace edgeloc;
 using Clock = std::chrono::steady_clock;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_bench_localization {
+
 namespace {
 double ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -233,7 +237,7 @@ MultiStats multiCycle(const GlobalMap& map, int starts, int max_cycles, unsigned
 }
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   bool json = false;
   std::string map_path = "maps/mmw4f/map.yaml";
   bool map_given = false;
@@ -480,3 +484,5 @@ int main(int argc, char** argv) {
                 s.build_ms, s.mem_mb, s.heading_ms, s.heading_success, s.full_ms, s.full_success);
   return 0;
 }
+
+}  // namespace edgeloc_tool_bench_localization

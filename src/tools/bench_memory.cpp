@@ -26,6 +26,10 @@
 using namespace edgeloc;
 using Clock = std::chrono::steady_clock;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_bench_memory {
+
 namespace {
 
 // VmRSS and VmHWM (peak) of this process [MB].
@@ -54,7 +58,7 @@ const char* const kUsage =
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   double side = 200.0;
   int n_edges = 10000;
   std::string layout = "manhattan", keep;
@@ -186,3 +190,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace edgeloc_tool_bench_memory

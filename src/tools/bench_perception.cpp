@@ -58,6 +58,10 @@
 
 using namespace edgeloc;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_bench_perception {
+
 namespace {
 
 // CPU time of the calling thread [ms]: the cost on one core, not the scheduler's delays on a
@@ -346,7 +350,7 @@ int runBag(const char* argv0, BagArgs a, EdgeStereoOptions overrides,
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   bool json = false, yud = true;
   int pairs = 20, threads = 1, repeats = 3;
   // The real data: $EDGELOC_DATA_DIR/yud_train, by default ../shared/data/yud_train.
@@ -612,3 +616,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace edgeloc_tool_bench_perception

@@ -25,6 +25,10 @@
 using namespace edgeloc;
 namespace fs = std::filesystem;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_bench_plan {
+
 namespace {
 
 const char* const kUsage =
@@ -89,7 +93,7 @@ std::string fixed(double v, int prec) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string maps_dir = "maps", work, resolutions = "0.05,0.02";
   std::vector<std::string> sites;
   double rotate_deg = 3.0, noise = 0.002, match_distance = 0.05;
@@ -281,3 +285,5 @@ int main(int argc, char** argv) {
   if (own_work) fs::remove_all(work, ec);
   return cli::kExitOk;
 }
+
+}  // namespace edgeloc_tool_bench_plan

@@ -34,6 +34,10 @@
 using namespace edgeloc;
 namespace fs = std::filesystem;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_bench_render {
+
 namespace {
 
 const char* kUsage =
@@ -72,7 +76,7 @@ struct Timing {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string world_path, scenario_path, calib_dir;
   int frames = 100, supersample = sim::RenderOptions().supersample, width = 0, height = 0;
   bool compare = false, reference = false, json = false, no_cull = false, no_blend_off = false,
@@ -227,3 +231,5 @@ int main(int argc, char** argv) {
     return p.error(cli::kExitFailed, e.what());
   }
 }
+
+}  // namespace edgeloc_tool_bench_render

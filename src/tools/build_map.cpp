@@ -40,6 +40,10 @@
 using namespace edgeloc;
 namespace fs = std::filesystem;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_build_map {
+
 namespace {
 
 const char* const kUsage =
@@ -147,7 +151,7 @@ void drawPng(const std::string& path, const GlobalMap& plan, const std::vector<L
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   cli::Parser p("build_map", kUsage);
   Args a;
   try {
@@ -412,3 +416,5 @@ int main(int argc, char** argv) {
     return fail(1, e.what());
   }
 }
+
+}  // namespace edgeloc_tool_build_map

@@ -13,6 +13,10 @@
 using namespace edgeloc;
 using namespace edgeloc::calib;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_calib_benchmark {
+
 namespace {
 
 const char* kHelp =
@@ -35,7 +39,7 @@ struct Row {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string data;
   bool json = false, quiet = false;
   edgeloc::cli::Parser p("calib_benchmark", kHelp);
@@ -247,3 +251,5 @@ int main(int argc, char** argv) {
     return p.error(edgeloc::cli::kExitFailed, e.what());
   }
 }
+
+}  // namespace edgeloc_tool_calib_benchmark

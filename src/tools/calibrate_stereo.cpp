@@ -15,6 +15,10 @@
 using namespace edgeloc;
 using namespace edgeloc::calib;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_calibrate_stereo {
+
 namespace {
 
 const char* kHelp =
@@ -37,7 +41,7 @@ const char* kHelp =
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   // With --json, stdout carries only the one JSON object (ViSP and progress go to stderr).
   PatternOptions pattern;
   StereoOptions opts;
@@ -170,3 +174,5 @@ int main(int argc, char** argv) {
     return p.error(edgeloc::cli::kExitFailed, e.what());
   }
 }
+
+}  // namespace edgeloc_tool_calibrate_stereo

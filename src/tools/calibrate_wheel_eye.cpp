@@ -18,6 +18,10 @@
 using namespace edgeloc;
 using namespace edgeloc::calib;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_calibrate_wheel_eye {
+
 namespace {
 
 const char* kHelp =
@@ -47,7 +51,7 @@ const char* kHelp =
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   // With --json, stdout carries only the one JSON object (ViSP and progress go to stderr).
   PatternOptions pattern;
   WheelEyeOptions opts;
@@ -205,3 +209,5 @@ int main(int argc, char** argv) {
     return p.error(edgeloc::cli::kExitFailed, e.what());
   }
 }
+
+}  // namespace edgeloc_tool_calibrate_wheel_eye

@@ -24,6 +24,10 @@
 #include "edgeloc/ros/conversions.h"
 #include "edgeloc/tools/cli.h"
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_check_poses {
+
 namespace {
 
 const char* const kUsage =
@@ -55,7 +59,7 @@ std::string xmlEscape(const std::string& s) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string bag_path, xml, name = "check_poses";
   std::string truth_topic = "/ground_truth/pose", est_topic = "/edgeloc/pose";
   edgeloc::PoseCheckOptions o;
@@ -179,3 +183,5 @@ int main(int argc, char** argv) {
   }
   return failure.empty() ? 0 : 1;
 }
+
+}  // namespace edgeloc_tool_check_poses

@@ -20,6 +20,10 @@
 
 using namespace edgeloc;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_edge_stereo_pair {
+
 namespace {
 
 const char* kHelp =
@@ -51,7 +55,7 @@ const char* kHelp =
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string left_path, right_path, left_yaml, right_yaml, debug_path;
   std::string calib_dir, rectify = "auto", tilt, detector;
   bool json = false;
@@ -206,3 +210,5 @@ int main(int argc, char** argv) {
               pair.rectify_ms);
   return 0;
 }
+
+}  // namespace edgeloc_tool_edge_stereo_pair

@@ -40,6 +40,10 @@
 using namespace edgeloc;
 namespace fs = std::filesystem;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_eval_perception {
+
 namespace {
 
 struct Args {
@@ -98,7 +102,7 @@ using tools::JointTrack;
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   edgeloc::cli::Parser p("eval_perception", kUsage);
   Args a;
   try {
@@ -412,3 +416,5 @@ int main(int argc, char** argv) {
     return fail(1, e.what());
   }
 }
+
+}  // namespace edgeloc_tool_eval_perception

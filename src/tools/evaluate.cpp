@@ -29,6 +29,10 @@ using edgeloc::EvaluationOptions;
 using edgeloc::Pose2;
 using edgeloc::Trajectory2;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_evaluate {
+
 namespace {
 
 const char* const kUsage =
@@ -132,7 +136,7 @@ bool poseOf(const rosbag::MessageInstance& m, edgeloc::StampedPose2* out) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string bag_path, truth_csv, odom_csv, est_csv, csv_out, tum_out;
   std::string truth_topic = "/ground_truth/pose", odom_topic = "/b21/odom",
               est_topic = "/edgeloc/pose";
@@ -304,3 +308,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace edgeloc_tool_evaluate

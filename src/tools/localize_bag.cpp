@@ -54,6 +54,10 @@
 
 using namespace edgeloc;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_localize_bag {
+
 namespace {
 
 struct Args {
@@ -224,7 +228,7 @@ struct TfSegment {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   cli::Parser p("localize_bag", kUsage);
   Args a;
   try {
@@ -771,3 +775,5 @@ int main(int argc, char** argv) {
     return fail(1, e.what());
   }
 }
+
+}  // namespace edgeloc_tool_localize_bag

@@ -12,6 +12,10 @@
 #include "edgeloc/core/world.h"
 #include "edgeloc/tools/cli.h"
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_make_map {
+
 namespace {
 
 const char* const kUsage =
@@ -32,7 +36,7 @@ const char* const kUsage =
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string world_path, out_path;
   edgeloc::SurveyPerturbation pert;
   edgeloc::GlobalMapOptions opts;
@@ -76,3 +80,5 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
+
+}  // namespace edgeloc_tool_make_map

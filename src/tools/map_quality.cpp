@@ -28,6 +28,10 @@
 
 using namespace edgeloc;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_map_quality {
+
 namespace {
 
 const char* const kLocalMapTopic = "/edgeloc/local_map";
@@ -189,7 +193,7 @@ std::string edgeJson(const char* index_key, std::size_t index, const MapEdge& e,
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string map_path, truth_path, bag_path;
   MapQualityOptions opt;
   bool json = false, list = false;
@@ -344,3 +348,5 @@ int main(int argc, char** argv) {
   }
   return cli::kExitOk;
 }
+
+}  // namespace edgeloc_tool_map_quality

@@ -12,6 +12,10 @@
 
 using namespace edgeloc;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_map_to_plan {
+
 namespace {
 
 const char* const kUsage =
@@ -35,7 +39,7 @@ const char* const kUsage =
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string map_path, out_path;
   PlanExportOptions opt;
   bool centred = false, json = false;
@@ -93,3 +97,5 @@ int main(int argc, char** argv) {
   }
   return cli::kExitOk;
 }
+
+}  // namespace edgeloc_tool_map_to_plan

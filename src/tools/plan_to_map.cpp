@@ -17,6 +17,10 @@
 using namespace edgeloc;
 namespace fs = std::filesystem;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_plan_to_map {
+
 namespace {
 
 const char* const kUsage =
@@ -53,7 +57,7 @@ const char* const kUsage =
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string plan_path, image_path, out_path, name, merge_path, origin;
   PlanImageOptions img;
   PlanImportOptions opt;
@@ -168,3 +172,5 @@ int main(int argc, char** argv) {
   }
   return cli::kExitOk;
 }
+
+}  // namespace edgeloc_tool_plan_to_map

@@ -40,6 +40,10 @@ using namespace edgeloc;
 using edgeloc::ros_conv::toPose;
 using edgeloc::ros_conv::toTransform;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_simulate {
+
 namespace {
 
 constexpr double kEpoch = 1700000000.0;   // bag time of t = 0 [s]
@@ -185,7 +189,7 @@ class BagWriter {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string world_path, scenario_path, out_path, calib_dir;
   int width = 0, height = 0, supersample = sim::RenderOptions().supersample;
   long max_frames = -1;
@@ -358,3 +362,5 @@ int main(int argc, char** argv) {
     return 1;
   }
 }
+
+}  // namespace edgeloc_tool_simulate

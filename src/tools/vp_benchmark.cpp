@@ -29,6 +29,10 @@
 
 using namespace edgeloc;
 
+// The tool's code. Its entry point run() is called by the main() that CMakeLists.txt generates
+// for it (edgeloc_tool_main), so that the tools can be compiled together.
+namespace edgeloc_tool_vp_benchmark {
+
 namespace {
 
 // CPU time of the calling thread [ms] (the cost on one core, whatever else runs on the machine).
@@ -61,7 +65,7 @@ const char* const kUsage =
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   std::string dir;
   bool json = false, per_image = false, floor = false, gt_segments = false, heading_mode = false;
   HeadingOptions ho;
@@ -279,3 +283,5 @@ int main(int argc, char** argv) {
     return p.error(edgeloc::cli::kExitFailed, e.what());
   }
 }
+
+}  // namespace edgeloc_tool_vp_benchmark

@@ -8,11 +8,7 @@ if(TARGET simulate AND TARGET localize_bag)
   set(_bi_bin ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME})
   set(_bi_xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/bad_inputs-suite.xml)
   # Every tool: the suite checks --help and an unknown option of each (issue 18).
-  set(_bi_tools bench_integrity edge_stereo_pair)
-  foreach(src ${EDGELOC_TOOL_SRCS})
-    get_filename_component(name ${src} NAME_WE)
-    list(APPEND _bi_tools ${name})
-  endforeach()
+  set(_bi_tools ${EDGELOC_TOOLS})
   # run_tests.py runs the COMMAND through the shell: one string.
   catkin_run_tests_target(bad_inputs suite bad_inputs-suite.xml
     COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/bad_inputs/bad_inputs.py --bin ${_bi_bin} --src ${CMAKE_CURRENT_SOURCE_DIR} --work ${CMAKE_BINARY_DIR}/bad_inputs --xml ${_bi_xml}"

@@ -2,12 +2,7 @@
 # find_package calls, and every command README.md and docs/ show (its Debian package in
 # scripts/install_deps.sh, its --help). No ROS master. Included from CMakeLists.txt inside
 # if(CATKIN_ENABLE_TESTING).
-set(_deps_tools)
-foreach(src ${EDGELOC_TOOL_SRCS})
-  get_filename_component(name ${src} NAME_WE)
-  list(APPEND _deps_tools ${name})
-endforeach()
 # run_tests.py runs the COMMAND through the shell: one string.
 catkin_run_tests_target(deps check deps-check.xml
   COMMAND "/usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test/deps/deps_check.py --src ${CMAKE_CURRENT_SOURCE_DIR} --bin ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME} --evo-venv ${CMAKE_BINARY_DIR}/evo-venv --xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/deps-check.xml"
-  DEPENDENCIES ${_deps_tools} bench_integrity edge_stereo_pair)
+  DEPENDENCIES ${EDGELOC_TOOLS})
