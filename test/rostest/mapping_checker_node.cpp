@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <std_msgs/Empty.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
@@ -103,12 +104,19 @@ TEST(Mapping, SaveMapWritesTheLearnedEdgesWithTheWalls) {
   } else {
     ADD_FAILURE() << "the bag started before the service came up: the early call is not checked";
   }
+  // The player (play_when_ready.py --publisher) starts the bag once this topic has a publisher.
+  ros::Publisher early_done = nh.advertise<std_msgs::Empty>("/mapping_checker/early_call_done", 1);
 
-  // The bag ends: no local map for 5 wall seconds after the run's first ones.
+  // The bag ends: the player has left, or no local map for 5 wall seconds, after the run's
+  // first ones (which also tell that the bag has started: BagEnd::ended(true)).
+  edgeloc_test::BagEnd bag_end;
+  bool ended = false;
   ASSERT_TRUE(edgeloc_test::waitFor(
       300.0, g.m,
-      [] { return g.local_maps >= 20 && (ros::WallTime::now() - g.last_local).toSec() > 5.0; },
-      0.2))
+      [&] {
+        return g.local_maps >= 20 && (ended || (ros::WallTime::now() - g.last_local).toSec() > 5.0);
+      },
+      0.2, [&] { ended = bag_end.ended(true); }))
       << g.local_maps << " local maps on /edgeloc/local_map: did the bag play?";
 
   std_srvs::Trigger save;

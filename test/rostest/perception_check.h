@@ -28,6 +28,7 @@
 #include "edgeloc/core/pose_check.h"
 #include "edgeloc/core/world.h"
 #include "edgeloc/ros/conversions.h"
+#include "wait_for.h"
 
 namespace edgeloc_test {
 
@@ -82,13 +83,20 @@ class PerceptionCheck {
     start = ros::WallTime::now();
   }
 
-  /// Waits (wall time) until the bag has ended: no ground truth for ~idle_end seconds, or
-  /// ~timeout seconds after the construction.
+  /// Waits (wall time) until the bag has ended: the player has left (edgeloc_test::BagEnd), or
+  /// no ground truth for ~idle_end seconds, or ~timeout seconds after the construction.
   void waitForEnd() {
+    edgeloc_test::BagEnd bag_end;
     while (ros::ok() && (ros::WallTime::now() - start).toSec() < timeout) {
       ros::WallDuration(0.2).sleep();
+      bool started = false;
+      {
+        std::lock_guard<std::mutex> l(mutex);
+        started = n_truth > 0;
+      }
+      const bool ended = bag_end.ended(started);
       std::lock_guard<std::mutex> l(mutex);
-      if (n_truth > 0 && (ros::WallTime::now() - last_truth).toSec() > idle) break;
+      if (n_truth > 0 && (ended || (ros::WallTime::now() - last_truth).toSec() > idle)) break;
     }
   }
 

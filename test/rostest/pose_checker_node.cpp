@@ -34,6 +34,7 @@
 #include "edgeloc/core/pose_check.h"
 #include "edgeloc/ros/conversions.h"
 #include "perception_check.h"
+#include "wait_for.h"
 
 namespace {
 
@@ -189,10 +190,17 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
   const int expect_jumps = pc.expect_jumps;
   const std::string &map_frame = pc.map_frame, &odom_frame = pc.odom_frame;
   const ros::WallTime start = pc.start;
+  edgeloc_test::BagEnd bag_end;
   while (ros::ok() && (ros::WallTime::now() - start).toSec() < timeout) {
     ros::WallDuration(0.2).sleep();
+    bool started = false;
+    {
+      std::lock_guard<std::mutex> l(g.m);
+      started = g.truth > 0;
+    }
+    const bool ended = bag_end.ended(started);  // the player left; asked outside the lock
     std::lock_guard<std::mutex> l(g.m);
-    if (g.truth > 0 && (ros::WallTime::now() - g.last_truth).toSec() > idle) break;  // bag ended
+    if (g.truth > 0 && (ended || (ros::WallTime::now() - g.last_truth).toSec() > idle)) break;
     if (expect_jumps > 0 && static_cast<int>(g.jumps) >= expect_jumps &&
         g.last_truth_stamp - g.jump_stamp >= after_jump)
       break;  // enough of the looped pass

@@ -1,7 +1,8 @@
 // Shared by the rostest nodes: wait (wall time, the bag plays in sim time) until `done`, which
-// reads state a subscriber callback writes under `m`, holds.
+// reads state a subscriber callback writes under `m`, holds; and whether the bag has ended.
 #pragma once
 
+#include <ros/master.h>
 #include <ros/ros.h>
 
 #include <functional>
@@ -10,19 +11,54 @@
 namespace edgeloc_test {
 
 /// True once done() holds (checked under `m` every `poll` seconds), false after `seconds` or
-/// when ROS shuts down.
+/// when ROS shuts down. `before`, when given, runs before each check, outside the lock.
 inline bool waitFor(double seconds, std::mutex& m, const std::function<bool()>& done,
-                    double poll = 0.05) {
+                    double poll = 0.05, const std::function<void()>& before = {}) {
   const ros::WallTime start = ros::WallTime::now();
   while (ros::ok() && (ros::WallTime::now() - start).toSec() < seconds) {
+    if (before) before();
     {
       std::lock_guard<std::mutex> l(m);
       if (done()) return true;
     }
     ros::WallDuration(poll).sleep();
   }
+  if (before) before();
   std::lock_guard<std::mutex> l(m);
   return done();
 }
+
+/// The end of the rostests' bag: rosbag play (--clock) publishes /clock until its bag has
+/// ended, then leaves; this asks the master. ended(started) holds once /clock has had no
+/// publisher for `grace` wall seconds (the stack's last frames still on their way through it)
+/// after it had one, and at once when /clock never had one here although the bag had started
+/// (`started`: the caller has had its messages; its end was seen before, e.g. by an earlier test
+/// of the node). A looped bag (--loop) never ends here. Call from the test's thread, not under a
+/// lock that a callback takes (it is a call to the master).
+class BagEnd {
+ public:
+  explicit BagEnd(double grace = 1.0) : grace_(grace) {}
+
+  bool ended(bool started) {
+    ros::master::V_TopicInfo topics;
+    if (!ros::master::getTopics(topics)) return false;  // no answer: undecided
+    bool clock = false;
+    for (const auto& t : topics) clock = clock || t.name == "/clock";
+    if (clock) {
+      seen_ = true;
+      gone_ = ros::WallTime();
+      return false;
+    }
+    if (!seen_) return started;
+    const ros::WallTime now = ros::WallTime::now();
+    if (gone_.isZero()) gone_ = now;
+    return (now - gone_).toSec() >= grace_;
+  }
+
+ private:
+  double grace_;
+  bool seen_ = false;
+  ros::WallTime gone_;
+};
 
 }  // namespace edgeloc_test
