@@ -186,11 +186,19 @@ target_include_directories(edgeloc_calib PUBLIC ${VISP_INCLUDE_DIRS})
 target_link_libraries(edgeloc_calib PUBLIC edgeloc_core ${VISP_LIBRARIES})
 edgeloc_pch(edgeloc_calib CORE lib)
 edgeloc_unity(edgeloc_calib)
-# edgeloc_link_calib(<target> <source>): links edgeloc_calib when the file includes a calibration
-# header (cli.h aside).
-function(edgeloc_link_calib target src)
+# edgeloc_uses_calib(<source> <var>): <var> is true when the file includes a calibration header
+# (cli.h aside). edgeloc_link_calib(<target> <source>): links edgeloc_calib when it does.
+function(edgeloc_uses_calib src var)
   file(READ ${src} _text)
   if(_text MATCHES "edgeloc/core/calibration/(benchmark|intrinsics|pattern|stereo|wheel_eye)\\.h")
+    set(${var} TRUE PARENT_SCOPE)
+  else()
+    set(${var} FALSE PARENT_SCOPE)
+  endif()
+endfunction()
+function(edgeloc_link_calib target src)
+  edgeloc_uses_calib(${src} _calib)
+  if(_calib)
     target_link_libraries(${target} edgeloc_calib)
   endif()
 endfunction()
@@ -231,10 +239,10 @@ target_link_libraries(edgeloc_cli PUBLIC edgeloc_core)
 # The tools (src/tools/<name>.cpp): each file's code is in namespace edgeloc_tool_<name>, with
 # the entry point run(argc, argv); each tool's executable is a main() generated here that calls
 # it. The ROS tools are compiled together into libedgeloc_tools in unity batches (make test's
-# time, issue 14: on its own a tool's file took 2-16 s of CPU, docs/benchmarks.md). Three kinds stay with their executable: the calibration
-# tools (ViSP's libraries cost every process that loads them 0.2 s of CPU), edge_stereo_pair (the
-# core only, no ROS) and simulate (the test bags depend on it: a change to another tool must not
-# render them again).
+# time, issue 14: on its own a tool's file took 2-16 s of CPU, docs/benchmarks.md). Three kinds
+# stay with their executable: the calibration tools (ViSP's libraries cost every process that
+# loads them 0.2 s of CPU), edge_stereo_pair (the core only, no ROS) and simulate (the test bags
+# depend on it: a change to another tool must not render them again).
 file(GLOB EDGELOC_TOOL_SRCS CONFIGURE_DEPENDS src/tools/*.cpp)
 set(EDGELOC_TOOLS)
 set(EDGELOC_TOOLS_LIB_SRCS)
@@ -242,9 +250,8 @@ set(EDGELOC_TOOLS_OWN_SRCS)
 foreach(src ${EDGELOC_TOOL_SRCS})
   get_filename_component(name ${src} NAME_WE)
   list(APPEND EDGELOC_TOOLS ${name})
-  file(READ ${src} _text)
-  if(name MATCHES "^(edge_stereo_pair|simulate)$" OR
-     _text MATCHES "edgeloc/core/calibration/(benchmark|intrinsics|pattern|stereo|wheel_eye)\\.h")
+  edgeloc_uses_calib(${src} _calib)
+  if(name MATCHES "^(edge_stereo_pair|simulate)$" OR _calib)
     list(APPEND EDGELOC_TOOLS_OWN_SRCS ${src})
   else()
     list(APPEND EDGELOC_TOOLS_LIB_SRCS ${src})

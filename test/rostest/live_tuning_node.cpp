@@ -75,7 +75,7 @@ TEST(LiveTuning, StereoRangeChangeTakesEffectAndInvalidChangeIsRefused) {
   EXPECT_DOUBLE_EQ(bad.max_depth, 1.6) << "the refusal lost the earlier change";
 
   // The bag's end (the player has left, or no local map for 4 wall seconds) counts after maps
-  // of the new setting, which also tell that the bag has started: BagEnd::ended(true).
+  // of the new setting.
   edgeloc_test::BagEnd bag_end;
   bool ended = false;
   edgeloc_test::waitFor(
@@ -84,7 +84,7 @@ TEST(LiveTuning, StereoRangeChangeTakesEffectAndInvalidChangeIsRefused) {
         return g.maps_after >= 30 ||
                (g.maps_after > 0 && (ended || (ros::WallTime::now() - g.last_map).toSec() > 4));
       },
-      0.1, [&] { ended = bag_end.ended(true); });
+      0.1, [&] { ended = bag_end.ended(); });
   spinner.stop();
   std::lock_guard<std::mutex> l(g.m);
   std::printf(

@@ -108,7 +108,7 @@ TEST(Mapping, SaveMapWritesTheLearnedEdgesWithTheWalls) {
   ros::Publisher early_done = nh.advertise<std_msgs::Empty>("/mapping_checker/early_call_done", 1);
 
   // The bag ends: the player has left, or no local map for 5 wall seconds, after the run's
-  // first ones (which also tell that the bag has started: BagEnd::ended(true)).
+  // first ones.
   edgeloc_test::BagEnd bag_end;
   bool ended = false;
   ASSERT_TRUE(edgeloc_test::waitFor(
@@ -116,7 +116,7 @@ TEST(Mapping, SaveMapWritesTheLearnedEdgesWithTheWalls) {
       [&] {
         return g.local_maps >= 20 && (ended || (ros::WallTime::now() - g.last_local).toSec() > 5.0);
       },
-      0.2, [&] { ended = bag_end.ended(true); }))
+      0.2, [&] { ended = bag_end.ended(); }))
       << g.local_maps << " local maps on /edgeloc/local_map: did the bag play?";
 
   std_srvs::Trigger save;

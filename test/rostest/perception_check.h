@@ -89,12 +89,7 @@ class PerceptionCheck {
     edgeloc_test::BagEnd bag_end;
     while (ros::ok() && (ros::WallTime::now() - start).toSec() < timeout) {
       ros::WallDuration(0.2).sleep();
-      bool started = false;
-      {
-        std::lock_guard<std::mutex> l(mutex);
-        started = n_truth > 0;
-      }
-      const bool ended = bag_end.ended(started);
+      const bool ended = bag_end.ended();
       std::lock_guard<std::mutex> l(mutex);
       if (n_truth > 0 && (ended || (ros::WallTime::now() - last_truth).toSec() > idle)) break;
     }

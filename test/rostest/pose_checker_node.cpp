@@ -193,12 +193,7 @@ TEST(Stack, EveryPoseMatchesGroundTruthAndCovariance) {
   edgeloc_test::BagEnd bag_end;
   while (ros::ok() && (ros::WallTime::now() - start).toSec() < timeout) {
     ros::WallDuration(0.2).sleep();
-    bool started = false;
-    {
-      std::lock_guard<std::mutex> l(g.m);
-      started = g.truth > 0;
-    }
-    const bool ended = bag_end.ended(started);  // the player left; asked outside the lock
+    const bool ended = bag_end.ended();  // the player left; asked outside the lock
     std::lock_guard<std::mutex> l(g.m);
     if (g.truth > 0 && (ended || (ros::WallTime::now() - g.last_truth).toSec() > idle)) break;
     if (expect_jumps > 0 && static_cast<int>(g.jumps) >= expect_jumps &&

@@ -29,17 +29,17 @@ inline bool waitFor(double seconds, std::mutex& m, const std::function<bool()>& 
 }
 
 /// The end of the rostests' bag: rosbag play (--clock) publishes /clock until its bag has
-/// ended, then leaves; this asks the master. ended(started) holds once /clock has had no
-/// publisher for `grace` wall seconds (the stack's last frames still on their way through it)
-/// after it had one, and at once when /clock never had one here although the bag had started
-/// (`started`: the caller has had its messages; its end was seen before, e.g. by an earlier test
-/// of the node). A looped bag (--loop) never ends here. Call from the test's thread, not under a
-/// lock that a callback takes (it is a call to the master).
+/// ended, then leaves; this asks the master. ended() holds once /clock has had no publisher for
+/// `grace` wall seconds (the stack's last frames still on their way through it) after it had
+/// one, and at once when it never had one here: so it tells the end only to a caller that has
+/// had the bag's messages (every caller's condition asks for them; its end may have been seen
+/// before, by an earlier test of the node). A looped bag (--loop) never ends here. Call from the
+/// test's thread, not under a lock that a callback takes (it is a call to the master).
 class BagEnd {
  public:
   explicit BagEnd(double grace = 1.0) : grace_(grace) {}
 
-  bool ended(bool started) {
+  bool ended() {
     ros::master::V_TopicInfo topics;
     if (!ros::master::getTopics(topics)) return false;  // no answer: undecided
     bool clock = false;
@@ -49,7 +49,7 @@ class BagEnd {
       gone_ = ros::WallTime();
       return false;
     }
-    if (!seen_) return started;
+    if (!seen_) return true;
     const ros::WallTime now = ros::WallTime::now();
     if (gone_.isZero()) gone_ = now;
     return (now - gone_).toSec() >= grace_;
