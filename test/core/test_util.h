@@ -1,6 +1,6 @@
 // What the core tests share: where the real public data is and the infinity they compare with.
-// The tests of one area are compiled together (CMakeLists.txt, "Core tests"), so a helper that
-// several files need lives here once, and each file's own helpers keep names of their own.
+// The tests of one area are compiled together (CMakeLists.txt, edgeloc_test_program), so a helper
+// that several files need lives here once, and each file's own helpers keep names of their own.
 #pragma once
 
 #include <cstdlib>
