@@ -4,19 +4,28 @@ JOBS ?= $(shell nproc)
 ARGS ?=
 CMAKE_FLAGS = -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3
+# Ninja (Debian's ninja-build, from make deps) where it is there: it compiles a target's files
+# while the libraries it links are still being built, which make's per-target order does not
+# (make test's time, issue 14, docs/benchmarks.md). A build directory keeps the generator it was
+# configured with; every command here builds through `cmake --build`, which works with either.
+GENERATOR ?= $(if $(shell command -v ninja 2>/dev/null),Ninja,Unix Makefiles)
 
-.PHONY: deps build test demo bench format format-check clean evo
+.PHONY: deps configure build test demo bench format format-check clean evo
 
 deps:
 	scripts/install_deps.sh
 
-$(BUILD)/Makefile:
-	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) -G "$(GENERATOR)" $(CMAKE_FLAGS)
 
-build: deps $(BUILD)/Makefile
-	$(MAKE) -C $(BUILD) -j$(JOBS)
+configure: deps $(BUILD)/CMakeCache.txt
 
-test: build format-check
+build: configure
+	cmake --build $(BUILD) -j$(JOBS)
+
+# run_tests.sh builds everything and the tests in one build run, so that the test bags render
+# while the test programs compile.
+test: configure format-check
 	BUILD=$(BUILD) JOBS=$(JOBS) scripts/run_tests.sh
 
 demo: build
@@ -56,5 +65,5 @@ fuzz: deps
 # The 30-minute soak (issue 13, not part of make test): a looped bag through the nodelet stack,
 # resident memory, threads and fds of the manager recorded (scripts/soak.sh; SOAK_MINUTES=...).
 soak: build
-	$(MAKE) -C $(BUILD) edgeloc_bag_mmw4f_short
+	cmake --build $(BUILD) -j$(JOBS) --target edgeloc_bag_mmw4f_short
 	BUILD=$(BUILD) scripts/soak.sh $(ARGS)

@@ -65,7 +65,7 @@ def main():
         if v is not None and not (math.isfinite(v) and v >= 0):
             sys.exit(f"fault_bag: --{k} must be a finite number >= 0, got {v}")
     if not os.path.isfile(a.inp):
-        sys.exit(f"fault_bag: {a.inp}: no such bag (render it first: make -C build tests)")
+        sys.exit(f"fault_bag: {a.inp}: no such bag (render it first: cmake --build build --target tests)")
     tmp = a.out + ".tmp"
     try:
         src = rosbag.Bag(a.inp)

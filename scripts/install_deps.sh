@@ -9,7 +9,7 @@
 set -euo pipefail
 
 PKGS=(
-  build-essential cmake libgtest-dev pkg-config clang-format
+  build-essential cmake ninja-build libgtest-dev pkg-config clang-format
   catkin libroscpp-dev rosout python3-roslaunch python3-rostest librostest-dev rospack-tools rosbash
   python3-rospy python3-rosservice python3-rostopic python3-rosnode python3-rosparam
   python3-std-srvs python3-rosunit python3-venv

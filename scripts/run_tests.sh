@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds and runs every gtest and rostest of edgeloc, then prints `N passed, N failed` from the
-# result files. Exits non-zero when a test fails or none ran. Called by `make test`.
+# result files. Exits non-zero when a test fails or none ran. Called by `make test`, which
+# configures the build directory first.
 set -eo pipefail
 BUILD=${BUILD:-build}
 JOBS=${JOBS:-$(nproc)}
@@ -12,7 +13,8 @@ PORT=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("localhost
 export ROS_MASTER_URI=http://localhost:${PORT}
 export EDGELOC_DATA_DIR=${EDGELOC_DATA_DIR:-$(cd "$(dirname "$0")/.." && pwd)/../shared/data}
 rm -rf "${BUILD}/test_results"
-make -C "${BUILD}" -j"${JOBS}" tests
+# Everything and the tests (the test programs, rostest nodes, bags and maps) in one build run.
+cmake --build "${BUILD}" -j"${JOBS}" --target all tests
 # Every run_tests target, run by ctest side by side: two slots a core, a computing test takes
 # two, a real-time rostest one (their slots and order: test/schedule.cmake). ctest runs the same
 # commands as `make run_tests` (catkin registers each with it) and keeps going when a test

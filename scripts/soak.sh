@@ -19,7 +19,7 @@ WARMUP=${WARMUP_MINUTES:-3}
 RATE=${RATE:-1.0}
 MAX_GROWTH_KB=${MAX_GROWTH_KB:-2048}
 OUT=${OUT:-$ROOT/soak_output}
-[ -f "$BAG" ] || { echo "soak: $BAG not found (render the test bags: make -C $BUILD edgeloc_bag_mmw4f_short)" >&2; exit 2; }
+[ -f "$BAG" ] || { echo "soak: $BAG not found (render the test bags: cmake --build $BUILD --target edgeloc_bag_mmw4f_short)" >&2; exit 2; }
 [ -f "$BUILD/devel/setup.bash" ] || { echo "soak: $BUILD/devel/setup.bash not found (make build first)" >&2; exit 2; }
 mkdir -p "$OUT"
 # shellcheck disable=SC1091

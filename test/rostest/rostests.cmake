@@ -1,5 +1,6 @@
-# Rostests on simulated B21 bags. The bags are rendered at test-build time by the simulator
-# (`make tests`), never committed. Included from CMakeLists.txt inside if(CATKIN_ENABLE_TESTING).
+# Rostests on simulated B21 bags. The bags are rendered at test-build time by the simulator (the
+# `tests` target, which `make test` builds), never committed. Included from CMakeLists.txt
+# inside if(CATKIN_ENABLE_TESTING).
 set(EDGELOC_TEST_BAGS ${CMAKE_BINARY_DIR}/test_bags)
 file(MAKE_DIRECTORY ${EDGELOC_TEST_BAGS})
 set(EDGELOC_SIM ${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}/simulate)
