@@ -319,6 +319,10 @@ using BPolygon = bg::model::polygon<BPoint>;  // clockwise, closed
 using BMulti = bg::model::multi_polygon<BPolygon>;
 
 constexpr double kTol = 1e-6;  // [m] geometric coincidence
+// [m] The shortest wall piece kept: on walls off the axes the union's round-off puts solid
+// corners up to about 1e-5 m beside a segment's end, and the piece between them would be saved
+// (rounded to 1e-5 m, snap()) as a wall of zero length, which the map loader refuses.
+constexpr double kMinPiece = 1e-4;
 
 // Rounds to 1e-5 m: hides the union's round-off (about 1e-6 m) in the saved map.
 Eigen::Vector2d snap(const Eigen::Vector2d& p) {
@@ -500,13 +504,13 @@ GlobalMap deriveGlobalMap(const World& world, const GlobalMapOptions& options) {
       std::vector<std::pair<double, double>> vis;
       bool first = true;
       for (std::size_t k = 0; k + 1 < ts.size(); ++k) {
-        if ((ts[k + 1] - ts[k]) * L < kTol) continue;
+        if ((ts[k + 1] - ts[k]) * L < kMinPiece) continue;
         const bool visible = pointVisible(world, ext, a + 0.5 * (ts[k] + ts[k + 1]) * (b - a));
         if (first) seg_first_visible[i] = visible;
         first = false;
         seg_last_visible[i] = visible;
         if (!visible) continue;
-        if (!vis.empty() && std::abs(vis.back().second - ts[k]) * L < kTol)
+        if (!vis.empty() && std::abs(vis.back().second - ts[k]) * L < kMinPiece)
           vis.back().second = ts[k + 1];
         else
           vis.emplace_back(ts[k], ts[k + 1]);
@@ -515,7 +519,7 @@ GlobalMap deriveGlobalMap(const World& world, const GlobalMapOptions& options) {
         MapWall w;
         w.a = snap(a + t0 * (b - a));
         w.b = snap(b - (1.0 - t1) * (b - a));
-        map.walls.push_back(w);
+        if ((w.b - w.a).norm() >= kMinPiece) map.walls.push_back(w);
       }
     }
     for (std::size_t i = 0; i < n; ++i) {

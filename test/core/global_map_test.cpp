@@ -8,6 +8,9 @@
 #include <fstream>
 #include <set>
 
+#include <Eigen/Geometry>
+
+#include "edgeloc/core/geometry.h"
 #include "edgeloc/core/world.h"
 
 using namespace edgeloc;
@@ -243,7 +246,11 @@ TEST(GlobalMapYaml, SaveLoadRoundTrip) {
 }
 
 TEST(GlobalMapYaml, BundledMapsMatchTheirWorlds) {
-  for (const std::string site : {"mmw4f", "office_l"}) {
+  std::set<std::string> sites;
+  for (const auto& d : fs::directory_iterator(std::string(EDGELOC_SOURCE_DIR) + "/maps"))
+    if (fs::exists(d.path() / "world.yaml")) sites.insert(d.path().filename().string());
+  EXPECT_GE(sites.size(), 6u);
+  for (const std::string& site : sites) {
     SCOPED_TRACE(site);
     const std::string dir = std::string(EDGELOC_SOURCE_DIR) + "/maps/" + site;
     const GlobalMap stored = loadGlobalMapYaml(dir + "/map.yaml");
@@ -333,4 +340,50 @@ TEST(GlobalMapDerivation, DoorInAWallVisibleOnBothSides) {
   EXPECT_TRUE(hasWall(m, {0.5, -0.07}, {1.3, -0.07}));
   w.walls[0].openings[0].door_recess = 0.1;
   EXPECT_THROW(w.validate(), std::runtime_error);
+}
+
+// The derivation does not depend on how the building lies in the map frame: the tiny world turned
+// about the origin every 15 degrees gives the same edges (turned) and walls, none shorter than
+// 0.1 mm, and a map file that loads again. (Session 17: maps/angled_wing's 45 degree wing gave a
+// wall of zero length, which the loader refused; BundledMapsMatchTheirWorlds catches that one.)
+TEST(GlobalMapDerivation, TurnedWorldGivesTheTurnedMap) {
+  const World w0 = tinyWorld();
+  const GlobalMap m0 = deriveGlobalMap(w0);
+  double length0 = 0.0;
+  for (const MapWall& wall : m0.walls) length0 += (wall.b - wall.a).norm();
+  for (double deg = -165.0; deg < 180.0; deg += 15.0) {
+    SCOPED_TRACE(deg);
+    const Eigen::Rotation2Dd R(deg * kPi / 180.0);
+    World w = w0;
+    for (Wall& wall : w.walls) {
+      wall.from = R * wall.from;
+      wall.to = R * wall.to;
+    }
+    for (Box& b : w.objects) {
+      b.center = R * b.center;
+      b.yaw += R.angle();
+    }
+    for (Box& b : w.unmapped) {
+      b.center = R * b.center;
+      b.yaw += R.angle();
+    }
+    w.validate();
+    const GlobalMap m = deriveGlobalMap(w);
+    ASSERT_EQ(m.edges.size(), m0.edges.size());
+    for (const MapEdge& e : m0.edges) {
+      const Eigen::Vector2d p = R * e.p;
+      EXPECT_NE(findEdge(m, p.x(), p.y(), 1e-4), nullptr) << p.transpose();
+    }
+    EXPECT_EQ(m.walls.size(), m0.walls.size());
+    double length = 0.0;
+    for (const MapWall& wall : m.walls) {
+      EXPECT_GE((wall.b - wall.a).norm(), 1e-4) << wall.a.transpose() << " " << wall.b.transpose();
+      length += (wall.b - wall.a).norm();
+    }
+    EXPECT_NEAR(length, length0, 1e-3);
+    const std::string path = tempPath("turned.yaml");
+    saveGlobalMapYaml(path, m);
+    EXPECT_NO_THROW(loadGlobalMapYaml(path));
+    fs::remove(path);
+  }
 }
