@@ -8,7 +8,8 @@ CMAKE_FLAGS = -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release \
 # while the libraries it links are still being built, which make's per-target order does not
 # (make test's time, issue 14, docs/benchmarks.md). A build directory keeps the generator it was
 # configured with; every command here builds through `cmake --build`, which works with either.
-GENERATOR ?= $(if $(shell command -v ninja 2>/dev/null),Ninja,Unix Makefiles)
+# GENERATOR=... picks one; empty: Ninja if make deps (which runs first) left it installed.
+GENERATOR ?=
 
 .PHONY: deps configure build test demo bench format format-check clean evo
 
@@ -16,7 +17,8 @@ deps:
 	scripts/install_deps.sh
 
 $(BUILD)/CMakeCache.txt:
-	cmake -S . -B $(BUILD) -G "$(GENERATOR)" $(CMAKE_FLAGS)
+	g="$(GENERATOR)"; [ -n "$$g" ] || { command -v ninja >/dev/null && g=Ninja || g="Unix Makefiles"; }; \
+	cmake -S . -B $(BUILD) -G "$$g" $(CMAKE_FLAGS)
 
 configure: deps $(BUILD)/CMakeCache.txt
 
