@@ -353,20 +353,17 @@ TEST(GlobalMapDerivation, TurnedWorldGivesTheTurnedMap) {
   for (const MapWall& wall : m0.walls) length0 += (wall.b - wall.a).norm();
   for (double deg = -165.0; deg < 180.0; deg += 15.0) {
     SCOPED_TRACE(deg);
-    const Eigen::Rotation2Dd R(deg * kPi / 180.0);
+    const Eigen::Rotation2Dd R(deg2rad(deg));
     World w = w0;
     for (Wall& wall : w.walls) {
       wall.from = R * wall.from;
       wall.to = R * wall.to;
     }
-    for (Box& b : w.objects) {
-      b.center = R * b.center;
-      b.yaw += R.angle();
-    }
-    for (Box& b : w.unmapped) {
-      b.center = R * b.center;
-      b.yaw += R.angle();
-    }
+    for (std::vector<Box>* boxes : {&w.objects, &w.unmapped})
+      for (Box& b : *boxes) {
+        b.center = R * b.center;
+        b.yaw += R.angle();
+      }
     w.validate();
     const GlobalMap m = deriveGlobalMap(w);
     ASSERT_EQ(m.edges.size(), m0.edges.size());
